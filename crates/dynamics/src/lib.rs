@@ -1,0 +1,1 @@
+//! Rigid-body dynamics algorithms on a preallocated `Workspace`, one file per algorithm.

@@ -1,0 +1,1 @@
+//! Planar linkages: mechanisms, Assur dyads, loop closure, kinetostatics, synthesis.

@@ -1,0 +1,1 @@
+//! Rigid multibody models: an editable, named `ModelSpec` compiled to an immutable, indexed `Model`.

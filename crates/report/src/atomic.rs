@@ -1,0 +1,67 @@
+//! Atomic file output: write to `<name>.tmp-<pid>` in the same folder, then rename.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Why an output could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    /// The target exists and overwriting was not allowed.
+    #[error("{0} already exists; pass --force to overwrite it")]
+    Exists(PathBuf),
+    /// An I/O error while writing or renaming.
+    #[error("cannot write {path}: {source}")]
+    Io {
+        /// The file that was being written.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+}
+
+/// Writes `bytes` to `path` atomically. Fails with [`WriteError::Exists`] when `path` exists
+/// and `force` is false. Parent folders are created when missing.
+pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), WriteError> {
+    if path.exists() && !force {
+        return Err(WriteError::Exists(path.to_path_buf()));
+    }
+    let io = |source| WriteError::Io { path: path.to_path_buf(), source };
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(io)?;
+    }
+    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{file_name}.tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(io)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn writes_refuses_overwrite_then_forces() {
+        let dir = std::env::temp_dir().join(format!("exodyn-atomic-{}", std::process::id()));
+        let p = dir.join("sub").join("out.txt");
+        write_atomic(&p, b"one", false).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"one");
+        assert!(matches!(write_atomic(&p, b"two", false), Err(WriteError::Exists(_))));
+        write_atomic(&p, b"two", true).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        let leftovers: Vec<_> = std::fs::read_dir(p.parent().unwrap())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().contains(".tmp-"))
+            .collect();
+        assert!(leftovers.is_empty());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

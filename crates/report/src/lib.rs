@@ -1,0 +1,12 @@
+//! Output formatting and writing. `report` consumes results; it never recomputes them.
+//!
+//! - [`write_atomic`]: every output file is written to a temporary name and renamed, so an
+//!   interrupted run never leaves a half-written file under the real name (CONVENTIONS.md).
+//! - [`Provenance`]: the header every output carries (exodyn version, command line, input files
+//!   with their SHA-256, units, filter settings, sign conventions).
+
+pub mod atomic;
+pub mod provenance;
+
+pub use atomic::{WriteError, write_atomic};
+pub use provenance::Provenance;

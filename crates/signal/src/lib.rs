@@ -1,0 +1,1 @@
+//! Signal processing for motion capture: filters, gap filling, resampling, derivatives, metrics.
