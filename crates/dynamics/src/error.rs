@@ -1,0 +1,47 @@
+//! Errors of the dynamics algorithms (wrong input sizes, singular articulated inertias).
+
+/// Why a dynamics call was rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DynamicsError {
+    /// An input vector has the wrong length for the model.
+    #[error(
+        "`{what}` has {got} entries but the model needs {expected} (hint: q has nq entries, v/a/tau have nv; see the model's DOF names)"
+    )]
+    Dimension {
+        /// Which input ("q", "v", "a", "tau", "f_ext").
+        what: &'static str,
+        /// Length the model needs.
+        expected: usize,
+        /// Length given.
+        got: usize,
+    },
+    /// The joint-space inertia of a joint's subtree is singular (a massless leaf segment
+    /// moved by a joint), so forward dynamics is undefined.
+    #[error(
+        "joint `{joint}`: its subtree has a singular inertia along its DOFs (hint: give the segments it moves a mass and inertia)"
+    )]
+    SingularJointInertia {
+        /// The joint.
+        joint: String,
+    },
+    /// A frame or segment id is out of range.
+    #[error("{what} id {id} is out of range for this model")]
+    BadId {
+        /// "frame" or "segment".
+        what: &'static str,
+        /// The id.
+        id: usize,
+    },
+}
+
+pub(crate) fn check_len(
+    what: &'static str,
+    x: &[f64],
+    expected: usize,
+) -> Result<(), DynamicsError> {
+    if x.len() == expected {
+        Ok(())
+    } else {
+        Err(DynamicsError::Dimension { what, expected, got: x.len() })
+    }
+}
