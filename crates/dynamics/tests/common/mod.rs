@@ -116,6 +116,11 @@ pub fn joint_kind(g: &mut Gen, k: usize) -> JointKind {
 /// A random model: `n` segments, a chain if `chain`, else a random tree; joint kinds random
 /// (`kinds` given: cycled through in order).
 pub fn random_model(seed: u64, n: usize, chain: bool) -> Model {
+    random_model_of(seed, n, chain, &[0, 1, 2, 3, 4, 5, 6, 7])
+}
+
+/// As [`random_model`], with joint kinds drawn from `kinds` (indices of [`joint_kind`]).
+pub fn random_model_of(seed: u64, n: usize, chain: bool, kinds: &[usize]) -> Model {
     let mut g = Gen::new(seed);
     let mut s = ModelSpec::new("random", g.vec3(10.0));
     for i in 0..n {
@@ -126,10 +131,10 @@ pub fn random_model(seed: u64, n: usize, chain: bool) -> Model {
         } else {
             Some(format!("s{}", g.below(i)))
         };
-        let pick = g.below(8);
+        let pick = kinds[g.below(kinds.len())];
         let mut kind = joint_kind(&mut g, pick);
         if i == 0 && matches!(kind, JointKind::Fixed) {
-            kind = JointKind::Free;
+            kind = JointKind::Revolute { axis: g.unit() };
         }
         let mut j = JointSpec::new(format!("j{i}"), kind).at(g.pose());
         if g.below(2) == 0 {
