@@ -20,12 +20,18 @@ struct Cli {
 enum Command {
     /// Run each capability on built-in data and print a summary.
     Demo(commands::demo::Args),
+    /// Rigid-body dynamics on a CSV of states: rnea, crba, aba, bias, fk, energy.
+    Dyn(commands::r#dyn::Args),
+    /// Time RNEA, CRBA and ABA on the sample models (median ns per call).
+    Bench(commands::bench::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
+        Command::Dyn(a) => commands::r#dyn::run(a),
+        Command::Bench(a) => commands::bench::run(a),
     };
     std::process::exit(exit::code(result));
 }
