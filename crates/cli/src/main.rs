@@ -20,12 +20,15 @@ struct Cli {
 enum Command {
     /// Run each capability on built-in data and print a summary.
     Demo(commands::demo::Args),
+    /// Inspect a model: `exodyn model show FILE`.
+    Model(commands::model::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
+        Command::Model(a) => commands::model::run(a),
     };
     std::process::exit(exit::code(result));
 }

@@ -33,6 +33,7 @@
 
 mod compile;
 mod error;
+pub mod format;
 mod function;
 mod joint;
 mod model;
@@ -40,6 +41,7 @@ pub mod samples;
 mod spec;
 
 pub use error::ModelError;
+pub use format::{LoadError, ModelFile, load};
 pub use function::{AxisFunction, NaturalCubicSpline};
 pub use joint::{CustomJoint, JointKind, TransformAxis};
 pub use model::{

@@ -29,7 +29,12 @@ pub const NAMES: &[&str] = &[
 
 /// A sample model by name (see [`NAMES`]); `None` for an unknown name.
 pub fn by_name(name: &str) -> Option<Model> {
-    let spec = match name {
+    spec_by_name(name)?.compile().ok()
+}
+
+/// The editable spec of a sample model by name (see [`NAMES`]); `None` for an unknown name.
+pub fn spec_by_name(name: &str) -> Option<ModelSpec> {
+    Some(match name {
         "pendulum" => pendulum_spec(),
         "double_pendulum" => double_pendulum_spec(),
         "seven_segment" => seven_segment_spec(false),
@@ -38,8 +43,7 @@ pub fn by_name(name: &str) -> Option<Model> {
         "planar7" => planar7_spec(),
         "spatial21" => spatial21_spec(),
         _ => return None,
-    };
-    spec.compile().ok()
+    })
 }
 
 fn compiled(spec: ModelSpec) -> Model {

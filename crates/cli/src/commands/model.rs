@@ -1,0 +1,119 @@
+//! `exodyn model show FILE`: the tree, the DOF names in order, segment masses, total mass.
+
+use anyhow::Context;
+use exodyn_model::{Model, ModelSpec};
+use std::fmt::Write;
+use std::path::PathBuf;
+
+/// Arguments of `exodyn model`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    pub action: Action,
+}
+
+/// What to do with a model.
+#[derive(clap::Subcommand)]
+pub enum Action {
+    /// Print the segment tree, the DOF names in order, masses [kg] and the total mass.
+    Show {
+        /// Model file (.toml, .urdf, .osim) or a built-in sample as `sample:NAME`
+        /// (pendulum, double_pendulum, seven_segment, seven_segment_swing, lower_body_3d,
+        /// planar7, spatial21).
+        model: String,
+    },
+}
+
+/// A model as given on the command line: a file, or `sample:NAME`.
+pub struct LoadedModel {
+    /// The editable spec (for display and editing).
+    pub spec: ModelSpec,
+    /// The compiled model.
+    pub model: Model,
+    /// Notes from the reader (what was skipped or assumed).
+    pub notes: Vec<String>,
+}
+
+/// Loads `arg`: `sample:NAME` for a built-in sample, otherwise a model file by extension.
+pub fn load_model(arg: &str) -> anyhow::Result<LoadedModel> {
+    if let Some(name) = arg.strip_prefix("sample:") {
+        let spec = exodyn_model::samples::spec_by_name(name).ok_or_else(|| {
+            anyhow::anyhow!(
+                "unknown sample model `{name}` (hint: one of {})",
+                exodyn_model::samples::NAMES.join(", ")
+            )
+        })?;
+        let model = spec.compile().with_context(|| format!("sample model `{name}`"))?;
+        return Ok(LoadedModel { spec, model, notes: Vec::new() });
+    }
+    let file = exodyn_model::load(&PathBuf::from(arg))?;
+    let model = file.spec.compile().with_context(|| format!("model file {arg}"))?;
+    Ok(LoadedModel { spec: file.spec, model, notes: file.notes })
+}
+
+/// Runs `exodyn model`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    match args.action {
+        Action::Show { model } => {
+            let m = load_model(&model)?;
+            print!("{}", describe(&m));
+            Ok(())
+        }
+    }
+}
+
+/// The text `model show` prints.
+pub fn describe(m: &LoadedModel) -> String {
+    let spec = &m.spec;
+    let mut s = String::new();
+    let g = m.model.gravity();
+    let _ = writeln!(s, "model: {}", spec.name);
+    let _ = writeln!(s, "gravity: ({}, {}, {}) m/s²", g.x, g.y, g.z);
+    let _ = writeln!(
+        s,
+        "segments: {} in the file, {} after welding fixed joints",
+        spec.segments.len(),
+        m.model.n_segments()
+    );
+    let _ = writeln!(s, "\ntree (segment  [joint: kind]  mass):");
+    fn walk(spec: &ModelSpec, parent: Option<&str>, depth: usize, s: &mut String) {
+        for seg in spec.segments.iter().filter(|x| x.parent.as_deref() == parent) {
+            let _ = writeln!(
+                s,
+                "{}{}  [{}: {}]  {:.4} kg",
+                "  ".repeat(depth + 1),
+                seg.name,
+                seg.joint.name,
+                seg.joint.kind.name(),
+                seg.mass
+            );
+            walk(spec, Some(&seg.name), depth + 1, s);
+        }
+    }
+    let _ = writeln!(s, "  world");
+    walk(spec, None, 0, &mut s);
+    let _ = writeln!(s, "\nDOFs ({}, velocity order; nq = {}):", m.model.nv(), m.model.nq());
+    for (i, d) in m.model.dof_names().iter().enumerate() {
+        let _ = writeln!(s, "  {i:>3}  {d}");
+    }
+    if m.model.nq() != m.model.nv() {
+        let _ =
+            writeln!(s, "configuration coordinates (q order): {}", m.model.q_names().join(", "));
+    }
+    if !spec.frames.is_empty() {
+        let _ = writeln!(s, "\nframes: {}", spec.frames.len());
+        for f in &spec.frames {
+            let p = f.pose.trans;
+            let _ = writeln!(
+                s,
+                "  {} on {} at ({:.4}, {:.4}, {:.4}) m [{:?}]",
+                f.name, f.segment, p.x, p.y, p.z, f.kind
+            );
+        }
+    }
+    let _ = writeln!(s, "\ntotal mass: {:.4} kg", m.model.total_mass());
+    for n in &m.notes {
+        let _ = writeln!(s, "note: {n}");
+    }
+    s
+}

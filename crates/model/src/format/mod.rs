@@ -1,0 +1,86 @@
+//! Model files: exodyn's TOML format (with Denavit–Hartenberg tables as one way to write a
+//! serial chain) and URDF. [`load`] picks the reader by the file's extension.
+//!
+//! The TOML format is documented with a worked example per joint type in
+//! `docs/model-format.md`.
+
+pub mod dh;
+pub mod toml;
+pub mod urdf;
+
+use crate::{ModelError, ModelSpec};
+use std::path::{Path, PathBuf};
+
+/// A model read from a file, with notes on what the reader skipped or assumed.
+#[derive(Debug, Clone)]
+pub struct ModelFile {
+    /// The model as read.
+    pub spec: ModelSpec,
+    /// Human-readable notes (elements skipped, defaults assumed); empty when none.
+    pub notes: Vec<String>,
+}
+
+/// Why a model file was rejected. Every variant names the file; parse errors name the line.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("cannot read model file {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The file's extension names no format exodyn reads.
+    #[error(
+        "{path}: unknown model file type (hint: exodyn reads .toml (exodyn's format), .urdf and .osim)"
+    )]
+    UnknownFormat {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The file is not well-formed, or a field is missing or has the wrong type.
+    #[error("{path}:{line}:{column}: {message}")]
+    Syntax {
+        /// The file.
+        path: PathBuf,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// What is wrong and what to do.
+        message: String,
+    },
+    /// The file parsed, but the model it describes is invalid.
+    #[error("{path}: {source}")]
+    Model {
+        /// The file.
+        path: PathBuf,
+        /// The validation error (names the segment, joint or frame).
+        source: ModelError,
+    },
+}
+
+/// Reads a model file, choosing the reader by extension (`.toml`, `.urdf`). The model is
+/// validated (compiled once) before it is returned.
+pub fn load(path: &Path) -> Result<ModelFile, LoadError> {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| LoadError::Io { path: path.to_path_buf(), source })?;
+    let file = match ext.as_str() {
+        "toml" => toml::parse(&text, path)?,
+        "urdf" | "xml" => urdf::parse(&text, path)?,
+        _ => return Err(LoadError::UnknownFormat { path: path.to_path_buf() }),
+    };
+    file.spec.compile().map_err(|source| LoadError::Model { path: path.to_path_buf(), source })?;
+    Ok(file)
+}
+
+/// Line and column (1-based) of byte `offset` in `text`.
+pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text.as_bytes()[..offset];
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let col = offset - before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) + 1;
+    (line, col)
+}
