@@ -24,6 +24,8 @@ enum Command {
     Dyn(commands::r#dyn::Args),
     /// Time RNEA, CRBA and ABA on the sample models (median ns per call).
     Bench(commands::bench::Args),
+    /// Inspect a model: `exodyn model show FILE`.
+    Model(commands::model::Args),
 }
 
 fn main() {
@@ -32,6 +34,7 @@ fn main() {
         Command::Demo(a) => commands::demo::run(a),
         Command::Dyn(a) => commands::r#dyn::run(a),
         Command::Bench(a) => commands::bench::run(a),
+        Command::Model(a) => commands::model::run(a),
     };
     std::process::exit(exit::code(result));
 }
