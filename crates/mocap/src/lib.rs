@@ -3,6 +3,10 @@
 //! Units are converted once, here at the I/O edge: a [`Trial`] read from a file keeps the
 //! file's units in [`Trial::point_units`] and [`Trial::to_metres`] gives SI coordinates.
 
+pub mod io;
+pub mod sto;
 pub mod trial;
 
+pub use io::{Format, FormatError};
+pub use sto::{Table, read_sto, write_sto};
 pub use trial::{Analogs, Event, ForcePlate, LengthUnit, Markers, Trial};
