@@ -1,0 +1,92 @@
+//! Errors of the signal-processing functions.
+
+/// Why a signal could not be processed. Each variant says what to change.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SignalError {
+    /// The signal has fewer samples than the operation needs.
+    #[error(
+        "{what}: {len} samples, at least {min} needed; use a longer recording or a shorter filter"
+    )]
+    TooShort {
+        /// The operation.
+        what: &'static str,
+        /// Samples given.
+        len: usize,
+        /// Samples needed.
+        min: usize,
+    },
+    /// A sample is NaN or infinite where every sample must be finite.
+    #[error("{what}: sample {index} is not finite; fill gaps first (fill_gaps) or trim the signal")]
+    NonFinite {
+        /// The operation.
+        what: &'static str,
+        /// 0-based index of the first non-finite sample.
+        index: usize,
+    },
+    /// The cut-off frequency is not between 0 and the Nyquist frequency.
+    #[error(
+        "cut-off {cutoff_hz} Hz must be > 0 and below the Nyquist frequency {nyquist_hz} Hz (half the {rate_hz} Hz sampling rate); lower the cut-off"
+    )]
+    BadCutoff {
+        /// The requested cut-off, Hz.
+        cutoff_hz: f64,
+        /// The Nyquist frequency, Hz.
+        nyquist_hz: f64,
+        /// The sampling rate, Hz.
+        rate_hz: f64,
+    },
+    /// A parameter is out of its range.
+    #[error("{name} = {value}: {hint}")]
+    BadParameter {
+        /// Parameter name.
+        name: &'static str,
+        /// Its value, as text.
+        value: String,
+        /// The allowed range.
+        hint: &'static str,
+    },
+    /// Two inputs that must have the same length do not.
+    #[error("{what}: lengths {a} and {b} differ; the inputs must have the same number of samples")]
+    LengthMismatch {
+        /// The operation.
+        what: &'static str,
+        /// First length.
+        a: usize,
+        /// Second length.
+        b: usize,
+    },
+    /// Sample times are not strictly increasing.
+    #[error(
+        "{what}: times not strictly increasing at sample {index}; sort the samples or remove duplicates"
+    )]
+    NotIncreasing {
+        /// The operation.
+        what: &'static str,
+        /// 0-based index of the first sample not after its predecessor.
+        index: usize,
+    },
+}
+
+/// Result alias of this crate.
+pub type Result<T> = std::result::Result<T, SignalError>;
+
+/// Errors with [`SignalError::NonFinite`] at the first non-finite sample of `x`.
+pub(crate) fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(SignalError::NonFinite { what, index }),
+        None => Ok(()),
+    }
+}
+
+/// Errors with [`SignalError::BadParameter`] unless `rate_hz` is finite and positive.
+pub(crate) fn check_rate(rate_hz: f64) -> Result<()> {
+    if rate_hz.is_finite() && rate_hz > 0.0 {
+        Ok(())
+    } else {
+        Err(SignalError::BadParameter {
+            name: "sampling rate (Hz)",
+            value: rate_hz.to_string(),
+            hint: "must be a positive number of samples per second",
+        })
+    }
+}
