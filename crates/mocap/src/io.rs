@@ -3,6 +3,9 @@
 //!
 //! Every parse error names the file and the 1-based line, says what was wrong and what to do.
 
+use crate::sto::Table;
+use crate::trc::TrcMeta;
+use crate::trial::Trial;
 use std::path::{Path, PathBuf};
 
 /// Why a text motion file (TRC, MOT, STO, CSV) could not be read or written.
@@ -133,6 +136,147 @@ impl Format {
                     "unknown extension {ext:?}; exodyn reads and writes .c3d, .trc, .mot, .sto, .csv"
                 ),
             }),
+        }
+    }
+}
+
+/// What a motion file holds once read: a trial (C3D, TRC) or a table of time series
+/// (MOT, STO, CSV).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Motion {
+    /// Markers (and, from C3D, analogs, plates, events); the TRC header extras when from TRC.
+    Trial(Box<Trial>, Option<TrcMeta>),
+    /// Time series with named columns.
+    Table(Table),
+}
+
+/// Reads a trial (markers, analogs …) from a `.trc` file (`.c3d` once the C3D reader is
+/// merged). MOT/STO/CSV hold tables: use [`read_table`].
+pub fn read_trial(path: &Path) -> Result<Trial, FormatError> {
+    match read_motion(path)? {
+        Motion::Trial(t, _) => Ok(*t),
+        Motion::Table(_) => Err(FormatError::Unsupported {
+            path: path.to_path_buf(),
+            message: "holds a table of time series, not markers; read it with read_table".into(),
+        }),
+    }
+}
+
+/// Reads a table from a `.mot`, `.sto` or `.csv` file.
+pub fn read_table(path: &Path) -> Result<Table, FormatError> {
+    match Format::from_path(path)? {
+        Format::Mot | Format::Sto => crate::sto::read_sto(path),
+        Format::Csv => crate::csv::read_csv(path),
+        Format::Trc | Format::C3d => Err(FormatError::Unsupported {
+            path: path.to_path_buf(),
+            message: "holds markers, not a table; read it with read_trial".into(),
+        }),
+    }
+}
+
+/// Reads any supported motion file, by extension.
+pub fn read_motion(path: &Path) -> Result<Motion, FormatError> {
+    match Format::from_path(path)? {
+        Format::Trc => {
+            let (t, meta) = crate::trc::read_trc(path)?;
+            Ok(Motion::Trial(Box::new(t), Some(meta)))
+        }
+        Format::C3d => Err(c3d_not_supported(path)),
+        _ => Ok(Motion::Table(read_table(path)?)),
+    }
+}
+
+fn c3d_not_supported(path: &Path) -> FormatError {
+    FormatError::Unsupported {
+        path: path.to_path_buf(),
+        message:
+            "C3D is not supported by this build yet (the C3D reader/writer lands separately); \
+                  convert to TRC with another tool meanwhile"
+                .into(),
+    }
+}
+
+/// Time of frame `i` of `trial`, s: `(first_frame − 1 + i) / rate` (C3D counts frames from 1).
+pub fn frame_time(trial: &Trial, i: usize) -> f64 {
+    (trial.first_frame.saturating_sub(1) + i) as f64 / trial.rate_hz
+}
+
+/// The markers of `trial` as a table with columns `<label>_x`, `<label>_y`, `<label>_z`, in the
+/// trial's units; time from `start_time_s` (or [`frame_time`] when `None`) at the frame rate.
+pub fn markers_table(trial: &Trial, start_time_s: Option<f64>) -> Table {
+    let m = &trial.markers;
+    let columns =
+        m.labels.iter().flat_map(|l| ["x", "y", "z"].map(|a| format!("{l}_{a}"))).collect();
+    let mut t = Table::new("markers", columns, false);
+    let t0 = start_time_s.unwrap_or_else(|| frame_time(trial, 0));
+    t.time = (0..m.n_frames).map(|i| t0 + i as f64 / trial.rate_hz).collect();
+    t.data = m.xyz.clone();
+    t.header.push(("DataRate".into(), trial.rate_hz.to_string()));
+    t.header.push(("Units".into(), crate::trc::unit_symbol(trial.point_units).into()));
+    t
+}
+
+/// The analog channels of `trial` as a table (columns = channel labels, time at the analog
+/// rate from the trial's first frame), or `None` when it has none. Channel units go into the
+/// header as `units.<label>=<unit>`.
+pub fn analogs_table(trial: &Trial) -> Option<Table> {
+    let a = trial.analogs.as_ref()?;
+    let mut t = Table::new("analogs", a.labels.clone(), false);
+    let t0 = frame_time(trial, 0);
+    t.time = (0..a.n_samples).map(|i| t0 + i as f64 / a.rate_hz).collect();
+    t.data = a.values.clone();
+    t.header.push(("DataRate".into(), a.rate_hz.to_string()));
+    for (l, u) in a.labels.iter().zip(&a.units) {
+        t.header.push((format!("units.{l}"), u.clone()));
+    }
+    Some(t)
+}
+
+/// Serialises a table for `path`'s extension (`.mot`/`.sto`: OpenSim 4 header with
+/// `extra_header_lines`; `.csv`: plain CSV, provenance goes to a sidecar).
+pub fn write_table(
+    path: &Path,
+    table: &Table,
+    extra_header_lines: &[String],
+) -> Result<Vec<u8>, FormatError> {
+    match Format::from_path(path)? {
+        Format::Mot | Format::Sto => {
+            Ok(crate::sto::write_sto(table, extra_header_lines)?.into_bytes())
+        }
+        Format::Csv => Ok(crate::csv::write_csv(table)?.into_bytes()),
+        Format::Trc => Err(FormatError::Unsupported {
+            path: path.to_path_buf(),
+            message: "a table of time series cannot be written as TRC; write .mot, .sto or .csv"
+                .into(),
+        }),
+        Format::C3d => Err(c3d_not_supported(path)),
+    }
+}
+
+/// Serialises a trial for `path`'s extension: `.trc` writes the markers (with `meta`, or
+/// defaults from the trial); `.mot`/`.sto`/`.csv` write the analog channels when the trial has
+/// any, else the markers as `<label>_x/_y/_z` columns.
+pub fn write_trial(
+    path: &Path,
+    trial: &Trial,
+    meta: Option<&TrcMeta>,
+    extra_header_lines: &[String],
+) -> Result<Vec<u8>, FormatError> {
+    match Format::from_path(path)? {
+        Format::Trc => {
+            let name =
+                path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let mut m = meta.cloned().unwrap_or_else(|| TrcMeta::for_trial(trial, &name));
+            m.file_name = name;
+            Ok(crate::trc::write_trc(trial, &m)?.into_bytes())
+        }
+        Format::C3d => Err(c3d_not_supported(path)),
+        _ => {
+            let table = match analogs_table(trial) {
+                Some(t) => t,
+                None => markers_table(trial, meta.map(|m| m.start_time_s)),
+            };
+            write_table(path, &table, extra_header_lines)
         }
     }
 }

@@ -3,10 +3,15 @@
 //! Units are converted once, here at the I/O edge: a [`Trial`] read from a file keeps the
 //! file's units in [`Trial::point_units`] and [`Trial::to_metres`] gives SI coordinates.
 
+pub mod csv;
 pub mod io;
 pub mod sto;
+pub mod trc;
 pub mod trial;
 
-pub use io::{Format, FormatError};
+pub use io::{
+    Format, FormatError, Motion, read_motion, read_table, read_trial, write_table, write_trial,
+};
 pub use sto::{Table, read_sto, write_sto};
+pub use trc::{TrcMeta, read_trc, write_trc};
 pub use trial::{Analogs, Event, ForcePlate, LengthUnit, Markers, Trial};
