@@ -20,12 +20,18 @@ struct Cli {
 enum Command {
     /// Run each capability on built-in data and print a summary.
     Demo(commands::demo::Args),
+    /// Convert between C3D, TRC, MOT, STO and CSV (select markers, units, fill gaps, filter).
+    Convert(commands::convert::Args),
+    /// Compare two motion files: RMSE, max deviation, correlation per column.
+    Compare(commands::compare::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
+        Command::Convert(a) => commands::convert::run(a),
+        Command::Compare(a) => commands::compare::run(a),
     };
     std::process::exit(exit::code(result));
 }

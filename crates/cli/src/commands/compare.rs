@@ -1,0 +1,187 @@
+//! `exodyn compare A B --columns ...`: RMSE, maximum absolute deviation and correlation per
+//! column between two motion files, optionally after normalising each to one cycle of N points
+//! (seed 003_64053849cb45ee17, §6.5: time-normalised to 0–100 % and resampled to 101 points,
+//! Eqs. 15–16).
+
+use crate::exit::UsageError;
+use anyhow::{Context, Result, bail};
+use exodyn_mocap::Table;
+use exodyn_mocap::io::{Motion, markers_table, read_motion};
+use exodyn_signal::{
+    Interpolation, max_abs_deviation, normalize_cycle, pearson, resample, rmse, rmse_2d,
+};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `exodyn compare`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// First file (reference, e.g. measured): .trc, .mot, .sto or .csv.
+    pub a: PathBuf,
+    /// Second file (e.g. simulated), same formats.
+    pub b: PathBuf,
+    /// Columns to compare (comma-separated; marker files have <label>_x/_y/_z). Default: every
+    /// column present in both files.
+    #[arg(long, value_delimiter = ',', value_name = "A,B")]
+    pub columns: Option<Vec<String>>,
+    /// Treat each file as one cycle: time-normalise to 0–100 % and resample to N points
+    /// (cubic spline) before comparing. Without it, B is interpolated at A's times where they
+    /// overlap.
+    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "101")]
+    pub normalize_cycles: Option<usize>,
+    /// Also report the 2-D RMSE (seed 003, Eq. 16) of this pair of columns, e.g. `--rmse-2d X_M,Y_M`.
+    #[arg(long, value_delimiter = ',', value_name = "X,Y")]
+    pub rmse_2d: Option<Vec<String>>,
+    /// Print the report as JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Comparison of one column.
+#[derive(Debug, Serialize)]
+pub struct ColumnReport {
+    /// Column label.
+    pub column: String,
+    /// Samples compared.
+    pub n: usize,
+    /// Root-mean-square error (file units), Eq. 15.
+    pub rmse: f64,
+    /// Maximum absolute deviation (file units).
+    pub max_abs_deviation: f64,
+    /// Pearson correlation; `null` when a signal is constant.
+    pub correlation: Option<f64>,
+}
+
+/// The whole report.
+#[derive(Debug, Serialize)]
+struct Report {
+    a: String,
+    b: String,
+    normalized_points: Option<usize>,
+    columns: Vec<ColumnReport>,
+    rmse_2d: Option<Rmse2d>,
+}
+
+#[derive(Debug, Serialize)]
+struct Rmse2d {
+    x: String,
+    y: String,
+    rmse_2d: f64,
+}
+
+fn load(path: &Path) -> Result<Table> {
+    Ok(match read_motion(path)? {
+        Motion::Table(t) => t,
+        Motion::Trial(t, meta) => markers_table(&t, meta.map(|m| m.start_time_s)),
+    })
+}
+
+/// The two aligned series of `col`.
+fn aligned(a: &Table, b: &Table, col: &str, norm: Option<usize>) -> Result<(Vec<f64>, Vec<f64>)> {
+    let get = |t: &Table, which: &Path| {
+        t.column_by_name(col)
+            .with_context(|| format!("column {col:?} is not in {}", which.display()))
+    };
+    let (xa, xb) = (get(a, Path::new("A"))?, get(b, Path::new("B"))?);
+    if xa.iter().chain(&xb).any(|v| !v.is_finite()) {
+        bail!("column {col:?} has gaps (NaN); fill them first (exodyn convert --fill-gaps N)");
+    }
+    match norm {
+        Some(n) => Ok((normalize_cycle(&xa, n)?, normalize_cycle(&xb, n)?)),
+        None => {
+            if a.time.len() == b.time.len()
+                && a.time.iter().zip(&b.time).all(|(x, y)| (x - y).abs() < 1e-6)
+            {
+                return Ok((xa, xb));
+            }
+            // B at A's times inside the overlap.
+            let (b0, b1) =
+                (b.time.first().copied().unwrap_or(0.0), b.time.last().copied().unwrap_or(0.0));
+            let idx: Vec<usize> =
+                (0..a.time.len()).filter(|&i| a.time[i] >= b0 && a.time[i] <= b1).collect();
+            if idx.len() < 2 {
+                bail!(
+                    "the files' time ranges do not overlap; use --normalize-cycles to compare shapes"
+                );
+            }
+            let t: Vec<f64> = idx.iter().map(|&i| a.time[i]).collect();
+            let yb = resample(&b.time, &xb, &t, Interpolation::Spline)?;
+            Ok((idx.iter().map(|&i| xa[i]).collect(), yb))
+        }
+    }
+}
+
+/// Runs `exodyn compare`.
+pub fn run(args: Args) -> Result<()> {
+    if args.normalize_cycles.is_some_and(|n| n < 2) {
+        return Err(
+            UsageError("--normalize-cycles needs at least 2 points (101 is usual)".into()).into()
+        );
+    }
+    let a = load(&args.a)?;
+    let b = load(&args.b)?;
+    let columns = match &args.columns {
+        Some(c) => c.clone(),
+        None => a.columns.iter().filter(|c| b.column_index(c).is_some()).cloned().collect(),
+    };
+    if columns.is_empty() {
+        bail!("the files have no column in common; name them with --columns");
+    }
+    let mut reports = Vec::with_capacity(columns.len());
+    for col in &columns {
+        let (xa, xb) = aligned(&a, &b, col, args.normalize_cycles)?;
+        reports.push(ColumnReport {
+            column: col.clone(),
+            n: xa.len(),
+            rmse: rmse(&xa, &xb)?,
+            max_abs_deviation: max_abs_deviation(&xa, &xb)?,
+            correlation: pearson(&xa, &xb).ok(),
+        });
+    }
+    let r2 = match &args.rmse_2d {
+        Some(pair) if pair.len() == 2 => {
+            let (xa, xb) = aligned(&a, &b, &pair[0], args.normalize_cycles)?;
+            let (ya, yb) = aligned(&a, &b, &pair[1], args.normalize_cycles)?;
+            Some(Rmse2d {
+                x: pair[0].clone(),
+                y: pair[1].clone(),
+                rmse_2d: rmse_2d(&xa, &ya, &xb, &yb)?,
+            })
+        }
+        Some(_) => return Err(UsageError("--rmse-2d takes exactly two columns, X,Y".into()).into()),
+        None => None,
+    };
+    let report = Report {
+        a: args.a.display().to_string(),
+        b: args.b.display().to_string(),
+        normalized_points: args.normalize_cycles,
+        columns: reports,
+        rmse_2d: r2,
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
+    println!("A: {}\nB: {}", report.a, report.b);
+    let same_times = a.time.len() == b.time.len()
+        && a.time.iter().zip(&b.time).all(|(x, y)| (x - y).abs() < 1e-6);
+    match report.normalized_points {
+        Some(n) => println!("each file normalised to one cycle, {n} points (0-100 %)"),
+        None if same_times => println!("same sample times in both files"),
+        None => println!("B interpolated at A's times (cubic spline) where they overlap"),
+    }
+    let w = report.columns.iter().map(|c| c.column.len()).max().unwrap_or(6).max(6);
+    println!("{:<w$}  {:>5}  {:>12}  {:>12}  {:>8}", "column", "n", "RMSE", "max |dev|", "r");
+    for c in &report.columns {
+        let r = c.correlation.map(|r| format!("{r:.4}")).unwrap_or_else(|| "-".into());
+        println!(
+            "{:<w$}  {:>5}  {:>12.6}  {:>12.6}  {:>8}",
+            c.column, c.n, c.rmse, c.max_abs_deviation, r
+        );
+    }
+    if let Some(r) = &report.rmse_2d {
+        println!("RMSE 2-D ({}, {}): {:.6}", r.x, r.y, r.rmse_2d);
+    }
+    println!("values in the files' units");
+    Ok(())
+}

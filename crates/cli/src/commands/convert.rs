@@ -1,0 +1,314 @@
+//! `exodyn convert IN OUT`: converts between C3D, TRC, MOT, STO and CSV by extension, optionally
+//! selecting markers, converting units, filling gaps and low-pass filtering on the way.
+
+use crate::exit::UsageError;
+use anyhow::{Context, Result, bail};
+use exodyn_mocap::io::{Format, Motion, read_motion, write_table, write_trial};
+use exodyn_mocap::{LengthUnit, Table, Trial};
+use exodyn_report::{Provenance, write_atomic};
+use exodyn_signal::{ZeroLag, fill_gaps};
+use std::path::{Path, PathBuf};
+
+/// Arguments of `exodyn convert`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Input file: .c3d, .trc, .mot, .sto or .csv.
+    pub input: PathBuf,
+    /// Output file: .trc (markers), .mot/.sto/.csv (analogs of a C3D, else markers as
+    /// <label>_x/_y/_z columns, or the input table).
+    pub output: PathBuf,
+    /// Low-pass cut-off in Hz: 4th-order zero-lag Butterworth (2nd order forward and backward,
+    /// cut-off corrected for the double pass, -3 dB at this frequency). Default: no filtering.
+    #[arg(long, value_name = "HZ")]
+    pub filter_hz: Option<f64>,
+    /// Fill gaps of at most N frames with a cubic spline (longer gaps stay empty and are
+    /// reported). Default: no filling.
+    #[arg(long, value_name = "N")]
+    pub fill_gaps: Option<usize>,
+    /// Keep only these markers, in this order (comma-separated labels). Default: all.
+    #[arg(long, value_delimiter = ',', value_name = "A,B,C")]
+    pub markers: Option<Vec<String>>,
+    /// Unit of the written marker coordinates. Default: the input file's unit.
+    #[arg(long, value_name = "m|mm")]
+    pub units: Option<UnitArg>,
+    /// Overwrite the output file if it exists.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Length unit choices of `--units`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnitArg {
+    /// Metres.
+    M,
+    /// Millimetres.
+    Mm,
+}
+
+/// Filters every column of a row-major matrix over each of its runs of finite values
+/// (gaps split a column into runs). Returns (columns × runs filtered, runs too short to filter).
+fn filter_runs(data: &mut [f64], cols: usize, filter: &mut ZeroLag) -> Result<(usize, usize)> {
+    if cols == 0 {
+        return Ok((0, 0));
+    }
+    let rows = data.len() / cols;
+    let mut col = vec![0.0; rows];
+    let mut out = vec![0.0; rows];
+    let (mut done, mut short) = (0, 0);
+    for c in 0..cols {
+        for (r, v) in col.iter_mut().enumerate() {
+            *v = data[r * cols + c];
+        }
+        let mut r = 0;
+        while r < rows {
+            if !col[r].is_finite() {
+                r += 1;
+                continue;
+            }
+            let start = r;
+            while r < rows && col[r].is_finite() {
+                r += 1;
+            }
+            if r - start <= filter.padlen() {
+                short += 1;
+                continue;
+            }
+            filter.filter(&col[start..r], &mut out[start..r])?;
+            for (k, v) in out[start..r].iter().enumerate() {
+                data[(start + k) * cols + c] = *v;
+            }
+            done += 1;
+        }
+    }
+    Ok((done, short))
+}
+
+/// Fills gaps column by column; returns (gaps filled, samples filled, gaps left, samples left).
+fn fill_columns(data: &mut [f64], cols: usize, max_gap: usize) -> Result<[usize; 4]> {
+    if cols == 0 {
+        return Ok([0; 4]);
+    }
+    let rows = data.len() / cols;
+    let mut col = vec![0.0; rows];
+    let mut s = [0usize; 4];
+    for c in 0..cols {
+        for (r, v) in col.iter_mut().enumerate() {
+            *v = data[r * cols + c];
+        }
+        let rep = fill_gaps(&mut col, max_gap)?;
+        s[0] += rep.filled.len();
+        s[1] += rep.filled.iter().map(|g| g.len).sum::<usize>();
+        s[2] += rep.unfilled.len();
+        s[3] += rep.missing();
+        for (r, v) in col.iter().enumerate() {
+            data[r * cols + c] = *v;
+        }
+    }
+    Ok(s)
+}
+
+/// Keeps the named markers, in the given order.
+fn select_markers(trial: &mut Trial, names: &[String]) -> Result<()> {
+    let m = &trial.markers;
+    let mut idx = Vec::with_capacity(names.len());
+    for n in names {
+        match m.index_of(n) {
+            Some(i) => idx.push(i),
+            None => bail!(
+                "marker {n:?} is not in the input (it has: {}); check --markers",
+                m.labels.join(", ")
+            ),
+        }
+    }
+    let nm = m.n_markers();
+    let mut xyz = Vec::with_capacity(m.n_frames * idx.len() * 3);
+    let mut res = Vec::new();
+    for f in 0..m.n_frames {
+        for &i in &idx {
+            xyz.extend_from_slice(&m.xyz[(f * nm + i) * 3..(f * nm + i) * 3 + 3]);
+            if !m.residuals.is_empty() {
+                res.push(m.residuals[f * nm + i]);
+            }
+        }
+    }
+    trial.markers.labels = names.to_vec();
+    trial.markers.xyz = xyz;
+    trial.markers.residuals = res;
+    Ok(())
+}
+
+/// Sampling rate of a table from its time column. Times written with few decimals (OpenSim's
+/// GRF example has 0.0017, 0.0033 … for 600 Hz) are accepted as long as every time lies within
+/// half a step of the uniform grid `t₀ + i·dt`; anything else is an error.
+fn table_rate(t: &Table, path: &Path) -> Result<f64> {
+    if t.time.len() < 2 {
+        bail!("{}: fewer than 2 rows, cannot filter", path.display());
+    }
+    let n = t.time.len();
+    let dt = (t.time[n - 1] - t.time[0]) / (n - 1) as f64;
+    let t0 = t.time[0];
+    let bad = t.time.iter().enumerate().position(|(i, &ti)| {
+        let off = (ti - (t0 + i as f64 * dt)).abs();
+        off.is_nan() || off > 0.5 * dt
+    });
+    if dt.is_nan() || dt <= 0.0 || bad.is_some() {
+        bail!(
+            "{}: time steps are not uniform (row {} is off the grid of step {dt} s); --filter-hz needs uniformly sampled rows",
+            path.display(),
+            bad.map(|b| b + 1).unwrap_or(1)
+        );
+    }
+    Ok(1.0 / dt)
+}
+
+/// Runs `exodyn convert`.
+pub fn run(args: Args) -> Result<()> {
+    Format::from_path(&args.input).map_err(|e| UsageError(e.to_string()))?;
+    let out_fmt = Format::from_path(&args.output).map_err(|e| UsageError(e.to_string()))?;
+    if let Some(f) = args.filter_hz
+        && !(f.is_finite() && f > 0.0)
+    {
+        return Err(
+            UsageError(format!("--filter-hz {f}: must be a positive frequency in Hz")).into()
+        );
+    }
+    let motion = read_motion(&args.input)?;
+    let mut prov = Provenance::for_this_run();
+    prov.add_input(&args.input).with_context(|| format!("cannot read {}", args.input.display()))?;
+    let mut summary = Vec::new();
+    let mut extra: Vec<String> = Vec::new();
+    let bytes = match motion {
+        Motion::Trial(trial, meta) => {
+            let mut trial = *trial;
+            if let Some(meta) = &meta {
+                summary.extend(meta.warnings.iter().map(|w| format!("note: {w}")));
+            }
+            summary.push(format!(
+                "read {}: {} frames x {} markers at {} Hz ({}){}",
+                args.input.display(),
+                trial.markers.n_frames,
+                trial.markers.n_markers(),
+                trial.rate_hz,
+                exodyn_mocap::trc::unit_symbol(trial.point_units),
+                trial
+                    .analogs
+                    .as_ref()
+                    .map(|a| format!(", {} analog channels at {} Hz", a.labels.len(), a.rate_hz))
+                    .unwrap_or_default()
+            ));
+            if let Some(names) = &args.markers {
+                select_markers(&mut trial, names)?;
+                summary.push(format!("kept {} markers: {}", names.len(), names.join(", ")));
+            }
+            if let Some(u) = args.units {
+                let to = match u {
+                    UnitArg::M => LengthUnit::Metre,
+                    UnitArg::Mm => LengthUnit::Millimetre,
+                };
+                let k = trial.point_units.to_metres() / to.to_metres();
+                if k != 1.0 {
+                    trial.markers.xyz.iter_mut().for_each(|v| *v *= k);
+                    for p in &mut trial.force_plates {
+                        p.corners.iter_mut().flatten().for_each(|v| *v *= k);
+                        p.origin.iter_mut().for_each(|v| *v *= k);
+                    }
+                }
+                trial.point_units = to;
+            }
+            prov =
+                prov.unit("marker coordinates", exodyn_mocap::trc::unit_symbol(trial.point_units));
+            let writes_analogs = out_fmt != Format::Trc && trial.analogs.is_some();
+            if let Some(n) = args.fill_gaps {
+                let cols = 3 * trial.markers.n_markers();
+                let s = fill_columns(&mut trial.markers.xyz, cols, n)?;
+                summary.push(format!(
+                    "gap filling (cubic spline, at most {n} frames): filled {} gaps ({} samples); {} gaps ({} samples) left empty",
+                    s[0] / 3, s[1] / 3, s[2] / 3, s[3] / 3
+                ));
+                prov = prov.setting("gap_fill_max_frames", n);
+            }
+            if let Some(fc) = args.filter_hz {
+                let mut f = ZeroLag::lowpass(4, fc, trial.rate_hz)?;
+                let (done, short) = {
+                    let cols = 3 * trial.markers.n_markers();
+                    filter_runs(&mut trial.markers.xyz, cols, &mut f)?
+                };
+                summary.push(format!(
+                    "markers: {} ({done} runs filtered{})",
+                    f.description,
+                    if short > 0 {
+                        format!(", {short} runs between gaps too short to filter, left raw")
+                    } else {
+                        String::new()
+                    }
+                ));
+                prov = prov.setting("marker_lowpass", &f.description);
+                if writes_analogs && let Some(a) = trial.analogs.as_mut() {
+                    let mut fa = ZeroLag::lowpass(4, fc, a.rate_hz)?;
+                    let cols = a.labels.len();
+                    filter_runs(&mut a.values, cols, &mut fa)?;
+                    summary.push(format!("analogs: {}", fa.description));
+                    prov = prov.setting("analog_lowpass", &fa.description);
+                }
+            }
+            extra.extend(prov.sto_lines());
+            write_trial(&args.output, &trial, meta.as_ref(), &extra)?
+        }
+        Motion::Table(mut table) => {
+            if args.markers.is_some() || args.units.is_some() {
+                return Err(UsageError(format!(
+                    "--markers and --units apply to marker files (.c3d, .trc); {} is a table",
+                    args.input.display()
+                ))
+                .into());
+            }
+            if out_fmt == Format::Trc {
+                bail!(
+                    "a table (.mot/.sto/.csv) cannot be written as TRC; choose .mot, .sto or .csv"
+                );
+            }
+            summary.push(format!(
+                "read {}: {} rows x {} columns{}",
+                args.input.display(),
+                table.n_rows(),
+                table.n_columns(),
+                if table.in_degrees { " (inDegrees=yes)" } else { "" }
+            ));
+            let cols = table.n_columns();
+            if let Some(n) = args.fill_gaps {
+                let s = fill_columns(&mut table.data, cols, n)?;
+                summary.push(format!(
+                    "gap filling (cubic spline, at most {n} rows): filled {} gaps ({} samples); {} gaps ({} samples) left empty",
+                    s[0], s[1], s[2], s[3]
+                ));
+                prov = prov.setting("gap_fill_max_rows", n);
+            }
+            if let Some(fc) = args.filter_hz {
+                let rate = table_rate(&table, &args.input)?;
+                let mut f = ZeroLag::lowpass(4, fc, rate)?;
+                filter_runs(&mut table.data, cols, &mut f)?;
+                summary.push(format!(
+                    "all columns: {} (rate {rate:.4} Hz from the time column)",
+                    f.description
+                ));
+                prov = prov.setting("lowpass", &f.description);
+            }
+            extra.extend(prov.sto_lines());
+            write_table(&args.output, &table, &extra)?
+        }
+    };
+    write_atomic(&args.output, &bytes, args.force)?;
+    if matches!(out_fmt, Format::Csv | Format::Trc) {
+        let side = PathBuf::from(format!("{}.json", args.output.display()));
+        write_atomic(&side, prov.to_json().as_bytes(), args.force)?;
+        summary.push(format!(
+            "wrote {} and its provenance {}",
+            args.output.display(),
+            side.display()
+        ));
+    } else {
+        summary.push(format!("wrote {} (provenance in its header)", args.output.display()));
+    }
+    println!("{}", summary.join("\n"));
+    Ok(())
+}
