@@ -7,6 +7,7 @@
 //! ([`ZeroLag`]); none allocates inside its per-sample loop. Bad input (too short, NaN, a
 //! cut-off at or above Nyquist) is a [`SignalError`], never a panic.
 
+pub mod bspline;
 pub mod butterworth;
 pub mod cubic_spline;
 pub mod cycles;
@@ -17,6 +18,7 @@ pub mod gap_fill;
 pub mod metrics;
 pub mod opensim_iir;
 pub mod resample;
+pub mod smoothing_spline;
 
 pub use butterworth::{BandType, Biquad, Sos, butterworth};
 pub use cubic_spline::{CubicSpline, EndCondition};
@@ -28,3 +30,4 @@ pub use gap_fill::{DEFAULT_MAX_GAP, Gap, GapReport, fill_gaps};
 pub use metrics::{max_abs_deviation, pearson, rmse, rmse_2d};
 pub use opensim_iir::{opensim_filter_padded, opensim_lowpass_iir};
 pub use resample::{Interpolation, resample, resample_uniform};
+pub use smoothing_spline::{SmoothingSpline, woltring_p_for_cutoff};

@@ -104,6 +104,61 @@ pub fn opensim_filter_padded(x: &[f64], dt: f64, cutoff_hz: f64) -> Result<Vec<f
     Ok(out)
 }
 
+/// OpenSim's `Storage::pad(n/2)` + `Storage::lowpassIIR(f_c)` on one column with its own
+/// times, including the step OpenSim takes when the times are not exactly uniform (as with
+/// times rounded to a few decimals in real files): times and values are padded by odd
+/// reflection; when `mean Δt − min Δt > ε` (machine epsilon), the padded column is resampled at
+/// `t₀ + i·min Δt` (while ≤ the last time) with the natural quintic interpolating spline
+/// (OpenSim's `GCVSpline(5)`, error variance 0), then filtered with sample interval `min Δt`.
+/// Returns the (possibly resampled) padded times and the filtered values.
+pub fn opensim_storage_lowpass(
+    times: &[f64],
+    x: &[f64],
+    cutoff_hz: f64,
+) -> Result<(Vec<f64>, Vec<f64>)> {
+    if times.len() != x.len() {
+        return Err(SignalError::LengthMismatch {
+            what: "OpenSim IIR filter",
+            a: times.len(),
+            b: x.len(),
+        });
+    }
+    check_finite("OpenSim IIR filter (times)", times)?;
+    check_finite("OpenSim IIR filter", x)?;
+    let n = x.len();
+    if n < 4 {
+        return Err(SignalError::TooShort { what: "OpenSim IIR filter", len: n, min: 4 });
+    }
+    if let Some(i) = times.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(SignalError::NotIncreasing { what: "OpenSim IIR filter", index: i + 1 });
+    }
+    let p = opensim_padlen(n);
+    let reflect = |v: &[f64]| {
+        let (first, last) = (v[0], v[n - 1]); // ok: n >= 4
+        let mut out = Vec::with_capacity(n + 2 * p);
+        out.extend(v[1..=p].iter().rev().map(|a| 2.0 * first - a));
+        out.extend_from_slice(v);
+        out.extend(v[n - 1 - p..n - 1].iter().rev().map(|a| 2.0 * last - a));
+        out
+    };
+    let (mut t, mut y) = (reflect(times), reflect(x));
+    let m = t.len();
+    let dt_min = t.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+    let dt_avg = (t[m - 1] - t[0]) / (m - 1) as f64;
+    if dt_avg - dt_min > f64::EPSILON {
+        let spline = crate::smoothing_spline::SmoothingSpline::interpolate(&t, &y, 3)?;
+        let count = (1.0 + (t[m - 1] - t[0]) / dt_min).floor() as usize;
+        let t0 = t[0];
+        let tn: Vec<f64> = (0..count).map(|i| t0 + i as f64 * dt_min).collect();
+        y = tn.iter().map(|&ti| spline.eval(ti, 0)).collect();
+        t = tn;
+    }
+    let mut out = vec![0.0; y.len()];
+    let mut scratch = Vec::new();
+    opensim_lowpass_iir(&y, dt_min, cutoff_hz, &mut out, &mut scratch)?;
+    Ok((t, out))
+}
+
 /// The original `n` samples of a signal padded by [`opensim_filter_padded`].
 pub fn strip_opensim_padding(padded: &[f64], n: usize) -> &[f64] {
     let p = opensim_padlen(n);

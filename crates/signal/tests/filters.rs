@@ -69,8 +69,15 @@ fn opensim_iir_matches_opensim_storage_lowpass() {
     // (Storage::lowpassIIR); exodyn filters the samples as they are. The difference that makes
     // is below 3e-4 deg here (the uniform-time case below is exact).
     assert!(err < 3e-4, "max |exodyn − OpenSim| = {err:e} deg");
-    let pt = opensim_padded_times(times[0], dt, x.len());
+    // With OpenSim's resampling step reproduced, the match is to rounding.
+    let (tt, yy) = exodyn_signal::opensim_iir::opensim_storage_lowpass(&times, &x, 6.0).unwrap();
+    assert_eq!(yy.len(), expect.len());
+    let err = yy.iter().zip(&expect).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(err < 1e-6, "max |exodyn storage_lowpass − OpenSim| = {err:e} deg");
     let et = vec_of(&f["padded_times"]);
+    let terr = tt.iter().zip(&et).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(terr < 1e-9, "padded times differ by {terr:e} s");
+    let pt = opensim_padded_times(times[0], dt, x.len());
     assert!((pt[0] - et[0]).abs() < 1e-6 && (pt[pt.len() - 1] - et[et.len() - 1]).abs() < 1e-5);
 }
 
