@@ -3,3 +3,4 @@
 pub mod compare;
 pub mod convert;
 pub mod demo;
+pub mod demo_signal;
