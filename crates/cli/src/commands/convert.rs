@@ -221,9 +221,22 @@ pub fn run(args: Args) -> Result<()> {
             if let Some(n) = args.fill_gaps {
                 let cols = 3 * trial.markers.n_markers();
                 let s = fill_columns(&mut trial.markers.xyz, cols, n)?;
+                let m = &trial.markers;
+                let never: Vec<&str> = (0..m.n_markers())
+                    .filter(|&k| (0..m.n_frames).all(|f| m.get(f, k)[0].is_nan()))
+                    .map(|k| m.labels[k].as_str())
+                    .collect();
                 summary.push(format!(
-                    "gap filling (cubic spline, at most {n} frames): filled {} gaps ({} samples); {} gaps ({} samples) left empty",
-                    s[0] / 3, s[1] / 3, s[2] / 3, s[3] / 3
+                    "gap filling (cubic spline, at most {n} frames): filled {} marker gaps ({} frames); {} gaps ({} frames) left empty{}",
+                    s[0] / 3,
+                    s[1] / 3,
+                    s[2] / 3,
+                    s[3] / 3,
+                    if never.is_empty() {
+                        String::new()
+                    } else {
+                        format!(", of which {} markers never seen: {}", never.len(), never.join(", "))
+                    }
                 ));
                 prov = prov.setting("gap_fill_max_frames", n);
             }
