@@ -4,8 +4,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use exodyn_signal::opensim_iir::opensim_lowpass_iir;
 use exodyn_signal::{SmoothingSpline, ZeroLag};
-use rand::SeedableRng;
 use rand::RngExt;
+use rand::SeedableRng;
 use std::hint::black_box;
 
 const RATE: f64 = 100.0;
@@ -19,7 +19,8 @@ fn channels() -> Vec<Vec<f64>> {
             (0..SAMPLES)
                 .map(|i| {
                     let t = i as f64 / RATE;
-                    (2.0 * std::f64::consts::PI * (0.5 + 0.01 * c as f64) * t).sin() + 0.05 * rng.random::<f64>()
+                    (2.0 * std::f64::consts::PI * (0.5 + 0.01 * c as f64) * t).sin()
+                        + 0.05 * rng.random::<f64>()
                 })
                 .collect()
         })
@@ -42,7 +43,8 @@ fn bench(c: &mut Criterion) {
     c.bench_function("opensim_iir_6hz_100ch_x_1000", |b| {
         b.iter(|| {
             for ch in &data {
-                opensim_lowpass_iir(black_box(ch), 1.0 / RATE, 6.0, &mut out, &mut scratch).unwrap();
+                opensim_lowpass_iir(black_box(ch), 1.0 / RATE, 6.0, &mut out, &mut scratch)
+                    .unwrap();
             }
             black_box(out[0])
         })
@@ -59,7 +61,11 @@ fn bench(c: &mut Criterion) {
         })
     });
     c.bench_function("cubic_gcv_fit_1ch_x_1000", |b| {
-        b.iter(|| black_box(SmoothingSpline::fit_gcv(&t, black_box(&data[0]), 2).unwrap().smoothing_parameter()))
+        b.iter(|| {
+            black_box(
+                SmoothingSpline::fit_gcv(&t, black_box(&data[0]), 2).unwrap().smoothing_parameter(),
+            )
+        })
     });
 }
 

@@ -50,6 +50,7 @@ fn zero_lag_filters_match_scipy_sosfiltfilt() {
         let mut y = vec![0.0; x.len()];
         filt.filter(&x, &mut y).unwrap();
         let err = y.iter().zip(&expect).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        eprintln!("{name}: max |exodyn − scipy| = {err:e}");
         assert!(err < 1e-10, "{name}: max |exodyn − scipy| = {err:e}");
     }
 }
@@ -68,12 +69,14 @@ fn opensim_iir_matches_opensim_storage_lowpass() {
     // resamples the padded storage at its smallest time step with a quintic spline
     // (Storage::lowpassIIR); exodyn filters the samples as they are. The difference that makes
     // is below 3e-4 deg here (the uniform-time case below is exact).
+    eprintln!("OpenSim ID filter without resampling: max |exodyn − OpenSim| = {err:e} deg");
     assert!(err < 3e-4, "max |exodyn − OpenSim| = {err:e} deg");
     // With OpenSim's resampling step reproduced, the match is to rounding.
     let (tt, yy) = exodyn_signal::opensim_iir::opensim_storage_lowpass(&times, &x, 6.0).unwrap();
     assert_eq!(yy.len(), expect.len());
     let err = yy.iter().zip(&expect).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    assert!(err < 1e-6, "max |exodyn storage_lowpass − OpenSim| = {err:e} deg");
+    eprintln!("OpenSim ID filter with resampling: max |exodyn − OpenSim| = {err:e} deg");
+    assert!(err < 1e-9, "max |exodyn storage_lowpass − OpenSim| = {err:e} deg");
     let et = vec_of(&f["padded_times"]);
     let terr = tt.iter().zip(&et).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     assert!(terr < 1e-9, "padded times differ by {terr:e} s");
@@ -90,6 +93,7 @@ fn opensim_iir_matches_opensim_exactly_on_uniform_times() {
         .unwrap();
     assert_eq!(y.len(), expect.len());
     let err = y.iter().zip(&expect).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    eprintln!("OpenSim IIR, uniform times: max |exodyn − OpenSim| = {err:e}");
     assert!(err < 1e-12, "max |exodyn − OpenSim| = {err:e}");
 }
 
@@ -126,6 +130,10 @@ fn double_pass_is_minus_3db_at_the_cutoff() {
     let mut y = vec![0.0; x.len()];
     f.filter(&x, &mut y).unwrap();
     let (amp, phase) = amplitude_and_phase(&y, fc, rate, 500);
+    eprintln!(
+        "sine at the cut-off: amplitude {amp} (1/√2 = {}), phase {phase:e} rad",
+        0.5f64.sqrt()
+    );
     assert!((amp / 0.5f64.sqrt() - 1.0).abs() < 0.01, "amplitude {amp}");
     assert!(phase.abs() < 1e-3, "phase {phase}");
 }

@@ -28,7 +28,8 @@ fn hot_loops_do_not_allocate() {
     f.filter(&x, &mut out).unwrap(); // warm-up sizes the internal buffer
     let t: Vec<f64> = (0..200).map(|i| i as f64 * 0.01).collect();
     let s = exodyn_signal::SmoothingSpline::interpolate(&t, &x[..200], 3).unwrap();
-    let c = exodyn_signal::CubicSpline::new(&t, &x[..200], exodyn_signal::EndCondition::Natural).unwrap();
+    let c = exodyn_signal::CubicSpline::new(&t, &x[..200], exodyn_signal::EndCondition::Natural)
+        .unwrap();
     let mut d = vec![0.0; x.len()];
     let before = ALLOCS.load(Ordering::SeqCst);
     for _ in 0..10 {

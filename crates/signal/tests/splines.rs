@@ -34,10 +34,12 @@ fn natural_quintic_interpolation_matches_scipy_and_opensim() {
         let scipy = v(&f["quintic_natural"][k]);
         let scale = scipy.iter().map(|a| a.abs()).fold(1.0, f64::max);
         let e = max_err(&ours, &scipy);
+        eprintln!("quintic {name}: max |exodyn − scipy| = {e:e} (scale {scale:.3})");
         assert!(e < 1e-7 * scale, "{name} vs scipy: {e:e} (scale {scale})");
         let osim = v(&f["opensim_gcvspline5"][k]);
         let e = max_err(&ours, &osim);
-        assert!(e < 1e-5 * scale, "{name} vs OpenSim GCVSpline(5): {e:e} (scale {scale})");
+        eprintln!("quintic {name}: max |exodyn − OpenSim GCVSpline(5)| = {e:e}");
+        assert!(e < 1e-9 * scale, "{name} vs OpenSim GCVSpline(5): {e:e} (scale {scale})");
     }
 }
 
@@ -52,6 +54,7 @@ fn cubic_smoothing_spline_matches_scipy_for_given_lambda_and_gcv() {
         let scipy = v(&f["cubic_smoothing"][k]);
         let scale = scipy.iter().map(|a| a.abs()).fold(1.0, f64::max);
         let e = max_err(&ours, &scipy);
+        eprintln!("cubic smoothing, derivative {k}: max |exodyn − scipy| = {e:e}");
         assert!(e < 1e-8 * scale, "derivative {k}: {e:e}");
     }
     assert!(s.effective_dof() > 2.0 && s.effective_dof() < x.len() as f64);
@@ -80,6 +83,12 @@ fn cubic_smoothing_spline_matches_scipy_for_given_lambda_and_gcv() {
     assert!(g.gcv_score().unwrap() <= best_ref * (1.0 + 1e-9));
     let ours: Vec<f64> = t.iter().map(|&ti| g.eval(ti, 0)).collect();
     let e = max_err(&ours, &v(&f["cubic_gcv"]));
+    eprintln!(
+        "GCV: p = {:e}, dof {:.2}, score {:e} (best reference grid score {best_ref:e}); max |fit − scipy GCV fit| = {e:e}",
+        g.smoothing_parameter(),
+        g.effective_dof(),
+        g.gcv_score().unwrap()
+    );
     assert!(e < 5e-3, "GCV fit vs scipy: {e:e}");
     // The GCV optimum is a minimum of the score.
     let best = g.gcv_score().unwrap();
@@ -108,6 +117,7 @@ fn woltring_cutoff_gives_minus_3db_on_a_sine() {
         m += 1.0;
     }
     let amp = (2.0 * ss / m).hypot(2.0 * sc / m);
+    eprintln!("Woltring p at 6 Hz, quintic: amplitude {amp}");
     assert!((amp / 0.5f64.sqrt() - 1.0).abs() < 0.01, "amplitude {amp}");
 }
 
