@@ -172,8 +172,10 @@ pub fn parse_trc(text: &str, path: &Path) -> Result<(Trial, TrcMeta), FormatErro
         .max()
         .unwrap_or(0);
     let n_markers_file = n_markers;
-    let n_markers = n_markers.max(data_markers);
-    if n_markers > n_markers_file || labels.len() < n_markers {
+    // Bounded by what the file holds: a NumMarkers beyond every label and data field has no
+    // content to read (and must not size an allocation).
+    let n_markers = labels.len().max(data_markers);
+    if n_markers != n_markers_file || labels.len() < n_markers {
         warnings.push(format!(
             "{} labelled markers, NumMarkers = {n_markers_file}, data lines hold up to {data_markers} markers; \
              read {n_markers} markers, the {} unlabelled ones named unlabeled_<k>",
