@@ -20,6 +20,14 @@ impl LengthUnit {
             LengthUnit::Metre => 1.0,
         }
     }
+    /// Unit symbol as written in files: "mm", "cm" or "m".
+    pub fn symbol(self) -> &'static str {
+        match self {
+            LengthUnit::Millimetre => "mm",
+            LengthUnit::Centimetre => "cm",
+            LengthUnit::Metre => "m",
+        }
+    }
 }
 
 /// Marker trajectories: `frames × markers × 3`, row-major, gaps as NaN.
@@ -81,6 +89,9 @@ pub struct ForcePlate {
     pub channels: Vec<usize>,
     /// Calibration matrix (type 4), row-major, `channels.len()²` values; empty otherwise.
     pub cal_matrix: Vec<f64>,
+    /// FORCE_PLATFORM:ZERO: first and last frame (1-based, as the file counts) of the baseline
+    /// to subtract from the plate's channels; `None` when the file gives none or `[0, 0]`.
+    pub zero: Option<[usize; 2]>,
 }
 
 /// A labelled instant, e.g. a foot strike.
