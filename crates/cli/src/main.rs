@@ -20,12 +20,18 @@ struct Cli {
 enum Command {
     /// Run each capability on built-in data and print a summary.
     Demo(commands::demo::Args),
+    /// Summarise a motion-capture file (C3D, TRC): frames, markers, analogs, plates, events, gaps.
+    Inspect(commands::inspect::Args),
+    /// Force plates of a C3D trial → OpenSim external-loads MOT (lab frame, SI units).
+    Grf(commands::grf::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
+        Command::Inspect(a) => commands::inspect::run(a),
+        Command::Grf(a) => commands::grf::run(a),
     };
     std::process::exit(exit::code(result));
 }

@@ -4,8 +4,10 @@
 //! Plate frame (C3D FORCE_PLATFORM conventions, as in ezc3d):
 //! x = c₁ − c₂, y = c₁ − c₄ (made orthogonal), z = x × y, where cₖ are the CORNERS in file
 //! order (Eq. FP-1). For the usual corner order z points into the plate (down).
-//! The plate measures the force and moment exerted ON it; [`PlateLoads::force_n`] is that
-//! action force. The ground reaction on the body is its negative (see `exodyn grf`).
+//! The lab-frame force R·F_plate is the ground reaction on the body: with the plate z axis
+//! pointing into the plate, loaded plates read a negative Fz, so R·F points up (checked on
+//! every loaded plate of the shared samples, `forceplate` tests). Moments and the free moment
+//! carry the same sign convention.
 //!
 //! Per type (analog channels in the order of FORCE_PLATFORM:CHANNEL):
 //! - 1: Fx, Fy, Fz, COPx, COPy, Tz (COP relative to the surface centre);
@@ -77,7 +79,7 @@ pub struct PlateOptions {
     /// moment are undefined (NaN). Default 20 N (CONVENTIONS.md).
     pub threshold_n: f64,
     /// Subtract the mean of each channel over the FORCE_PLATFORM:ZERO frames. Skipped (with a
-    /// warning) when the plate is loaded during that window (baseline |Fz| above the
+    /// warning) when the plate is loaded during that window (baseline |Fz| above 5 × the
     /// threshold). Default true.
     pub subtract_zero: bool,
 }
@@ -99,9 +101,9 @@ pub struct PlateLoads {
     pub axes: [[f64; 3]; 3],
     /// Centre of the plate surface (mean of the corners), lab frame, m.
     pub centre_m: [f64; 3],
-    /// Force exerted on the plate, lab axes, N.
+    /// Ground reaction force on the body (upward when standing), lab axes, N.
     pub force_n: Vec<[f64; 3]>,
-    /// Moment exerted on the plate about the surface centre, lab axes, N·m.
+    /// Moment of the ground reaction about the surface centre, lab axes, N·m.
     pub moment_nm: Vec<[f64; 3]>,
     /// Centre of pressure, lab frame, m; NaN where |Fz| < threshold.
     pub cop_m: Vec<[f64; 3]>,
@@ -225,19 +227,22 @@ pub fn plate_loads(
 
     // Units of the channels.
     let unit_of = |i: usize| a.units.get(ch[i]).map(String::as_str).unwrap_or(""); // ok: i < 8
-    let default_moment = lf; // N·(point unit) → N·m
-    let mut moment_factor = default_moment;
-    if matches!(plate.plate_type, 1 | 2 | 4) {
+    // C3D plates report moments in N·(POINT:UNITS) (as ezc3d and the c3d.org samples assume).
+    // ANALOG:UNITS of the moment channels is not trusted: gait-pig-nz.c3d labels N·mm data
+    // "Nm" (its COP would land 99 m off the plate). A disagreeing label is reported.
+    let moment_factor = lf;
+    if matches!(plate.plate_type, 1 | 2) {
         let idx = if plate.plate_type == 1 { 5 } else { 3 };
-        match moment_unit_to_nm(unit_of(idx)) {
-            Some(f) => moment_factor = f,
-            // Type 4 channels are often volts: the CAL_MATRIX gives N·(point unit).
-            None if plate.plate_type == 4 => {}
-            None => warnings.push(format!(
-                "force plate {k1}: moment channel unit {:?} not recognised; N·{} assumed",
+        if let Some(f) = moment_unit_to_nm(unit_of(idx))
+            && (f - lf).abs() > 1e-12
+        {
+            warnings.push(format!(
+                "force plate {k1}: moment channel unit is {:?} but C3D plate moments are in \
+                     N·{}; N·{} used",
                 unit_of(idx),
+                trial.point_units.symbol(),
                 trial.point_units.symbol()
-            )),
+            ));
         }
     }
     let cop_factor = if plate.plate_type == 1 {
@@ -337,10 +342,12 @@ pub fn plate_loads(
                 mean[i] = sum[i] / (s1 - s0) as f64;
             }
             let (fz, _, _) = decode(&mean);
-            if fz[2].abs() > opts.threshold_n || !fz[2].is_finite() {
+            // A body on the plate weighs far more than the threshold, while an unloaded plate's
+            // offset can exceed it (sample_01: 21–31 N): allow up to 5 × the threshold.
+            if fz[2].abs() > 5.0 * opts.threshold_n.max(1.0) || !fz[2].is_finite() {
                 warnings.push(format!(
                     "force plate {k1}: the ZERO window (frames {z0}–{z1}) is loaded \
-                         (mean |Fz| {:.1} N above {} N); baseline not subtracted",
+                     (mean |Fz| {:.1} N above 5 × {} N); baseline not subtracted",
                     fz[2].abs(),
                     opts.threshold_n
                 ));

@@ -164,14 +164,6 @@ fn check_plates(file: &str, f: &C3dFile, r: &Value) -> usize {
         let k = p["plate"].as_u64().unwrap() as usize;
         let l = &loads[k];
         let units = strings(&p["units"]);
-        // ezc3d assumes moment channels in N·(point unit); where the file says otherwise,
-        // its moments mix units and only forces are comparable.
-        let moment_ok = f.trial.analogs.as_ref().is_some_and(|a| {
-            let u = &a.units[f.trial.force_plates[k].channels[3]];
-            l.plate_type == 3
-                || exodyn_mocap::forceplate::moment_unit_to_nm(u)
-                    .is_none_or(|x| (x - lf).abs() < 1e-12)
-        });
         assert_eq!(units[2], f.trial.point_units.symbol(), "{file}: position unit");
         for (j, s) in p["samples"].as_array().unwrap().iter().enumerate() {
             let s = s.as_u64().unwrap() as usize;
@@ -182,7 +174,7 @@ fn check_plates(file: &str, f: &C3dFile, r: &Value) -> usize {
             // sensor offsets are positive) and only makes az0 negative. The foot markers
             // decide: see `type3_cop_lies_under_the_foot`.
             let mirrored = l.plate_type == 3 && f.trial.force_plates[k].origin[2] > 0.0;
-            if !moment_ok || mirrored {
+            if mirrored {
                 continue;
             }
             let m: Vec<f64> = l.moment_nm[s].iter().map(|v| v / lf).collect();

@@ -85,7 +85,9 @@ fn c3d_round_trips_reproduce_data_and_parameters() {
         let (lb, _) = all_plate_loads(tb, &opts).unwrap();
         for (x, y) in la.iter().zip(&lb) {
             for (u, v) in x.force_n.iter().flatten().zip(y.force_n.iter().flatten()) {
-                assert!(same(*u, *v, 1e-6), "{file}: force {u} vs {v}");
+                // Channels are f32 in the written file: 1e-7 of a ~1 kN channel before the
+                // ZERO baseline is subtracted.
+                assert!((u - v).abs() <= 1e-6 * u.abs().max(100.0), "{file}: force {u} vs {v}");
             }
         }
         // Writing the re-read file again gives the same bytes.
