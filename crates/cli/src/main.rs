@@ -24,6 +24,10 @@ enum Command {
     Inspect(commands::inspect::Args),
     /// Force plates of a C3D trial → OpenSim external-loads MOT (lab frame, SI units).
     Grf(commands::grf::Args),
+    /// Convert between C3D, TRC, MOT, STO and CSV (select markers, units, fill gaps, filter).
+    Convert(commands::convert::Args),
+    /// Compare two motion files: RMSE, max deviation, correlation per column.
+    Compare(commands::compare::Args),
 }
 
 fn main() {
@@ -32,6 +36,8 @@ fn main() {
         Command::Demo(a) => commands::demo::run(a),
         Command::Inspect(a) => commands::inspect::run(a),
         Command::Grf(a) => commands::grf::run(a),
+        Command::Convert(a) => commands::convert::run(a),
+        Command::Compare(a) => commands::compare::run(a),
     };
     std::process::exit(exit::code(result));
 }
