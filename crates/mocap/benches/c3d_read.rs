@@ -5,7 +5,8 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
-const FILE: &str = "c3d-org-samples/sample_00/Vicon Motion Systems/pyCGM2 lower limb CGM24 Walking01.c3d";
+const FILE: &str =
+    "c3d-org-samples/sample_00/Vicon Motion Systems/pyCGM2 lower limb CGM24 Walking01.c3d";
 
 fn bench(c: &mut Criterion) {
     let Some(path) = exodyn_testdata::require(FILE) else { return };
@@ -21,7 +22,9 @@ fn bench(c: &mut Criterion) {
         b.iter(|| exodyn_mocap::c3d::read_c3d_bytes(black_box(&bytes)).unwrap())
     });
     g.throughput(Throughput::Elements(frames as u64));
-    g.bench_function("file (frames)", |b| b.iter(|| exodyn_mocap::c3d::read_c3d(black_box(&path)).unwrap()));
+    g.bench_function("file (frames)", |b| {
+        b.iter(|| exodyn_mocap::c3d::read_c3d(black_box(&path)).unwrap())
+    });
     g.finish();
 }
 

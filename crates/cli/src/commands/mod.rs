@@ -3,6 +3,6 @@
 pub mod compare;
 pub mod convert;
 pub mod demo;
+pub mod demo_signal;
 pub mod grf;
 pub mod inspect;
-pub mod demo_signal;
