@@ -4,3 +4,5 @@ pub mod compare;
 pub mod convert;
 pub mod demo;
 pub mod demo_signal;
+pub mod grf;
+pub mod inspect;
