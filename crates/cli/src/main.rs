@@ -26,6 +26,14 @@ enum Command {
     Bench(commands::bench::Args),
     /// Inspect a model: `exodyn model show FILE`.
     Model(commands::model::Args),
+    /// Summarise a motion-capture file (C3D, TRC): frames, markers, analogs, plates, events, gaps.
+    Inspect(commands::inspect::Args),
+    /// Force plates of a C3D trial → OpenSim external-loads MOT (lab frame, SI units).
+    Grf(commands::grf::Args),
+    /// Convert between C3D, TRC, MOT, STO and CSV (select markers, units, fill gaps, filter).
+    Convert(commands::convert::Args),
+    /// Compare two motion files: RMSE, max deviation, correlation per column.
+    Compare(commands::compare::Args),
 }
 
 fn main() {
@@ -35,6 +43,10 @@ fn main() {
         Command::Dyn(a) => commands::r#dyn::run(a),
         Command::Bench(a) => commands::bench::run(a),
         Command::Model(a) => commands::model::run(a),
+        Command::Inspect(a) => commands::inspect::run(a),
+        Command::Grf(a) => commands::grf::run(a),
+        Command::Convert(a) => commands::convert::run(a),
+        Command::Compare(a) => commands::compare::run(a),
     };
     std::process::exit(exit::code(result));
 }
