@@ -19,6 +19,16 @@ pub struct Args {
     pub parameters: bool,
 }
 
+/// A parameter value stored as f32, printed with the digits it has (520.0451, not
+/// 520.0451049804688).
+fn short(v: f64) -> f64 {
+    (v as f32).to_string().parse().unwrap_or(v)
+}
+
+fn short3(v: [f64; 3]) -> [f64; 3] {
+    v.map(short)
+}
+
 /// Frames missing per marker (NaN coordinates), in file order.
 fn gaps(t: &Trial) -> Vec<(String, usize)> {
     let m = &t.markers;
@@ -84,8 +94,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .map(|p| {
             json!({
                 "type": p.plate_type,
-                "corners": p.corners,
-                "origin": p.origin,
+                "corners": p.corners.map(short3),
+                "origin": short3(p.origin),
                 "channels": p.channels.iter().map(|c| c + 1).collect::<Vec<_>>(),
                 "zero": p.zero,
             })
@@ -156,8 +166,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             k + 1,
             p.plate_type,
             c.join(","),
-            p.corners,
-            p.origin
+            p.corners.map(short3),
+            short3(p.origin)
         );
     }
     for e in &t.events {
