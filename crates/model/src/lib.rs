@@ -1,1 +1,2 @@
 //! Rigid multibody models: an editable, named `ModelSpec` compiled to an immutable, indexed `Model`.
+pub mod anthropometry;
