@@ -1,0 +1,1 @@
+//! Gait events (force plate and kinematic), cycles and spatio-temporal parameters.

@@ -1,0 +1,17 @@
+//! Trial-level kinematics and kinetics of gait: segment frames from markers, joint angles by
+//! Cardan decomposition, joint centres by regression, segment-wise Newton–Euler inverse
+//! dynamics with ground reactions applied at the centre of pressure.
+//!
+//! Theory: `docs/theory/gait-kinematics-kinetics.md`. Conventions: SI units, lab frame of the
+//! trial, moments about joint centres in lab axes unless resolved with
+//! [`newton_euler::JointLoad::moment_in`].
+
+pub mod cardan;
+pub mod error;
+pub mod joint_centres;
+pub mod load_matching;
+pub mod newton_euler;
+pub mod segment_frame;
+pub mod segment_kinematics;
+
+pub use error::KineticsError;

@@ -1,0 +1,115 @@
+//! Winter (2009) Appendix A normal-gait stride: the ankle, knee and hip sagittal moments of
+//! Table A.5 reproduced from Winter's own segment kinematics (Table A.3: centre-of-mass
+//! accelerations, angular velocities and accelerations), joint positions (Table A.2 filtered
+//! markers), ground reaction and centre of pressure (Table A.5), with Winter's segment
+//! parameters (Dempster via Winter Table 4.1, exodyn's anthropometry module) and segment
+//! lengths measured on the raw markers (Table A.1). Subject mass 56.7 kg.
+//!
+//! Target: RMSE ≤ 0.05 N·m/kg for each joint over the whole table (106 frames) and over the
+//! right stride (HCR frame 28 to HCR frame 97).
+
+use exodyn_kinetics::newton_euler::{JointLoad, SegmentState, Wrench, solve_chain};
+use exodyn_model::anthropometry::{BspTable, Subject};
+use nalgebra::{Matrix3, Vector3};
+
+/// Numeric rows of a Winter CSV (header rows skipped: the frame column must be a number).
+fn rows(path: &std::path::Path, frame_col: usize) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter_map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            c.get(frame_col)?.trim().parse::<f64>().ok()?;
+            Some(c.iter().map(|v| v.trim().parse::<f64>().unwrap_or(f64::NAN)).collect())
+        })
+        .collect()
+}
+
+const MASS: f64 = 56.7;
+
+#[test]
+fn winter_sagittal_moments_reproduced() {
+    let Some(dir) = exodyn_testdata::require("winter/csv") else { return };
+    let a1 = rows(&dir.join("A1.Raw_Coordinate.csv"), 0);
+    let a2 = rows(&dir.join("A2.Filtered_Marker_Kinematics.csv"), 1);
+    let a3 = rows(&dir.join("A3.Linear_AngularKinematics.csv"), 1);
+    let a5 = rows(&dir.join("A5.ReactionForces_Moments.csv"), 1);
+    assert!(a1.len() == 106 && a2.len() == 106 && a3.len() == 106 && a5.len() == 106);
+
+    // Segment lengths [m], mean over frames of the raw coordinates [cm].
+    let len = |p: usize, d: usize| {
+        a1.iter()
+            .map(|r| ((r[p] - r[d]).powi(2) + (r[p + 1] - r[d + 1]).powi(2)).sqrt())
+            .sum::<f64>()
+            / a1.len() as f64
+            / 100.0
+    };
+    // A1 columns: frame, time, rib 2, hip 4, knee 6, fibula 8, ankle 10, heel 12, metatarsal 14, toe 16.
+    let subject = Subject::new(MASS, 1.0)
+        .unwrap()
+        .with_length("Foot", len(10, 14))
+        .unwrap()
+        .with_length("Leg", len(6, 10))
+        .unwrap()
+        .with_length("Thigh", len(4, 6))
+        .unwrap();
+    let bsp = |name: &str| subject.scale(BspTable::DempsterWinter, name).unwrap();
+    let (foot, leg, thigh) = (bsp("Foot"), bsp("Leg"), bsp("Thigh"));
+
+    // A2 marker x, y [m]: marker i at columns 3 + 7 i (x) and 6 + 7 i (y); 1 hip, 2 knee, 4 ankle.
+    let marker = |r: &Vec<f64>, i: usize| Vector3::new(r[3 + 7 * i], r[6 + 7 * i], 0.0);
+    let g = Vector3::new(0.0, -9.8, 0.0); // Winter uses 9.8 m/s²
+    let mut out = [JointLoad::default(); 3];
+    let mut err = [Vec::new(), Vec::new(), Vec::new()];
+    let mut frames = Vec::new();
+    for f in 0..106 {
+        let (r2, r3, r5) = (&a2[f], &a3[f], &a5[f]);
+        // A3 segment s at columns 3 + 10 s: θ, ω, α, x, vx, ax, y, vy, ay.
+        let state = |s: usize, mass: f64, i_zz: f64, joint: Vector3<f64>| {
+            let b = 3 + 10 * s;
+            SegmentState {
+                mass,
+                inertia: Matrix3::from_diagonal(&Vector3::new(i_zz, i_zz, i_zz)),
+                com: Vector3::new(r3[b + 3], r3[b + 6], 0.0),
+                com_acceleration: Vector3::new(r3[b + 5], r3[b + 8], 0.0),
+                angular_velocity: Vector3::new(0.0, 0.0, r3[b + 1]),
+                angular_acceleration: Vector3::new(0.0, 0.0, r3[b + 2]),
+                joint,
+            }
+        };
+        let iz = |s: &exodyn_model::anthropometry::SegmentInertia| s.inertia_com[0].unwrap();
+        let chain = [
+            state(0, foot.mass, iz(&foot), marker(r2, 4)),
+            state(1, leg.mass, iz(&leg), marker(r2, 2)),
+            state(2, thigh.mass, iz(&thigh), marker(r2, 1)),
+        ];
+        // A5: ground RX 3, RY 4, COP x 7 (on the floor, y = 0).
+        let grf = Wrench {
+            force: Vector3::new(r5[3], r5[4], 0.0),
+            moment: Vector3::zeros(),
+            point: Vector3::new(r5[7], 0.0, 0.0),
+        };
+        solve_chain(&chain, &grf, &g, &mut out).unwrap();
+        // Published: ankle moment on the foot 8, knee moment on the leg 15, hip moment on the thigh 23.
+        for (j, col) in [8usize, 15, 23].iter().enumerate() {
+            err[j].push(out[j].moment.z - r5[*col]);
+        }
+        frames.push(r5[1] as usize);
+    }
+    let rmse = |e: &[f64]| (e.iter().map(|v| v * v).sum::<f64>() / e.len() as f64).sqrt() / MASS;
+    for (j, name) in ["ankle", "knee", "hip"].iter().enumerate() {
+        let all = rmse(&err[j]);
+        let stride: Vec<f64> = frames
+            .iter()
+            .zip(&err[j])
+            .filter(|(f, _)| (28..=97).contains(*f))
+            .map(|(_, e)| *e)
+            .collect();
+        let s = rmse(&stride);
+        let max = err[j].iter().fold(0.0f64, |m, e| m.max(e.abs()));
+        eprintln!(
+            "Winter {name}: RMSE {all:.4} N m/kg (stride 28-97: {s:.4}), max |error| {max:.2} N m"
+        );
+        assert!(all <= 0.05 && s <= 0.05, "{name}: {all} {s}");
+    }
+}
