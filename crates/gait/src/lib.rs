@@ -1,1 +1,56 @@
-//! Gait events (force plate and kinematic), cycles and spatio-temporal parameters.
+//! Gait events, cycles and spatio-temporal parameters.
+//!
+//! - [`plate_events`]: foot strike and foot off from a force plate's vertical force (threshold,
+//!   20 N by default, CONVENTIONS.md), and foot assignment by the nearest foot.
+//! - [`kinematic_events`]: foot strike and foot off from heel/toe markers relative to the pelvis
+//!   (Zeni, Richards & Higginson 2008) when no plate is available.
+//! - [`cycles`]: gait cycles (foot strike to the next foot strike of the same foot) with the
+//!   opposite foot's events.
+//! - [`spatiotemporal`]: stride and step length, stride time, cadence, speed, stance, swing,
+//!   single and double support, base width (seed 001 Table 2, seed 004 Table 1).
+//!
+//! Inputs are plain slices (SI units, lab frame), so any reader can feed them. Theory:
+//! `docs/theory/gait-kinematics-kinetics.md`, section "Gait events".
+
+pub mod cycles;
+pub mod error;
+pub mod kinematic_events;
+pub mod plate_events;
+pub mod spatiotemporal;
+
+pub use error::GaitError;
+
+/// Body side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+pub enum Side {
+    /// Left.
+    Left,
+    /// Right.
+    Right,
+}
+
+impl Side {
+    /// The other side.
+    pub fn opposite(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+    /// "Left" or "Right" (the C3D event context).
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "Left",
+            Side::Right => "Right",
+        }
+    }
+}
+
+/// The events of one foot, times in seconds from the start of the record, ascending.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct FootEvents {
+    /// Foot strike (initial contact) times [s].
+    pub foot_strikes: Vec<f64>,
+    /// Foot off (toe off) times [s].
+    pub foot_offs: Vec<f64>,
+}

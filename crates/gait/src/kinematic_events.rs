@@ -1,0 +1,141 @@
+//! Foot strike and foot off from markers: Zeni, Richards & Higginson (2008) *Gait Posture*
+//! 27:710–714. With `d` the unit horizontal direction of progression and the pelvis centre
+//! (sacrum, or mean of the pelvic markers) as reference (theory Eq. G3):
+//! foot strike = local maximum of `(heel − pelvis) · d` (the heel furthest ahead),
+//! foot off = local minimum of `(toe − pelvis) · d` (the toe furthest behind).
+//! Extrema are refined to sub-frame times by a parabola through three samples.
+
+use crate::{FootEvents, GaitError};
+
+/// Direction of progression: the pelvis displacement between its first and last valid
+/// samples, projected on the floor (`vertical` axis removed), as a unit vector.
+pub fn progression_direction(pelvis: &[[f64; 3]], vertical: usize) -> Result<[f64; 3], GaitError> {
+    if vertical > 2 {
+        return Err(GaitError::InvalidInput {
+            what: format!("vertical axis {vertical}"),
+            hint: "0, 1 or 2".into(),
+        });
+    }
+    let valid = |p: &&[f64; 3]| p.iter().all(|v| v.is_finite());
+    let (Some(first), Some(last)) = (pelvis.iter().find(valid), pelvis.iter().rev().find(valid))
+    else {
+        return Err(GaitError::TooFewSamples { what: "pelvis".into(), found: 0, needed: 2 });
+    };
+    let mut d = [last[0] - first[0], last[1] - first[1], last[2] - first[2]];
+    d[vertical] = 0.0;
+    let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    if n.is_nan() || n <= 0.1 {
+        return Err(GaitError::NoProgression { distance_m: n });
+    }
+    Ok(d.map(|v| v / n))
+}
+
+/// Zeni events of one foot. `heel`, `toe`, `pelvis` are lab positions [m] per frame (NaN in
+/// gaps), `rate_hz` the frame rate, `direction` the unit direction of progression, and
+/// `min_interval_s` the shortest time between two events of the same kind (0.5 s suits
+/// walking). Returns times [s] from the first frame.
+pub fn zeni_events(
+    heel: &[[f64; 3]],
+    toe: &[[f64; 3]],
+    pelvis: &[[f64; 3]],
+    rate_hz: f64,
+    direction: [f64; 3],
+    min_interval_s: f64,
+) -> Result<FootEvents, GaitError> {
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(GaitError::InvalidInput {
+            what: format!("frame rate {rate_hz} Hz"),
+            hint: "must be positive".into(),
+        });
+    }
+    let n = pelvis.len();
+    if heel.len() != n || toe.len() != n {
+        return Err(GaitError::InvalidInput {
+            what: format!("{} heel, {} toe, {n} pelvis frames", heel.len(), toe.len()),
+            hint: "give the same frames for all markers".into(),
+        });
+    }
+    let rel = |m: &[[f64; 3]]| -> Vec<f64> {
+        m.iter()
+            .zip(pelvis)
+            .map(|(a, p)| (0..3).map(|i| (a[i] - p[i]) * direction[i]).sum::<f64>())
+            .collect()
+    };
+    let heel_rel = rel(heel);
+    let toe_rel = rel(toe);
+    let valid = heel_rel.iter().filter(|v| v.is_finite()).count();
+    if valid < 5 {
+        return Err(GaitError::TooFewSamples {
+            what: "heel relative to pelvis".into(),
+            found: valid,
+            needed: 5,
+        });
+    }
+    let window = ((min_interval_s * rate_hz) as usize).max(1);
+    let strikes = extrema(&heel_rel, window, 1.0)
+        .into_iter()
+        .filter(|&(_, v)| v > 0.0)
+        .map(|(t, _)| t / rate_hz);
+    let offs = extrema(&toe_rel, window, -1.0)
+        .into_iter()
+        .filter(|&(_, v)| v < 0.0)
+        .map(|(t, _)| t / rate_hz);
+    Ok(FootEvents { foot_strikes: strikes.collect(), foot_offs: offs.collect() })
+}
+
+/// Local extrema of `sign · x` that are the largest within ±`window` samples (NaN samples never
+/// qualify and no extremum is taken next to a gap or at the ends), as (sub-sample index, value).
+fn extrema(x: &[f64], window: usize, sign: f64) -> Vec<(f64, f64)> {
+    let n = x.len();
+    let mut out = Vec::new();
+    for k in 1..n.saturating_sub(1) {
+        let v = sign * x[k];
+        let (a, b) = (sign * x[k - 1], sign * x[k + 1]);
+        if !(v.is_finite() && a.is_finite() && b.is_finite()) || v < a || v <= b {
+            continue;
+        }
+        let lo = k.saturating_sub(window);
+        let hi = (k + window).min(n - 1);
+        if (lo..=hi).any(|j| j != k && sign * x[j] > v) {
+            continue;
+        }
+        // Parabola through (k−1, a), (k, v), (k+1, b): vertex offset (a − b) / 2(a − 2v + b).
+        let den = a - 2.0 * v + b;
+        let off = if den.abs() > 0.0 { (0.5 * (a - b) / den).clamp(-0.5, 0.5) } else { 0.0 };
+        out.push((k as f64 + off, x[k]));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sinusoidal_foot_gives_extrema_at_the_known_times() {
+        // Heel and toe oscillating ±0.3 m about the pelvis at 1 Hz, 100 Hz sampling.
+        let rate = 100.0;
+        let t: Vec<f64> = (0..400).map(|k| k as f64 / rate).collect();
+        let pelvis: Vec<[f64; 3]> = t.iter().map(|&t| [1.2 * t, 0.9, 0.0]).collect();
+        let heel: Vec<[f64; 3]> = t
+            .iter()
+            .map(|&t| [1.2 * t + 0.3 * (std::f64::consts::TAU * (t - 0.25)).cos(), 0.05, 0.1])
+            .collect();
+        let toe: Vec<[f64; 3]> = t
+            .iter()
+            .map(|&t| [1.2 * t + 0.3 * (std::f64::consts::TAU * (t - 0.25)).cos() + 0.1, 0.05, 0.1])
+            .collect();
+        let d = progression_direction(&pelvis, 1).unwrap();
+        assert!((d[0] - 1.0).abs() < 1e-12);
+        let e = zeni_events(&heel, &toe, &pelvis, rate, d, 0.5).unwrap();
+        assert_eq!(e.foot_strikes.len(), 4);
+        for (i, s) in e.foot_strikes.iter().enumerate() {
+            assert!((s - (0.25 + i as f64)).abs() < 1e-3, "{s}");
+        }
+        for (i, s) in e.foot_offs.iter().enumerate() {
+            assert!((s - (0.75 + i as f64)).abs() < 1e-3, "{s}");
+        }
+        let still = vec![[0.0, 0.9, 0.0]; 10];
+        assert!(matches!(progression_direction(&still, 1), Err(GaitError::NoProgression { .. })));
+    }
+}

@@ -1,0 +1,219 @@
+//! Spatio-temporal parameters of gait cycles (the quantities of seed 001 Table 2 and seed 004
+//! Table 1; theory Eqs. G4–G10).
+//!
+//! With `T` the stride time, FS/FO foot strike/off, primes for the opposite foot, `d` the unit
+//! direction of progression and `l` the horizontal unit vector across it:
+//! stance % = (FO − FS)/T; swing % = 100 − stance; double support % = [(FO′ − FS) + (FO − FS′)]/T;
+//! single support % = (FS′ − FO′)/T; cadence = 120/T steps/min; stride length = (heel(FS_next) −
+//! heel(FS))·d; step length = (heel(FS) − heel′(FS))·d; speed = stride length/T; base width =
+//! |(heel′(FS′) − heel(FS))·l|.
+
+use crate::cycles::Cycle;
+use crate::{GaitError, Side};
+
+/// Spatio-temporal parameters of one cycle. Fields whose events are missing are `None`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CycleParameters {
+    /// Side of the cycle.
+    pub side: Side,
+    /// Start time [s].
+    pub start_s: f64,
+    /// Stride time [s].
+    pub stride_time_s: f64,
+    /// Cadence [steps/min].
+    pub cadence_steps_per_min: f64,
+    /// Stride length [m].
+    pub stride_length_m: Option<f64>,
+    /// Step length ending with this cycle's foot strike [m].
+    pub step_length_m: Option<f64>,
+    /// Walking speed [m/s].
+    pub speed_m_per_s: Option<f64>,
+    /// Stance [% cycle].
+    pub stance_pct: Option<f64>,
+    /// Swing [% cycle].
+    pub swing_pct: Option<f64>,
+    /// Double support, initial + terminal [% cycle].
+    pub double_support_pct: Option<f64>,
+    /// Single support [% cycle].
+    pub single_support_pct: Option<f64>,
+    /// Base (step) width [m].
+    pub base_width_m: Option<f64>,
+}
+
+/// A marker trajectory sampled at a fixed rate, read at any time by linear interpolation.
+#[derive(Debug, Clone, Copy)]
+pub struct Trajectory<'a> {
+    /// Positions [m] per frame (NaN in gaps).
+    pub positions: &'a [[f64; 3]],
+    /// Frame rate [Hz].
+    pub rate_hz: f64,
+}
+
+impl Trajectory<'_> {
+    /// Position at `t` [s]; `None` outside the record or in a gap.
+    pub fn at(&self, t: f64) -> Option<[f64; 3]> {
+        let x = t * self.rate_hz;
+        if x.is_nan() || x < 0.0 {
+            return None;
+        }
+        let k = x.floor() as usize;
+        let a = self.positions.get(k)?;
+        let b = self.positions.get(k + 1).unwrap_or(a);
+        let f = x - k as f64;
+        let p = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2])];
+        p.iter().all(|v| v.is_finite()).then_some(p)
+    }
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// Parameters of a cycle from its events and the heels of both feet. `direction` is the unit
+/// horizontal direction of progression, `vertical` the index of the vertical lab axis.
+pub fn cycle_parameters(
+    cycle: &Cycle,
+    heel: Trajectory<'_>,
+    opposite_heel: Trajectory<'_>,
+    direction: [f64; 3],
+    vertical: usize,
+) -> Result<CycleParameters, GaitError> {
+    if vertical > 2 {
+        return Err(GaitError::InvalidInput {
+            what: format!("vertical axis {vertical}"),
+            hint: "0, 1 or 2".into(),
+        });
+    }
+    let stride = cycle.end - cycle.start;
+    if !(stride.is_finite() && stride > 0.0) {
+        return Err(GaitError::InvalidInput {
+            what: format!("cycle from {} s to {} s", cycle.start, cycle.end),
+            hint: "the end must follow the start".into(),
+        });
+    }
+    let pct = |a: f64, b: f64| 100.0 * (b - a) / stride;
+    let stance = cycle.foot_off.map(|fo| pct(cycle.start, fo));
+    let double = match (cycle.opposite_foot_off, cycle.opposite_foot_strike, cycle.foot_off) {
+        (Some(ofo), Some(ofs), Some(fo)) => Some(pct(cycle.start, ofo) + pct(ofs, fo)),
+        _ => None,
+    };
+    let single = match (cycle.opposite_foot_off, cycle.opposite_foot_strike) {
+        (Some(ofo), Some(ofs)) => Some(pct(ofo, ofs)),
+        _ => None,
+    };
+    // Lateral unit vector: vertical × direction (horizontal, across the walkway).
+    let mut up = [0.0; 3];
+    up[vertical] = 1.0;
+    let lateral = [
+        up[1] * direction[2] - up[2] * direction[1],
+        up[2] * direction[0] - up[0] * direction[2],
+        up[0] * direction[1] - up[1] * direction[0],
+    ];
+    let h0 = heel.at(cycle.start);
+    let h1 = heel.at(cycle.end);
+    let stride_length = h0.zip(h1).map(|(a, b)| dot(sub(b, a), direction));
+    let step_length = h0.zip(opposite_heel.at(cycle.start)).map(|(a, o)| dot(sub(a, o), direction));
+    let base_width = cycle
+        .opposite_foot_strike
+        .and_then(|t| opposite_heel.at(t))
+        .zip(h0)
+        .map(|(o, a)| dot(sub(o, a), lateral).abs());
+    Ok(CycleParameters {
+        side: cycle.side,
+        start_s: cycle.start,
+        stride_time_s: stride,
+        cadence_steps_per_min: 120.0 / stride,
+        stride_length_m: stride_length,
+        step_length_m: step_length,
+        speed_m_per_s: stride_length.map(|l| l / stride),
+        stance_pct: stance,
+        swing_pct: stance.map(|s| 100.0 - s),
+        double_support_pct: double,
+        single_support_pct: single,
+        base_width_m: base_width,
+    })
+}
+
+/// Mean and sample standard deviation of the values present (`None` when there are none; SD
+/// is 0 for a single value).
+pub fn mean_sd(values: impl IntoIterator<Item = Option<f64>>) -> Option<(f64, f64)> {
+    let v: Vec<f64> = values.into_iter().flatten().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return None;
+    }
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let sd = if v.len() > 1 {
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    } else {
+        0.0
+    };
+    Some((m, sd))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::FootEvents;
+    use crate::cycles::cycles;
+
+    /// A synthetic walk: stride 1.2 s, stance 60 %, stride length 1.3 m, base width 0.12 m,
+    /// right foot strikes at 0, 1.2, 2.4 s; left half a stride later. Heels stand still in
+    /// stance and move at a constant speed in swing. Every parameter is known exactly.
+    #[test]
+    fn synthetic_walk_parameters() {
+        let (stride_t, stance, stride_l, width) = (1.2, 0.6, 1.3, 0.12);
+        let rate = 100.0;
+        let heel_x = |t: f64, phase: f64| {
+            let u = (t - phase) / stride_t;
+            let k = u.floor();
+            let f = u - k;
+            let base = k * stride_l;
+            if f < stance { base } else { base + stride_l * (f - stance) / (1.0 - stance) }
+        };
+        let frames = 500;
+        let right: Vec<[f64; 3]> =
+            (0..frames).map(|k| [heel_x(k as f64 / rate, 0.0), 0.05, width / 2.0]).collect();
+        let left: Vec<[f64; 3]> = (0..frames)
+            .map(|k| [heel_x(k as f64 / rate, 0.6) + 0.65, 0.05, -width / 2.0])
+            .collect();
+        let r_ev = FootEvents {
+            foot_strikes: vec![0.0, 1.2, 2.4, 3.6],
+            foot_offs: vec![0.72, 1.92, 3.12],
+        };
+        let l_ev = FootEvents {
+            foot_strikes: vec![0.6, 1.8, 3.0, 4.2],
+            foot_offs: vec![0.12, 1.32, 2.52, 3.72],
+        };
+        let cyc = cycles(Side::Right, &r_ev, &l_ev, 2.0);
+        assert_eq!(cyc.len(), 3);
+        let rt = Trajectory { positions: &right, rate_hz: rate };
+        let lt = Trajectory { positions: &left, rate_hz: rate };
+        for c in &cyc {
+            let p = cycle_parameters(c, rt, lt, [1.0, 0.0, 0.0], 1).unwrap();
+            assert!((p.stride_time_s - 1.2).abs() < 1e-12);
+            assert!((p.cadence_steps_per_min - 100.0).abs() < 1e-9);
+            assert!((p.stride_length_m.unwrap() - 1.3).abs() < 1e-9);
+            assert!((p.speed_m_per_s.unwrap() - 1.3 / 1.2).abs() < 1e-9);
+            assert!((p.stance_pct.unwrap() - 60.0).abs() < 1e-9);
+            assert!((p.swing_pct.unwrap() - 40.0).abs() < 1e-9);
+            // Left off at +0.12 s, left strike at +0.6 s: DS = 10 % + 10 %, SS = 40 %.
+            assert!((p.double_support_pct.unwrap() - 20.0).abs() < 1e-9);
+            assert!((p.single_support_pct.unwrap() - 40.0).abs() < 1e-9);
+            assert!((p.base_width_m.unwrap() - 0.12).abs() < 1e-9);
+            // Left heel stands 0.65 m ahead of where its stance started... step = 1.3 − 0.65.
+            assert!((p.step_length_m.unwrap() - 0.65).abs() < 1e-9, "{:?}", p.step_length_m);
+        }
+        let (m, sd) = mean_sd(
+            cyc.iter()
+                .map(|c| cycle_parameters(c, rt, lt, [1.0, 0.0, 0.0], 1).unwrap().stride_length_m),
+        )
+        .unwrap();
+        assert!((m - 1.3).abs() < 1e-9 && sd < 1e-9);
+        assert!(mean_sd([None, None]).is_none());
+    }
+}
