@@ -113,3 +113,89 @@ fn winter_sagittal_moments_reproduced() {
         assert!(all <= 0.05 && s <= 0.05, "{name}: {all} {s}");
     }
 }
+
+/// The same moments from Winter's RAW coordinates (Table A.1) processed by exodyn alone:
+/// 4th-order zero-lag Butterworth at 6 Hz (exodyn-signal), joint and centre-of-mass positions
+/// from the filtered markers, compact central differences (segment_kinematics), the same
+/// recursion. Winter's own processing differs in detail (his filter implementation and end
+/// padding, finite differences over ±1 frame, rounding of the printed tables), so agreement is
+/// looser than above; the target is the same 0.05 N·m/kg, over the right stride.
+#[test]
+fn winter_moments_from_raw_markers() {
+    use exodyn_kinetics::segment_kinematics::differentiate;
+    use exodyn_signal::ZeroLag;
+    let Some(dir) = exodyn_testdata::require("winter/csv") else { return };
+    let a1 = rows(&dir.join("A1.Raw_Coordinate.csv"), 0);
+    let a5 = rows(&dir.join("A5.ReactionForces_Moments.csv"), 1);
+    let n = a1.len();
+    let rate = (n - 1) as f64 / (a1[n - 1][1] - a1[0][1]);
+    let dt = 1.0 / rate;
+    let mut filter = ZeroLag::lowpass(4, 6.0, rate).unwrap();
+    // Filtered marker trajectories [m], columns 2..18 of A1.
+    let mut cols: Vec<Vec<f64>> = (2..18).map(|c| a1.iter().map(|r| r[c] / 100.0).collect()).collect();
+    for c in cols.iter_mut() {
+        filter.filter_in_place(c).unwrap();
+    }
+    let marker = |f: usize, col: usize| Vector3::new(cols[col - 2][f], cols[col - 1][f], 0.0);
+    // hip 4, knee 6, ankle 10, metatarsal 14
+    let len = |p: usize, d: usize| (0..n).map(|f| (marker(f, p) - marker(f, d)).norm()).sum::<f64>() / n as f64;
+    let subject = Subject::new(MASS, 1.0)
+        .unwrap()
+        .with_length("Foot", len(10, 14))
+        .unwrap()
+        .with_length("Leg", len(6, 10))
+        .unwrap()
+        .with_length("Thigh", len(4, 6))
+        .unwrap();
+    let chain = [("Foot", 10usize, 14usize), ("Leg", 6, 10), ("Thigh", 4, 6)];
+    let mut per_segment = Vec::new();
+    for (name, p, d) in chain {
+        let b = subject.scale(BspTable::DempsterWinter, name).unwrap();
+        let frac = b.com_from_proximal / b.length;
+        let com: Vec<_> = (0..n).map(|f| marker(f, p) + frac * (marker(f, d) - marker(f, p))).collect();
+        let rot: Vec<_> = (0..n)
+            .map(|f| {
+                let v = marker(f, d) - marker(f, p);
+                *nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), v.y.atan2(v.x)).matrix()
+            })
+            .collect();
+        let k = differentiate(&com, &rot, dt).unwrap();
+        per_segment.push((b, com, k, p));
+    }
+    let g = Vector3::new(0.0, -9.8, 0.0);
+    let mut out = [JointLoad::default(); 3];
+    let mut err = [Vec::new(), Vec::new(), Vec::new()];
+    for f in 0..n {
+        let frame = a5[f][1] as usize;
+        if !(28..=97).contains(&frame) {
+            continue;
+        }
+        let states: Vec<SegmentState> = per_segment
+            .iter()
+            .map(|(b, com, k, p)| SegmentState {
+                mass: b.mass,
+                inertia: Matrix3::identity() * b.inertia_com[0].unwrap(),
+                com: com[f],
+                com_acceleration: k.com_acceleration[f],
+                angular_velocity: k.angular_velocity[f],
+                angular_acceleration: k.angular_acceleration[f],
+                joint: marker(f, *p),
+            })
+            .collect();
+        let grf = Wrench {
+            force: Vector3::new(a5[f][3], a5[f][4], 0.0),
+            moment: Vector3::zeros(),
+            point: Vector3::new(a5[f][7], 0.0, 0.0),
+        };
+        solve_chain(&states, &grf, &g, &mut out).unwrap();
+        for (j, col) in [8usize, 15, 23].iter().enumerate() {
+            err[j].push(out[j].moment.z - a5[f][*col]);
+        }
+    }
+    for (j, name) in ["ankle", "knee", "hip"].iter().enumerate() {
+        let e = &err[j];
+        let rmse = (e.iter().map(|v| v * v).sum::<f64>() / e.len() as f64).sqrt() / MASS;
+        eprintln!("Winter raw {name}: RMSE {rmse:.4} N m/kg over the stride (frames 28-97)");
+        assert!(rmse <= 0.05, "{name}: {rmse}");
+    }
+}
