@@ -31,4 +31,16 @@ pub enum GaitError {
         /// Horizontal displacement of the pelvis [m].
         distance_m: f64,
     },
+    /// A marker the analysis needs is not in the trial.
+    #[error(
+        "marker {wanted} not found in the trial (tried {tried}); give the label with --{option}"
+    )]
+    MissingMarker {
+        /// What the marker is for, e.g. "left heel".
+        wanted: String,
+        /// The labels tried.
+        tried: String,
+        /// The command-line option that names it.
+        option: String,
+    },
 }

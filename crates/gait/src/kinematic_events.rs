@@ -30,6 +30,76 @@ pub fn progression_direction(pelvis: &[[f64; 3]], vertical: usize) -> Result<[f6
     Ok(d.map(|v| v / n))
 }
 
+/// Direction of progression from the feet, for treadmill walking where the pelvis stays in
+/// place: the principal horizontal axis of the heels' motion relative to the pelvis (the feet
+/// swing back and forth along it), signed so that the toes are ahead of the heels on average.
+pub fn progression_direction_from_feet(
+    pelvis: &[[f64; 3]],
+    heels: [&[[f64; 3]]; 2],
+    toes: [&[[f64; 3]]; 2],
+    vertical: usize,
+) -> Result<[f64; 3], GaitError> {
+    if vertical > 2 {
+        return Err(GaitError::InvalidInput {
+            what: format!("vertical axis {vertical}"),
+            hint: "0, 1 or 2".into(),
+        });
+    }
+    let (a, b) = match vertical {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    };
+    // 2×2 covariance of the horizontal heel-minus-pelvis positions.
+    let mut pts = Vec::new();
+    for heel in heels {
+        for (h, p) in heel.iter().zip(pelvis) {
+            let (u, v) = (h[a] - p[a], h[b] - p[b]);
+            if u.is_finite() && v.is_finite() {
+                pts.push((u, v));
+            }
+        }
+    }
+    if pts.len() < 10 {
+        return Err(GaitError::TooFewSamples {
+            what: "heels relative to the pelvis".into(),
+            found: pts.len(),
+            needed: 10,
+        });
+    }
+    let n = pts.len() as f64;
+    let (mu, mv) =
+        (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let (mut suu, mut svv, mut suv) = (0.0, 0.0, 0.0);
+    for (u, v) in &pts {
+        suu += (u - mu) * (u - mu);
+        svv += (v - mv) * (v - mv);
+        suv += (u - mu) * (v - mv);
+    }
+    // Principal axis angle of a symmetric 2×2 matrix.
+    let angle = 0.5 * (2.0 * suv).atan2(suu - svv);
+    let mut d = [0.0; 3];
+    d[a] = angle.cos();
+    d[b] = angle.sin();
+    if !(suu + svv).is_finite() || suu + svv < 1e-8 * n {
+        return Err(GaitError::NoProgression { distance_m: 0.0 });
+    }
+    // Sign: toes ahead of heels.
+    let mut ahead = 0.0;
+    for (heel, toe) in heels.iter().zip(toes) {
+        for (h, t) in heel.iter().zip(toe) {
+            let s = (t[a] - h[a]) * d[a] + (t[b] - h[b]) * d[b];
+            if s.is_finite() {
+                ahead += s;
+            }
+        }
+    }
+    if ahead < 0.0 {
+        d = d.map(|v| -v);
+    }
+    Ok(d)
+}
+
 /// Zeni events of one foot. `heel`, `toe`, `pelvis` are lab positions [m] per frame (NaN in
 /// gaps), `rate_hz` the frame rate, `direction` the unit direction of progression, and
 /// `min_interval_s` the shortest time between two events of the same kind (0.5 s suits
@@ -135,6 +205,16 @@ mod tests {
         for (i, s) in e.foot_offs.iter().enumerate() {
             assert!((s - (0.75 + i as f64)).abs() < 1e-3, "{s}");
         }
+        // Treadmill: the same feet about a pelvis that stays put.
+        let fixed: Vec<[f64; 3]> = t.iter().map(|_| [0.0, 0.9, 0.0]).collect();
+        let h2: Vec<[f64; 3]> =
+            heel.iter().zip(&pelvis).map(|(h, p)| [h[0] - p[0], h[1], h[2]]).collect();
+        let t2: Vec<[f64; 3]> =
+            toe.iter().zip(&pelvis).map(|(h, p)| [h[0] - p[0], h[1], h[2]]).collect();
+        let d2 = progression_direction_from_feet(&fixed, [&h2, &h2], [&t2, &t2], 1).unwrap();
+        assert!((d2[0] - 1.0).abs() < 1e-9, "{d2:?}");
+        let e2 = zeni_events(&h2, &t2, &fixed, rate, d2, 0.5).unwrap();
+        assert_eq!(e2, e);
         let still = vec![[0.0, 0.9, 0.0]; 10];
         assert!(matches!(progression_direction(&still, 1), Err(GaitError::NoProgression { .. })));
     }

@@ -17,6 +17,7 @@ pub mod error;
 pub mod kinematic_events;
 pub mod plate_events;
 pub mod spatiotemporal;
+pub mod trial_analysis;
 
 pub use error::GaitError;
 

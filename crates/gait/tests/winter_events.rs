@@ -45,7 +45,9 @@ fn winter_plate_and_kinematic_events() {
     let frames = |t: &[f64]| t.iter().map(|t| t * rate + 1.0).collect::<Vec<_>>();
     let hs = frames(&e.foot_strikes);
     let to = frames(&e.foot_offs);
-    eprintln!("Winter Zeni: heel strikes at frames {hs:.1?} (HCR 28, 97), toe offs at {to:.1?} (TOR 70)");
+    eprintln!(
+        "Winter Zeni: heel strikes at frames {hs:.1?} (HCR 28, 97), toe offs at {to:.1?} (TOR 70)"
+    );
     assert_eq!(hs.len(), 2);
     assert!((hs[0] - 28.0).abs() <= 3.0 && (hs[1] - 97.0).abs() <= 3.0);
     let to70 = to.iter().find(|f| (**f - 70.0).abs() < 10.0).expect("toe off near frame 70");

@@ -1,0 +1,470 @@
+//! Gait analysis of a whole trial: markers located by label, gaps filled, filtered, kinematic
+//! events (Zeni) for both feet, plate events where plates are given and assigned, cycles,
+//! per-cycle spatio-temporal parameters and their mean ± SD.
+//!
+//! Plate events replace the kinematic event of the same foot nearest to them (within
+//! [`GaitOptions::merge_window_s`]); the difference between the two is reported for every
+//! assigned contact, so the kinematic detector can be checked against the plates.
+
+use exodyn_mocap::Trial;
+use exodyn_signal::{ZeroLag, fill_gaps};
+
+use crate::cycles::{Cycle, cycles};
+use crate::kinematic_events::{
+    progression_direction, progression_direction_from_feet, zeni_events,
+};
+use crate::plate_events::{Assignment, assign_foot, contacts};
+use crate::spatiotemporal::{CycleParameters, Trajectory, cycle_parameters, mean_sd};
+use crate::{FootEvents, GaitError, Side};
+
+/// Settings of [`analyze_trial`]; `Default` gives the CONVENTIONS.md defaults and
+/// Plug-in-Gait marker names.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaitOptions {
+    /// Heel marker labels, left then right.
+    pub heel: [String; 2],
+    /// Toe marker labels, left then right.
+    pub toe: [String; 2],
+    /// Pelvis reference: the mean of the first of these groups whose markers are all present.
+    pub pelvis: Vec<Vec<String>>,
+    /// Vertical lab axis (0, 1, 2); `None`: the axis along which the pelvis is farthest from
+    /// the heels.
+    pub vertical: Option<usize>,
+    /// Low-pass cut-off for the markers [Hz] (4th-order zero-lag Butterworth); `None`: none.
+    pub lowpass_hz: Option<f64>,
+    /// Longest gap filled by cubic spline [frames].
+    pub max_gap_frames: usize,
+    /// Plate contact threshold [N].
+    pub threshold_n: f64,
+    /// Shortest time between two events of the same kind and foot [s].
+    pub min_event_interval_s: f64,
+    /// Longest stride kept [s].
+    pub max_stride_s: f64,
+    /// A plate event replaces a kinematic event of the same foot within this time [s].
+    pub merge_window_s: f64,
+    /// Largest distance from the centre of pressure to the assigned foot [m].
+    pub max_foot_distance_m: f64,
+}
+
+impl Default for GaitOptions {
+    fn default() -> Self {
+        let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+        GaitOptions {
+            heel: ["LHEE".into(), "RHEE".into()],
+            toe: ["LTOE".into(), "RTOE".into()],
+            pelvis: vec![s(&["SACR"]), s(&["LPSI", "RPSI"]), s(&["LASI", "RASI"])],
+            vertical: None,
+            lowpass_hz: Some(6.0),
+            max_gap_frames: exodyn_signal::DEFAULT_MAX_GAP,
+            threshold_n: crate::plate_events::DEFAULT_THRESHOLD_N,
+            min_event_interval_s: 0.5,
+            max_stride_s: 3.0,
+            merge_window_s: 0.15,
+            max_foot_distance_m: 0.3,
+        }
+    }
+}
+
+/// Vertical force and centre of pressure of one force plate, sampled at its own rate, lab
+/// frame [N, m]. Filled by the caller from the C3D force-platform processing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlateSignal {
+    /// Plate number (1-based, as in the file).
+    pub number: usize,
+    /// Sampling rate [Hz].
+    pub rate_hz: f64,
+    /// Vertical force on the foot [N] (positive in contact).
+    pub fz: Vec<f64>,
+    /// Centre of pressure per sample [m] (NaN without contact).
+    pub cop: Vec<[f64; 3]>,
+}
+
+/// One plate contact and what became of it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PlateContactReport {
+    /// Plate number.
+    pub plate: usize,
+    /// Foot strike time [s] (None: the record starts in contact).
+    pub strike_s: Option<f64>,
+    /// Foot off time [s] (None: the record ends in contact).
+    pub off_s: Option<f64>,
+    /// Assigned foot, or why none.
+    pub assignment: Assignment,
+    /// Plate strike − nearest kinematic strike of that foot [s].
+    pub strike_minus_kinematic_s: Option<f64>,
+    /// Plate off − nearest kinematic off of that foot [s].
+    pub off_minus_kinematic_s: Option<f64>,
+}
+
+/// Mean ± SD of one parameter over cycles.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SummaryRow {
+    /// "Left", "Right" or "Both".
+    pub side: String,
+    /// Parameter name.
+    pub quantity: String,
+    /// Unit.
+    pub unit: String,
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation.
+    pub sd: f64,
+    /// Number of cycles with a value.
+    pub n: usize,
+}
+
+/// Everything [`analyze_trial`] finds.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GaitReport {
+    /// Vertical axis used (0 x, 1 y, 2 z).
+    pub vertical_axis: usize,
+    /// Unit direction of progression.
+    pub direction: [f64; 3],
+    /// Pelvis markers used.
+    pub pelvis_markers: Vec<String>,
+    /// Events of the left foot [s from the first frame].
+    pub left: FootEvents,
+    /// Events of the right foot.
+    pub right: FootEvents,
+    /// Kinematic (Zeni) events of the left foot, before plate events replaced any.
+    pub left_kinematic: FootEvents,
+    /// Kinematic events of the right foot.
+    pub right_kinematic: FootEvents,
+    /// Plate contacts.
+    pub plate_contacts: Vec<PlateContactReport>,
+    /// Cycles of both sides.
+    pub cycles: Vec<Cycle>,
+    /// Spatio-temporal parameters per cycle.
+    pub parameters: Vec<CycleParameters>,
+    /// Mean ± SD per side and both sides.
+    pub summary: Vec<SummaryRow>,
+    /// Things the user should know (gaps left, plates unassigned, too few cycles).
+    pub warnings: Vec<String>,
+}
+
+fn find_label(trial: &Trial, label: &str) -> Option<usize> {
+    let m = &trial.markers;
+    m.index_of(label).or_else(|| {
+        m.labels.iter().position(|l| {
+            let short = l.rsplit(':').next().unwrap_or(l);
+            short.trim().eq_ignore_ascii_case(label)
+        })
+    })
+}
+
+/// Marker trajectory in metres, gaps filled up to `max_gap`, filtered when complete.
+fn trajectory(
+    trial: &Trial,
+    index: usize,
+    opts: &GaitOptions,
+    filter: &mut Option<ZeroLag>,
+    warnings: &mut Vec<String>,
+) -> Vec<[f64; 3]> {
+    let n = trial.markers.n_frames;
+    let scale = trial.to_metres();
+    let label = trial.markers.labels.get(index).cloned().unwrap_or_default();
+    let mut axes: Vec<Vec<f64>> = (0..3)
+        .map(|a| {
+            (0..n)
+                .map(|f| {
+                    let i = (f * trial.markers.n_markers() + index) * 3 + a;
+                    trial.markers.xyz.get(i).map_or(f64::NAN, |v| v * scale)
+                })
+                .collect()
+        })
+        .collect();
+    for (a, x) in axes.iter_mut().enumerate() {
+        if let Ok(r) = fill_gaps(x, opts.max_gap_frames)
+            && r.missing() > 0
+            && a == 0
+        {
+            warnings.push(format!(
+                "marker {label}: {} frames missing after filling gaps up to {} frames",
+                r.missing(),
+                opts.max_gap_frames
+            ));
+        }
+        if let Some(f) = filter.as_mut()
+            && x.iter().all(|v| v.is_finite())
+            && f.filter_in_place(x).is_err()
+            && a == 0
+        {
+            warnings.push(format!("marker {label}: too few frames to filter; used unfiltered"));
+        }
+    }
+    (0..n).map(|f| [axes[0][f], axes[1][f], axes[2][f]]).collect()
+}
+
+/// Analyses the gait of `trial` (see the module doc). Plates are optional; without them, or
+/// when none is assigned, the events are kinematic.
+pub fn analyze_trial(
+    trial: &Trial,
+    plates: &[PlateSignal],
+    opts: &GaitOptions,
+) -> Result<GaitReport, GaitError> {
+    let rate = trial.rate_hz;
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err(GaitError::InvalidInput {
+            what: format!("frame rate {rate} Hz"),
+            hint: "the trial has no valid frame rate".into(),
+        });
+    }
+    let mut warnings = Vec::new();
+    let mut filter = match opts.lowpass_hz {
+        Some(fc) => Some(ZeroLag::lowpass(4, fc, rate).map_err(|e| GaitError::InvalidInput {
+            what: format!("low-pass cut-off {fc} Hz at {rate} Hz"),
+            hint: e.to_string(),
+        })?),
+        None => None,
+    };
+    let need = |label: &str, wanted: &str, option: &str| {
+        find_label(trial, label).ok_or_else(|| GaitError::MissingMarker {
+            wanted: wanted.into(),
+            tried: label.into(),
+            option: option.into(),
+        })
+    };
+    let heel_idx =
+        [need(&opts.heel[0], "left heel", "heel")?, need(&opts.heel[1], "right heel", "heel")?];
+    let toe_idx = [need(&opts.toe[0], "left toe", "toe")?, need(&opts.toe[1], "right toe", "toe")?];
+    let Some((pelvis_labels, pelvis_idx)) = opts.pelvis.iter().find_map(|group| {
+        let idx: Option<Vec<usize>> = group.iter().map(|l| find_label(trial, l)).collect();
+        idx.filter(|v| !v.is_empty()).map(|v| (group.clone(), v))
+    }) else {
+        return Err(GaitError::MissingMarker {
+            wanted: "pelvis".into(),
+            tried: opts.pelvis.iter().map(|g| g.join("+")).collect::<Vec<_>>().join(", "),
+            option: "pelvis".into(),
+        });
+    };
+    let heel: Vec<Vec<[f64; 3]>> =
+        heel_idx.iter().map(|&i| trajectory(trial, i, opts, &mut filter, &mut warnings)).collect();
+    let toe: Vec<Vec<[f64; 3]>> =
+        toe_idx.iter().map(|&i| trajectory(trial, i, opts, &mut filter, &mut warnings)).collect();
+    let pel_parts: Vec<Vec<[f64; 3]>> = pelvis_idx
+        .iter()
+        .map(|&i| trajectory(trial, i, opts, &mut filter, &mut warnings))
+        .collect();
+    let n = trial.markers.n_frames;
+    let pelvis: Vec<[f64; 3]> = (0..n)
+        .map(|f| {
+            let mut p = [0.0; 3];
+            for part in &pel_parts {
+                for a in 0..3 {
+                    p[a] += part[f][a] / pel_parts.len() as f64;
+                }
+            }
+            p
+        })
+        .collect();
+    let vertical = match opts.vertical {
+        Some(v) if v < 3 => v,
+        Some(v) => {
+            return Err(GaitError::InvalidInput {
+                what: format!("vertical axis {v}"),
+                hint: "0, 1 or 2".into(),
+            });
+        }
+        None => {
+            // The axis with the largest mean |pelvis − heel| (the pelvis is ~0.9 m above the heels).
+            let mut sum = [0.0f64; 3];
+            for f in 0..n {
+                for a in 0..3 {
+                    let d = pelvis[f][a] - 0.5 * (heel[0][f][a] + heel[1][f][a]);
+                    if d.is_finite() {
+                        sum[a] += d;
+                    }
+                }
+            }
+            (0..3).max_by(|&a, &b| sum[a].abs().total_cmp(&sum[b].abs())).unwrap_or(1)
+        }
+    };
+    // Overground: the pelvis travels; treadmill: it stays, and the feet give the direction.
+    let (direction, treadmill) = match progression_direction(&pelvis, vertical) {
+        Ok(d) if travelled(&pelvis, vertical) > 0.5 => (d, false),
+        _ => (
+            progression_direction_from_feet(
+                &pelvis,
+                [&heel[0], &heel[1]],
+                [&toe[0], &toe[1]],
+                vertical,
+            )?,
+            true,
+        ),
+    };
+    if treadmill {
+        warnings.push("the pelvis travels less than 0.5 m: treated as treadmill walking (direction from the feet; stride lengths are relative to the belt)".into());
+    }
+    let kin: Vec<FootEvents> = (0..2)
+        .map(|s| {
+            zeni_events(&heel[s], &toe[s], &pelvis, rate, direction, opts.min_event_interval_s)
+        })
+        .collect::<Result<_, _>>()?;
+    let mut events = kin.clone();
+
+    // Plate events, assigned to the nearest heel/toe midpoint over the contact.
+    let mut plate_reports = Vec::new();
+    let horizontal = |p: [f64; 3]| {
+        let axes: Vec<usize> = (0..3).filter(|&a| a != vertical).collect();
+        [p[axes[0]], p[axes[1]]]
+    };
+    for plate in plates {
+        for c in contacts(&plate.fz, plate.rate_hz, opts.threshold_n, 0.1)? {
+            let (mut sum, mut cnt) = ([0.0; 3], 0usize);
+            for p in plate.cop.get(c.on_sample..c.off_sample).unwrap_or(&[]) {
+                if p.iter().all(|v| v.is_finite()) {
+                    (0..3).for_each(|a| sum[a] += p[a]);
+                    cnt += 1;
+                }
+            }
+            let t0 = c.on_sample as f64 / plate.rate_hz;
+            let t1 = c.off_sample as f64 / plate.rate_hz;
+            let foot = |s: usize| {
+                let (mut acc, mut k) = ([0.0; 3], 0usize);
+                let f0 = (t0 * rate).round() as usize;
+                let f1 = ((t1 * rate).round() as usize).min(n);
+                for f in f0..f1 {
+                    let m = [0, 1, 2].map(|a| 0.5 * (heel[s][f][a] + toe[s][f][a]));
+                    if m.iter().all(|v| v.is_finite()) {
+                        (0..3).for_each(|a| acc[a] += m[a]);
+                        k += 1;
+                    }
+                }
+                (k > 0).then(|| horizontal(acc.map(|v| v / k as f64)))
+            };
+            let assignment = if cnt == 0 {
+                Assignment::Unassigned("no valid centre of pressure during the contact".into())
+            } else {
+                assign_foot(
+                    horizontal(sum.map(|v| v / cnt as f64)),
+                    foot(0),
+                    foot(1),
+                    opts.max_foot_distance_m,
+                    0.05,
+                )
+            };
+            let mut report = PlateContactReport {
+                plate: plate.number,
+                strike_s: c.strike_time,
+                off_s: c.off_time,
+                assignment: assignment.clone(),
+                strike_minus_kinematic_s: None,
+                off_minus_kinematic_s: None,
+            };
+            if let Assignment::Foot(side) = assignment {
+                let s = if side == Side::Left { 0 } else { 1 };
+                let nearest = |times: &[f64], t: f64| {
+                    times
+                        .iter()
+                        .copied()
+                        .min_by(|a, b| (a - t).abs().total_cmp(&(b - t).abs()))
+                        .filter(|k| (k - t).abs() <= opts.merge_window_s)
+                };
+                if let Some(t) = c.strike_time {
+                    report.strike_minus_kinematic_s =
+                        nearest(&kin[s].foot_strikes, t).map(|k| t - k);
+                    replace_or_insert(&mut events[s].foot_strikes, t, opts.merge_window_s);
+                }
+                if let Some(t) = c.off_time {
+                    report.off_minus_kinematic_s = nearest(&kin[s].foot_offs, t).map(|k| t - k);
+                    replace_or_insert(&mut events[s].foot_offs, t, opts.merge_window_s);
+                }
+            } else if let Assignment::Unassigned(why) = &assignment {
+                warnings.push(format!(
+                    "plate {} contact at {:.3} s not assigned: {why}",
+                    plate.number, t0
+                ));
+            }
+            plate_reports.push(report);
+        }
+    }
+
+    let mut all_cycles = Vec::new();
+    let mut params = Vec::new();
+    for (s, side) in [(0usize, Side::Left), (1, Side::Right)] {
+        let cyc = cycles(side, &events[s], &events[1 - s], opts.max_stride_s);
+        for c in &cyc {
+            let own = Trajectory { positions: &heel[s], rate_hz: rate };
+            let other = Trajectory { positions: &heel[1 - s], rate_hz: rate };
+            params.push(cycle_parameters(c, own, other, direction, vertical)?);
+        }
+        all_cycles.extend(cyc);
+    }
+    if params.is_empty() {
+        warnings
+            .push("no complete gait cycle (two foot strikes of the same foot) in the trial".into());
+    }
+    let summary = summarize(&params);
+    let [left, right] = [events[0].clone(), events[1].clone()];
+    let [left_kinematic, right_kinematic] = [kin[0].clone(), kin[1].clone()];
+    Ok(GaitReport {
+        vertical_axis: vertical,
+        direction,
+        pelvis_markers: pelvis_labels,
+        left,
+        right,
+        left_kinematic,
+        right_kinematic,
+        plate_contacts: plate_reports,
+        cycles: all_cycles,
+        parameters: params,
+        summary,
+        warnings,
+    })
+}
+
+/// Horizontal distance between the first and last valid pelvis positions [m].
+fn travelled(pelvis: &[[f64; 3]], vertical: usize) -> f64 {
+    let valid = |p: &&[f64; 3]| p.iter().all(|v| v.is_finite());
+    match (pelvis.iter().find(valid), pelvis.iter().rev().find(valid)) {
+        (Some(a), Some(b)) => {
+            (0..3).filter(|&i| i != vertical).map(|i| (b[i] - a[i]).powi(2)).sum::<f64>().sqrt()
+        }
+        _ => 0.0,
+    }
+}
+
+fn replace_or_insert(times: &mut Vec<f64>, t: f64, window: f64) {
+    if let Some(i) = times.iter().position(|k| (k - t).abs() <= window) {
+        times[i] = t; // ok: i from position()
+    } else {
+        times.push(t);
+        times.sort_by(f64::total_cmp);
+    }
+}
+
+fn summarize(params: &[CycleParameters]) -> Vec<SummaryRow> {
+    type Getter = fn(&CycleParameters) -> Option<f64>;
+    let quantities: [(&str, &str, Getter); 10] = [
+        ("stride_time", "s", |p| Some(p.stride_time_s)),
+        ("cadence", "steps/min", |p| Some(p.cadence_steps_per_min)),
+        ("stride_length", "m", |p| p.stride_length_m),
+        ("step_length", "m", |p| p.step_length_m),
+        ("speed", "m/s", |p| p.speed_m_per_s),
+        ("stance", "% cycle", |p| p.stance_pct),
+        ("swing", "% cycle", |p| p.swing_pct),
+        ("double_support", "% cycle", |p| p.double_support_pct),
+        ("single_support", "% cycle", |p| p.single_support_pct),
+        ("base_width", "m", |p| p.base_width_m),
+    ];
+    let mut rows = Vec::new();
+    for side in ["Left", "Right", "Both"] {
+        let chosen: Vec<&CycleParameters> =
+            params.iter().filter(|p| side == "Both" || p.side.name() == side).collect();
+        for (name, unit, get) in quantities.iter() {
+            let vals: Vec<Option<f64>> = chosen.iter().map(|p| get(p)).collect();
+            let n = vals.iter().flatten().count();
+            if let Some((mean, sd)) = mean_sd(vals) {
+                rows.push(SummaryRow {
+                    side: side.into(),
+                    quantity: name.to_string(),
+                    unit: unit.to_string(),
+                    mean,
+                    sd,
+                    n,
+                });
+            }
+        }
+    }
+    rows
+}
