@@ -20,12 +20,15 @@ struct Cli {
 enum Command {
     /// Run each capability on built-in data and print a summary.
     Demo(commands::demo::Args),
+    /// Gait events, cycles and spatio-temporal parameters of a trial.
+    Gait(commands::gait::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
+        Command::Gait(a) => commands::gait::run(a),
     };
     std::process::exit(exit::code(result));
 }

@@ -293,7 +293,7 @@ pub fn analyze_trial(
         ),
     };
     if treadmill {
-        warnings.push("the pelvis travels less than 0.5 m: treated as treadmill walking (direction from the feet; stride lengths are relative to the belt)".into());
+        warnings.push("the pelvis travels less than 0.5 m: treated as treadmill walking (direction of progression from the feet)".into());
     }
     let kin: Vec<FootEvents> = (0..2)
         .map(|s| {
@@ -390,6 +390,17 @@ pub fn analyze_trial(
         }
         all_cycles.extend(cyc);
     }
+    if treadmill {
+        belt_correction(
+            &mut params,
+            &all_cycles,
+            [&heel[0], &heel[1]],
+            [&toe[0], &toe[1]],
+            direction,
+            rate,
+            &mut warnings,
+        );
+    }
     if params.is_empty() {
         warnings
             .push("no complete gait cycle (two foot strikes of the same foot) in the trial".into());
@@ -411,6 +422,41 @@ pub fn analyze_trial(
         summary,
         warnings,
     })
+}
+
+/// Treadmill: the belt carries the stance foot backwards, so a stride measured in the lab is
+/// short by the belt travel. The belt speed is the backward speed of the heel–toe midpoint over
+/// the middle third of stance (foot flat); stride length += v_belt T and speed = length / T.
+fn belt_correction(
+    params: &mut [CycleParameters],
+    cycles: &[Cycle],
+    heel: [&[[f64; 3]]; 2],
+    toe: [&[[f64; 3]]; 2],
+    d: [f64; 3],
+    rate: f64,
+    warnings: &mut Vec<String>,
+) {
+    let mut speeds = Vec::new();
+    for (p, c) in params.iter_mut().zip(cycles) {
+        let s = if c.side == Side::Left { 0 } else { 1 };
+        let Some(fo) = c.foot_off else { continue };
+        let (t0, t1) = (c.start + (fo - c.start) / 3.0, c.start + 2.0 * (fo - c.start) / 3.0);
+        let at = |t: f64| {
+            let h = Trajectory { positions: heel[s], rate_hz: rate }.at(t)?;
+            let o = Trajectory { positions: toe[s], rate_hz: rate }.at(t)?;
+            Some((0..3).map(|a| 0.5 * (h[a] + o[a]) * d[a]).sum::<f64>())
+        };
+        let (Some(x0), Some(x1)) = (at(t0), at(t1)) else { continue };
+        let v_belt = -(x1 - x0) / (t1 - t0);
+        if let Some(l) = p.stride_length_m.as_mut() {
+            *l += v_belt * p.stride_time_s;
+            p.speed_m_per_s = Some(*l / p.stride_time_s);
+        }
+        speeds.push(v_belt);
+    }
+    if let Some((m, sd)) = mean_sd(speeds.iter().map(|v| Some(*v))) {
+        warnings.push(format!("belt speed estimated from the stance foot: {m:.3} ± {sd:.3} m/s; stride length and speed include it"));
+    }
 }
 
 /// Horizontal distance between the first and last valid pelvis positions [m].

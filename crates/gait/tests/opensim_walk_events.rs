@@ -79,4 +79,18 @@ fn opensim_walk_plate_and_kinematic_events() {
         }
     }
     assert!(compared >= 1);
+    // Treadmill: with the belt travel added, a stride is about the sum of the two steps within
+    // it; the sum is shorter by the forward travel of the trailing heel during heel rise (the
+    // step is measured at the leading foot's strike, when the trailing heel is already up),
+    // a few centimetres.
+    let both =
+        |q: &str| report.summary.iter().find(|r| r.side == "Both" && r.quantity == q).unwrap().mean;
+    eprintln!(
+        "stride {:.3} m, step {:.3} m, speed {:.3} m/s",
+        both("stride_length"),
+        both("step_length"),
+        both("speed")
+    );
+    let gap = both("stride_length") - 2.0 * both("step_length");
+    assert!((0.0..0.1).contains(&gap), "stride − 2 steps = {gap:.3} m");
 }

@@ -1,0 +1,229 @@
+//! `exodyn gait TRIAL`: gait events (force plates where given, kinematic otherwise), cycles and
+//! spatio-temporal parameters, written as JSON (everything) or CSV (one row per cycle, with a
+//! JSON provenance sidecar).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use exodyn_gait::trial_analysis::{GaitOptions, GaitReport, PlateSignal, analyze_trial};
+use exodyn_report::{Provenance, write_atomic};
+
+use crate::exit::UsageError;
+
+/// Arguments of `exodyn gait`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Marker trial (.trc; .c3d once the C3D reader is in this build).
+    pub trial: PathBuf,
+    /// Ground reactions as an OpenSim .mot/.sto (columns `<prefix>vx..vz`, `<prefix>px..pz`,
+    /// e.g. `ground_force_` and `1_ground_force_`), lab frame of the trial, N and m.
+    #[arg(long)]
+    pub grf: Option<PathBuf>,
+    /// Heel markers: LEFT,RIGHT.
+    #[arg(long, value_delimiter = ',', default_value = "LHEE,RHEE")]
+    pub heel: Vec<String>,
+    /// Toe markers: LEFT,RIGHT.
+    #[arg(long, value_delimiter = ',', default_value = "LTOE,RTOE")]
+    pub toe: Vec<String>,
+    /// Pelvis markers (their mean is the reference). Default: SACR, else LPSI+RPSI, else LASI+RASI.
+    #[arg(long, value_delimiter = ',')]
+    pub pelvis: Option<Vec<String>>,
+    /// Vertical lab axis: x, y or z. Default: found from the markers.
+    #[arg(long)]
+    pub vertical: Option<String>,
+    /// Marker low-pass cut-off [Hz] (4th-order zero-lag Butterworth); 0 = no filtering.
+    #[arg(long, default_value_t = 6.0)]
+    pub lowpass_hz: f64,
+    /// Force-plate contact threshold [N].
+    #[arg(long, default_value_t = 20.0)]
+    pub threshold_n: f64,
+    /// Output file: .json (events, cycles, parameters, summary) or .csv (one row per cycle).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Replace existing output files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Plate signals from an OpenSim GRF table: one plate per prefix with `vx`…`pz` columns.
+fn plates_from_table(path: &Path, vertical: usize) -> anyhow::Result<Vec<PlateSignal>> {
+    let t = exodyn_mocap::io::read_table(path)
+        .with_context(|| format!("reading ground reactions {}", path.display()))?;
+    let n = t.n_rows();
+    if n < 2 {
+        bail!("{}: fewer than 2 rows of ground reactions", path.display());
+    }
+    let (t0, t1) = (t.time[0], t.time[n - 1]);
+    let rate = (n - 1) as f64 / (t1 - t0);
+    if !(rate.is_finite() && rate > 0.0) {
+        bail!("{}: time column does not increase ({t0} to {t1} s)", path.display());
+    }
+    let axis = ["x", "y", "z"][vertical];
+    let mut plates = Vec::new();
+    for c in &t.columns {
+        let Some(prefix) = c.strip_suffix("vx") else { continue };
+        let get = |s: &str| t.column_by_name(&format!("{prefix}{s}"));
+        let (Some(fv), Some(px), Some(py), Some(pz)) =
+            (get(&format!("v{axis}")), get("px"), get("py"), get("pz"))
+        else {
+            continue;
+        };
+        plates.push(PlateSignal {
+            number: plates.len() + 1,
+            rate_hz: rate,
+            fz: fv,
+            cop: (0..n).map(|i| [px[i], py[i], pz[i]]).collect(),
+        });
+    }
+    if plates.is_empty() {
+        bail!(
+            "{}: no force columns found (expected <prefix>vx, <prefix>v{axis}, <prefix>px, <prefix>py, <prefix>pz, as OpenSim writes them)",
+            path.display()
+        );
+    }
+    Ok(plates)
+}
+
+fn axis_index(text: &str) -> anyhow::Result<usize> {
+    match text.to_ascii_lowercase().as_str() {
+        "x" | "0" => Ok(0),
+        "y" | "1" => Ok(1),
+        "z" | "2" => Ok(2),
+        other => Err(UsageError(format!("--vertical {other}: give x, y or z")).into()),
+    }
+}
+
+/// Runs the analysis; shared with `exodyn analyze`.
+pub fn analyze(args: &Args) -> anyhow::Result<(GaitReport, GaitOptions, Provenance)> {
+    for (name, v) in [("--heel", &args.heel), ("--toe", &args.toe)] {
+        if v.len() != 2 {
+            return Err(
+                UsageError(format!("{name} {}: give two labels, LEFT,RIGHT", v.join(","))).into()
+            );
+        }
+    }
+    let trial = exodyn_mocap::io::read_trial(&args.trial)
+        .with_context(|| format!("reading trial {}", args.trial.display()))?;
+    let mut opts = GaitOptions {
+        heel: [args.heel[0].clone(), args.heel[1].clone()],
+        toe: [args.toe[0].clone(), args.toe[1].clone()],
+        lowpass_hz: (args.lowpass_hz > 0.0).then_some(args.lowpass_hz),
+        threshold_n: args.threshold_n,
+        vertical: args.vertical.as_deref().map(axis_index).transpose()?,
+        ..GaitOptions::default()
+    };
+    if let Some(p) = &args.pelvis {
+        opts.pelvis = vec![p.clone()];
+    }
+    // The vertical axis decides which GRF column is vertical: find it first without plates.
+    let first = analyze_trial(&trial, &[], &opts)
+        .with_context(|| format!("analysing {}", args.trial.display()))?;
+    let mut report = first;
+    if let Some(grf) = &args.grf {
+        let plates = plates_from_table(grf, report.vertical_axis)?;
+        let with = GaitOptions { vertical: Some(report.vertical_axis), ..opts.clone() };
+        report = analyze_trial(&trial, &plates, &with).with_context(|| {
+            format!("analysing {} with {}", args.trial.display(), grf.display())
+        })?;
+    } else if !trial.force_plates.is_empty() {
+        report.warnings.push(format!(
+            "the trial has {} force plate(s) but this build cannot compute plate forces from it yet; events are kinematic (give --grf)",
+            trial.force_plates.len()
+        ));
+    }
+    let mut prov = Provenance::for_this_run()
+        .unit("time", "s")
+        .unit("length", "m")
+        .unit("speed", "m/s")
+        .unit("cadence", "steps/min")
+        .unit("phases", "% gait cycle")
+        .setting(
+            "marker_lowpass",
+            opts.lowpass_hz
+                .map_or("none".to_string(), |f| format!("4th-order zero-lag Butterworth {f} Hz")),
+        )
+        .setting("max_gap_frames", opts.max_gap_frames)
+        .setting("plate_threshold_N", opts.threshold_n)
+        .setting("kinematic_events", "Zeni et al. 2008 (heel max / toe min relative to the pelvis)")
+        .convention("times are seconds from the first frame of the trial")
+        .convention("gait cycle: foot strike to the next foot strike of the same foot");
+    prov.add_input(&args.trial)?;
+    if let Some(g) = &args.grf {
+        prov.add_input(g)?;
+    }
+    Ok((report, opts, prov))
+}
+
+fn csv_rows(report: &GaitReport) -> String {
+    let mut s = String::from(
+        "side,start_s,stride_time_s,cadence_steps_per_min,stride_length_m,step_length_m,speed_m_per_s,stance_pct,swing_pct,double_support_pct,single_support_pct,base_width_m\n",
+    );
+    let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
+    for p in &report.parameters {
+        s.push_str(&format!(
+            "{},{:.6},{:.6},{:.4},{},{},{},{},{},{},{},{}\n",
+            p.side.name(),
+            p.start_s,
+            p.stride_time_s,
+            p.cadence_steps_per_min,
+            o(p.stride_length_m),
+            o(p.step_length_m),
+            o(p.speed_m_per_s),
+            o(p.stance_pct),
+            o(p.swing_pct),
+            o(p.double_support_pct),
+            o(p.single_support_pct),
+            o(p.base_width_m)
+        ));
+    }
+    s
+}
+
+/// Human-readable summary lines.
+pub fn summary_text(report: &GaitReport) -> String {
+    let mut s = format!(
+        "events: left {} strikes / {} offs, right {} strikes / {} offs; {} plate contact(s); {} cycle(s)\n",
+        report.left.foot_strikes.len(),
+        report.left.foot_offs.len(),
+        report.right.foot_strikes.len(),
+        report.right.foot_offs.len(),
+        report.plate_contacts.len(),
+        report.parameters.len()
+    );
+    for r in report.summary.iter().filter(|r| r.side == "Both") {
+        s.push_str(&format!(
+            "  {:<15} {:>9.3} ± {:<7.3} {} (n = {})\n",
+            r.quantity, r.mean, r.sd, r.unit, r.n
+        ));
+    }
+    for w in &report.warnings {
+        s.push_str(&format!("warning: {w}\n"));
+    }
+    s
+}
+
+/// Runs `exodyn gait`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let ext = args
+        .output
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    if ext != "json" && ext != "csv" {
+        return Err(
+            UsageError(format!("-o {}: give a .json or .csv file", args.output.display())).into()
+        );
+    }
+    let (report, _opts, prov) = analyze(&args)?;
+    if ext == "json" {
+        let doc = serde_json::json!({ "provenance": prov, "gait": report });
+        write_atomic(&args.output, serde_json::to_string_pretty(&doc)?.as_bytes(), args.force)?;
+    } else {
+        write_atomic(&args.output, csv_rows(&report).as_bytes(), args.force)?;
+        let sidecar = PathBuf::from(format!("{}.json", args.output.display()));
+        write_atomic(&sidecar, prov.to_json().as_bytes(), args.force)?;
+    }
+    print!("{}", summary_text(&report));
+    println!("wrote {}", args.output.display());
+    Ok(())
+}
