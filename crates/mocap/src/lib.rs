@@ -3,7 +3,9 @@
 //! Units are converted once, here at the I/O edge: a [`Trial`] read from a file keeps the
 //! file's units in [`Trial::point_units`] and [`Trial::to_metres`] gives SI coordinates.
 
+pub mod c3d;
 pub mod csv;
+pub mod forceplate;
 pub mod io;
 pub mod sto;
 pub mod trc;
