@@ -72,10 +72,11 @@ fn gait_json_with_plates_and_csv_without() {
 fn gait_errors_are_messages_not_panics() {
     let Some(dir) = exodyn_testdata::require("opensim-gait2354") else { return };
     let out = tmp("err");
-    // Default Plug-in-Gait labels are not in this trial: exit 1, names the marker and the option.
+    // A label that is not in the trial: exit 1, names the marker and the option.
     let r = exodyn()
         .arg("gait")
         .arg(dir.join("subject01_walk1.trc"))
+        .args(["--heel", "LHEE,RHEE"])
         .arg("-o")
         .arg(out.join("a.json"))
         .output()

@@ -21,10 +21,10 @@ use crate::{FootEvents, GaitError, Side};
 /// Plug-in-Gait marker names.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GaitOptions {
-    /// Heel marker labels, left then right.
-    pub heel: [String; 2],
-    /// Toe marker labels, left then right.
-    pub toe: [String; 2],
+    /// Heel marker labels to try, left then right (the first present is used).
+    pub heel: [Vec<String>; 2],
+    /// Toe marker labels to try, left then right.
+    pub toe: [Vec<String>; 2],
     /// Pelvis reference: the mean of the first of these groups whose markers are all present.
     pub pelvis: Vec<Vec<String>>,
     /// Vertical lab axis (0, 1, 2); `None`: the axis along which the pelvis is farthest from
@@ -50,9 +50,22 @@ impl Default for GaitOptions {
     fn default() -> Self {
         let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
         GaitOptions {
-            heel: ["LHEE".into(), "RHEE".into()],
-            toe: ["LTOE".into(), "RTOE".into()],
-            pelvis: vec![s(&["SACR"]), s(&["LPSI", "RPSI"]), s(&["LASI", "RASI"])],
+            // Plug-in Gait, Helen Hayes / Cortex, calcaneus sets, OpenSim example names.
+            heel: [
+                s(&["LHEE", "LCAL", "L.Heel", "LHeel"]),
+                s(&["RHEE", "RCAL", "R.Heel", "RHeel"]),
+            ],
+            toe: [
+                s(&["LTOE", "L.TO", "L.Toe.Tip", "LToe"]),
+                s(&["RTOE", "R.TO", "R.Toe.Tip", "RToe"]),
+            ],
+            pelvis: vec![
+                s(&["SACR"]),
+                s(&["VSAC"]),
+                s(&["V.Sacral"]),
+                s(&["LPSI", "RPSI"]),
+                s(&["LASI", "RASI"]),
+            ],
             vertical: None,
             lowpass_hz: Some(6.0),
             max_gap_frames: exodyn_signal::DEFAULT_MAX_GAP,
@@ -142,6 +155,36 @@ pub struct GaitReport {
     pub warnings: Vec<String>,
 }
 
+/// Plate signals from the trial's own force platforms (C3D FORCE_PLATFORM group), through the
+/// mocap force-plate processing: the force component along each plate's normal (as a
+/// magnitude, so the contact test does not depend on the plate's sign convention) and the
+/// centre of pressure in the lab [m]. Returns the processing's warnings too.
+pub fn plate_signals(
+    trial: &Trial,
+    threshold_n: f64,
+) -> Result<(Vec<PlateSignal>, Vec<String>), exodyn_mocap::forceplate::PlateError> {
+    let opts = exodyn_mocap::forceplate::PlateOptions { threshold_n, ..Default::default() };
+    let (loads, warnings) = exodyn_mocap::forceplate::all_plate_loads(trial, &opts)?;
+    let plates = loads
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            let n = l.axes[2];
+            PlateSignal {
+                number: k + 1,
+                rate_hz: l.rate_hz,
+                fz: l
+                    .force_n
+                    .iter()
+                    .map(|f| (f[0] * n[0] + f[1] * n[1] + f[2] * n[2]).abs())
+                    .collect(),
+                cop: l.cop_m.clone(),
+            }
+        })
+        .collect();
+    Ok((plates, warnings))
+}
+
 fn find_label(trial: &Trial, label: &str) -> Option<usize> {
     let m = &trial.markers;
     m.index_of(label).or_else(|| {
@@ -217,10 +260,10 @@ pub fn analyze_trial(
         })?),
         None => None,
     };
-    let need = |label: &str, wanted: &str, option: &str| {
-        find_label(trial, label).ok_or_else(|| GaitError::MissingMarker {
+    let need = |labels: &[String], wanted: &str, option: &str| {
+        labels.iter().find_map(|l| find_label(trial, l)).ok_or_else(|| GaitError::MissingMarker {
             wanted: wanted.into(),
-            tried: label.into(),
+            tried: labels.join(", "),
             option: option.into(),
         })
     };
@@ -310,35 +353,44 @@ pub fn analyze_trial(
     };
     for plate in plates {
         for c in contacts(&plate.fz, plate.rate_hz, opts.threshold_n, 0.1)? {
-            let (mut sum, mut cnt) = ([0.0; 3], 0usize);
-            for p in plate.cop.get(c.on_sample..c.off_sample).unwrap_or(&[]) {
-                if p.iter().all(|v| v.is_finite()) {
-                    (0..3).for_each(|a| sum[a] += p[a]);
+            // Assign on the first 20 % of the contact (loading response): the other foot is
+            // then a step away, whereas averaged over stance the swing foot passes the plate.
+            let t0 = c.on_sample as f64 / plate.rate_hz;
+            let t1 = c.off_sample as f64 / plate.rate_hz;
+            let t_end = t0 + 0.2 * (t1 - t0);
+            let (f0, f1) = (
+                (t0 * rate).ceil() as usize,
+                ((t_end * rate).floor() as usize).min(n.saturating_sub(1)),
+            );
+            let (mut dist, mut cnt) = ([0.0f64; 2], 0usize);
+            for f in f0..=f1.max(f0) {
+                let k = ((f as f64 / rate) * plate.rate_hz).round() as usize;
+                let Some(cop) = plate.cop.get(k).filter(|p| p.iter().all(|v| v.is_finite())) else {
+                    continue;
+                };
+                let cop = horizontal(*cop);
+                let d: Vec<f64> = (0..2)
+                    .map(|s| match (heel[s].get(f), toe[s].get(f)) {
+                        (Some(h), Some(t)) => segment_distance(cop, horizontal(*h), horizontal(*t)),
+                        _ => f64::NAN,
+                    })
+                    .collect();
+                if d.iter().all(|v| v.is_finite()) {
+                    dist[0] += d[0];
+                    dist[1] += d[1];
                     cnt += 1;
                 }
             }
-            let t0 = c.on_sample as f64 / plate.rate_hz;
-            let t1 = c.off_sample as f64 / plate.rate_hz;
-            let foot = |s: usize| {
-                let (mut acc, mut k) = ([0.0; 3], 0usize);
-                let f0 = (t0 * rate).round() as usize;
-                let f1 = ((t1 * rate).round() as usize).min(n);
-                for f in f0..f1 {
-                    let m = [0, 1, 2].map(|a| 0.5 * (heel[s][f][a] + toe[s][f][a]));
-                    if m.iter().all(|v| v.is_finite()) {
-                        (0..3).for_each(|a| acc[a] += m[a]);
-                        k += 1;
-                    }
-                }
-                (k > 0).then(|| horizontal(acc.map(|v| v / k as f64)))
-            };
             let assignment = if cnt == 0 {
-                Assignment::Unassigned("no valid centre of pressure during the contact".into())
+                Assignment::Unassigned("no frame with both the centre of pressure and all foot markers at the start of the contact".into())
             } else {
+                // Distances to each foot's heel–toe segment: pass them as points at that
+                // distance from the centre of pressure.
+                let (dl, dr) = (dist[0] / cnt as f64, dist[1] / cnt as f64);
                 assign_foot(
-                    horizontal(sum.map(|v| v / cnt as f64)),
-                    foot(0),
-                    foot(1),
+                    [0.0, 0.0],
+                    Some([dl, 0.0]),
+                    Some([dr, 0.0]),
                     opts.max_foot_distance_m,
                     0.05,
                 )
@@ -422,6 +474,15 @@ pub fn analyze_trial(
         summary,
         warnings,
     })
+}
+
+/// Horizontal distance from `p` to the segment `a`–`b`.
+fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let ab = [b[0] - a[0], b[1] - a[1]];
+    let ap = [p[0] - a[0], p[1] - a[1]];
+    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+    let u = if len2 > 0.0 { ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    (ap[0] - u * ab[0]).hypot(ap[1] - u * ab[1])
 }
 
 /// Treadmill: the belt carries the stance foot backwards, so a stride measured in the lab is

@@ -37,8 +37,8 @@ fn opensim_walk_plate_and_kinematic_events() {
     };
     let plates = [plate(1, ""), plate(2, "1_")];
     let opts = GaitOptions {
-        heel: ["L.Heel".into(), "R.Heel".into()],
-        toe: ["L.Toe.Tip".into(), "R.Toe.Tip".into()],
+        heel: [vec!["L.Heel".into()], vec!["R.Heel".into()]],
+        toe: [vec!["L.Toe.Tip".into()], vec!["R.Toe.Tip".into()]],
         pelvis: vec![vec!["V.Sacral".into()]],
         ..GaitOptions::default()
     };

@@ -19,13 +19,13 @@ pub struct Args {
     /// e.g. `ground_force_` and `1_ground_force_`), lab frame of the trial, N and m.
     #[arg(long)]
     pub grf: Option<PathBuf>,
-    /// Heel markers: LEFT,RIGHT.
-    #[arg(long, value_delimiter = ',', default_value = "LHEE,RHEE")]
-    pub heel: Vec<String>,
-    /// Toe markers: LEFT,RIGHT.
-    #[arg(long, value_delimiter = ',', default_value = "LTOE,RTOE")]
-    pub toe: Vec<String>,
-    /// Pelvis markers (their mean is the reference). Default: SACR, else LPSI+RPSI, else LASI+RASI.
+    /// Heel markers: LEFT,RIGHT. Default: the first present of LHEE/RHEE, LCAL/RCAL, L.Heel/R.Heel.
+    #[arg(long, value_delimiter = ',')]
+    pub heel: Option<Vec<String>>,
+    /// Toe markers: LEFT,RIGHT. Default: the first present of LTOE/RTOE, L.TO/R.TO, L.Toe.Tip/R.Toe.Tip.
+    #[arg(long, value_delimiter = ',')]
+    pub toe: Option<Vec<String>>,
+    /// Pelvis markers (their mean is the reference). Default: SACR, VSAC, V.Sacral, LPSI+RPSI, LASI+RASI.
     #[arg(long, value_delimiter = ',')]
     pub pelvis: Option<Vec<String>>,
     /// Vertical lab axis: x, y or z. Default: found from the markers.
@@ -84,6 +84,22 @@ fn plates_from_table(path: &Path, vertical: usize) -> anyhow::Result<Vec<PlateSi
     Ok(plates)
 }
 
+/// Reads a marker trial: C3D through the C3D reader, anything else through the text readers.
+pub fn read_any_trial(path: &Path) -> anyhow::Result<exodyn_mocap::Trial> {
+    let is_c3d = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    if is_c3d {
+        let f = exodyn_mocap::c3d::read_c3d(path)
+            .with_context(|| format!("reading trial {}", path.display()))?;
+        for w in &f.warnings {
+            eprintln!("warning: {}: {w}", path.display());
+        }
+        Ok(f.trial)
+    } else {
+        exodyn_mocap::io::read_trial(path)
+            .with_context(|| format!("reading trial {}", path.display()))
+    }
+}
+
 fn axis_index(text: &str) -> anyhow::Result<usize> {
     match text.to_ascii_lowercase().as_str() {
         "x" | "0" => Ok(0),
@@ -96,22 +112,27 @@ fn axis_index(text: &str) -> anyhow::Result<usize> {
 /// Runs the analysis; shared with `exodyn analyze`.
 pub fn analyze(args: &Args) -> anyhow::Result<(GaitReport, GaitOptions, Provenance)> {
     for (name, v) in [("--heel", &args.heel), ("--toe", &args.toe)] {
-        if v.len() != 2 {
+        if let Some(v) = v
+            && v.len() != 2
+        {
             return Err(
                 UsageError(format!("{name} {}: give two labels, LEFT,RIGHT", v.join(","))).into()
             );
         }
     }
-    let trial = exodyn_mocap::io::read_trial(&args.trial)
-        .with_context(|| format!("reading trial {}", args.trial.display()))?;
+    let trial = read_any_trial(&args.trial)?;
     let mut opts = GaitOptions {
-        heel: [args.heel[0].clone(), args.heel[1].clone()],
-        toe: [args.toe[0].clone(), args.toe[1].clone()],
         lowpass_hz: (args.lowpass_hz > 0.0).then_some(args.lowpass_hz),
         threshold_n: args.threshold_n,
         vertical: args.vertical.as_deref().map(axis_index).transpose()?,
         ..GaitOptions::default()
     };
+    if let Some(h) = &args.heel {
+        opts.heel = [vec![h[0].clone()], vec![h[1].clone()]];
+    }
+    if let Some(t) = &args.toe {
+        opts.toe = [vec![t[0].clone()], vec![t[1].clone()]];
+    }
     if let Some(p) = &args.pelvis {
         opts.pelvis = vec![p.clone()];
     }
@@ -126,10 +147,18 @@ pub fn analyze(args: &Args) -> anyhow::Result<(GaitReport, GaitOptions, Provenan
             format!("analysing {} with {}", args.trial.display(), grf.display())
         })?;
     } else if !trial.force_plates.is_empty() {
-        report.warnings.push(format!(
-            "the trial has {} force plate(s) but this build cannot compute plate forces from it yet; events are kinematic (give --grf)",
-            trial.force_plates.len()
-        ));
+        match exodyn_gait::trial_analysis::plate_signals(&trial, args.threshold_n) {
+            Ok((plates, warnings)) => {
+                let with = GaitOptions { vertical: Some(report.vertical_axis), ..opts.clone() };
+                report = analyze_trial(&trial, &plates, &with).with_context(|| {
+                    format!("analysing {} with its force plates", args.trial.display())
+                })?;
+                report.warnings.extend(warnings.into_iter().map(|w| format!("force plates: {w}")));
+            }
+            Err(e) => {
+                report.warnings.push(format!("force plates not used ({e}); events are kinematic"))
+            }
+        }
     }
     let mut prov = Provenance::for_this_run()
         .unit("time", "s")
