@@ -11,6 +11,7 @@ pub mod error;
 pub mod joint_centres;
 pub mod load_matching;
 pub mod newton_euler;
+pub mod sagittal;
 pub mod segment_frame;
 pub mod segment_kinematics;
 

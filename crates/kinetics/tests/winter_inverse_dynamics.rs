@@ -203,3 +203,100 @@ fn winter_moments_from_raw_markers() {
         assert!(rmse <= 0.05, "{name}: {rmse}");
     }
 }
+
+/// The sagittal leg model (`sagittal::sagittal_leg`, used by `exodyn analyze`) on Winter's raw
+/// markers: same moments as above, with exodyn's sign conventions (internal moments, flexion /
+/// dorsiflexion positive: hip = Winter's moment on the thigh, knee = −Winter's moment on the leg,
+/// ankle = Winter's moment on the foot).
+#[test]
+#[allow(clippy::needless_range_loop)] // f indexes the results and the table
+fn sagittal_leg_model_on_winter_raw_markers() {
+    use exodyn_kinetics::sagittal::{LegPoints, PlanarSegment, Plane, sagittal_leg};
+    use exodyn_signal::ZeroLag;
+    let Some(dir) = exodyn_testdata::require("winter/csv") else { return };
+    let a1 = rows(&dir.join("A1.Raw_Coordinate.csv"), 0);
+    let a5 = rows(&dir.join("A5.ReactionForces_Moments.csv"), 1);
+    let n = a1.len();
+    let rate = (n - 1) as f64 / (a1[n - 1][1] - a1[0][1]);
+    let mut filter = ZeroLag::lowpass(4, 6.0, rate).unwrap();
+    let mut traj = |col: usize| -> Vec<[f64; 3]> {
+        let mut x: Vec<f64> = a1.iter().map(|r| r[col] / 100.0).collect();
+        let mut y: Vec<f64> = a1.iter().map(|r| r[col + 1] / 100.0).collect();
+        filter.filter_in_place(&mut x).unwrap();
+        filter.filter_in_place(&mut y).unwrap();
+        (0..n).map(|f| [x[f], y[f], 0.0]).collect()
+    };
+    // rib 2, hip 4, knee 6, ankle 10, heel 12, metatarsal 14 (the foot line of Winter's model).
+    let (rib, hip, knee, ankle, heel, met) =
+        (traj(2), traj(4), traj(6), traj(10), traj(12), traj(14));
+    let mean_len = |a: &[[f64; 3]], b: &[[f64; 3]]| {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt())
+            .sum::<f64>()
+            / n as f64
+    };
+    let subject = Subject::new(MASS, 1.0)
+        .unwrap()
+        .with_length("Foot", mean_len(&ankle, &met))
+        .unwrap()
+        .with_length("Leg", mean_len(&knee, &ankle))
+        .unwrap()
+        .with_length("Thigh", mean_len(&hip, &knee))
+        .unwrap();
+    let seg = |name: &str| {
+        let b = subject.scale(BspTable::DempsterWinter, name).unwrap();
+        PlanarSegment {
+            mass: b.mass,
+            com_fraction: b.com_from_proximal / b.length,
+            inertia: b.inertia_com[0].unwrap(),
+        }
+    };
+    let grf: Vec<_> = a5
+        .iter()
+        .map(|r| {
+            Some(Wrench {
+                force: Vector3::new(r[3], r[4], 0.0),
+                moment: Vector3::zeros(),
+                point: Vector3::new(r[7], 0.0, 0.0),
+            })
+        })
+        .collect();
+    // Winter has no pelvic markers: the rib cage and hip stand in (they only enter the pelvic
+    // tilt, hip flexion and hip power, not the moments).
+    let pts = LegPoints {
+        hip: &hip,
+        knee: &knee,
+        ankle: &ankle,
+        heel: &heel,
+        toe: &met,
+        asis: &hip,
+        sacrum: &rib,
+    };
+    let plane = Plane { direction: [1.0, 0.0, 0.0], vertical: 1 };
+    let r = sagittal_leg(
+        &pts,
+        &plane,
+        [seg("Foot"), seg("Leg"), seg("Thigh")],
+        &grf,
+        rate,
+        [0.0, -9.8, 0.0],
+    )
+    .unwrap();
+    let mut se = [0.0f64; 3];
+    let mut count = 0;
+    for f in 0..n {
+        if !(28..=97).contains(&(a5[f][1] as usize)) {
+            continue;
+        }
+        se[0] += (r.ankle_moment[f] - a5[f][8]).powi(2);
+        se[1] += (r.knee_moment[f] + a5[f][15]).powi(2);
+        se[2] += (r.hip_moment[f] - a5[f][23]).powi(2);
+        count += 1;
+    }
+    for (j, name) in ["ankle", "knee", "hip"].iter().enumerate() {
+        let rmse = (se[j] / count as f64).sqrt() / MASS;
+        eprintln!("Winter sagittal model {name}: RMSE {rmse:.4} N m/kg");
+        assert!(rmse <= 0.05, "{name}: {rmse}");
+    }
+}
