@@ -22,6 +22,8 @@ enum Command {
     Demo(commands::demo::Args),
     /// Gait events, cycles and spatio-temporal parameters of a trial.
     Gait(commands::gait::Args),
+    /// End-to-end gait analysis: events, spatio-temporal, sagittal angles, moments, powers, cycles.
+    Analyze(commands::analyze::Args),
 }
 
 fn main() {
@@ -29,6 +31,7 @@ fn main() {
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
         Command::Gait(a) => commands::gait::run(a),
+        Command::Analyze(a) => commands::analyze::run(a),
     };
     std::process::exit(exit::code(result));
 }

@@ -185,6 +185,33 @@ pub fn plate_signals(
     Ok((plates, warnings))
 }
 
+/// A marker label and its trajectory [m] per frame.
+pub type LabelledTrajectory = (String, Vec<[f64; 3]>);
+
+/// The first of `labels` present in the trial (exact, or after a `Subject:` prefix,
+/// case-insensitive), as (label, trajectory in metres with gaps up to
+/// [`GaitOptions::max_gap_frames`] filled and, when `opts.lowpass_hz` is set and the trajectory
+/// is complete, low-pass filtered). Warnings about remaining gaps go to `warnings`.
+pub fn marker_trajectory(
+    trial: &Trial,
+    labels: &[String],
+    opts: &GaitOptions,
+    warnings: &mut Vec<String>,
+) -> Result<Option<LabelledTrajectory>, GaitError> {
+    let Some(index) = labels.iter().find_map(|l| find_label(trial, l)) else { return Ok(None) };
+    let mut filter = match opts.lowpass_hz {
+        Some(fc) => {
+            Some(ZeroLag::lowpass(4, fc, trial.rate_hz).map_err(|e| GaitError::InvalidInput {
+                what: format!("low-pass cut-off {fc} Hz at {} Hz", trial.rate_hz),
+                hint: e.to_string(),
+            })?)
+        }
+        None => None,
+    };
+    let label = trial.markers.labels.get(index).cloned().unwrap_or_default();
+    Ok(Some((label, trajectory(trial, index, opts, &mut filter, warnings))))
+}
+
 fn find_label(trial: &Trial, label: &str) -> Option<usize> {
     let m = &trial.markers;
     m.index_of(label).or_else(|| {

@@ -43,8 +43,9 @@ fn c3d_sample_trials_plate_versus_kinematic_events() {
                 .collect();
             if let Some(e) = own.iter().min_by(|a, b| {
                 ((a.time_s - t0) - strike).abs().total_cmp(&((b.time_s - t0) - strike).abs())
-            }) {
-                if ((e.time_s - t0) - strike).abs() < 0.1 {
+            }) && ((e.time_s - t0) - strike).abs() < 0.1
+            {
+                {
                     let want = if e.context.eq_ignore_ascii_case("Left") {
                         Side::Left
                     } else {
