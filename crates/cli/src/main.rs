@@ -34,6 +34,10 @@ enum Command {
     Convert(commands::convert::Args),
     /// Compare two motion files: RMSE, max deviation, correlation per column.
     Compare(commands::compare::Args),
+    /// Gait events, cycles and spatio-temporal parameters of a trial.
+    Gait(commands::gait::Args),
+    /// End-to-end gait analysis: events, spatio-temporal, sagittal angles, moments, powers, cycles.
+    Analyze(commands::analyze::Args),
 }
 
 fn main() {
@@ -47,6 +51,8 @@ fn main() {
         Command::Grf(a) => commands::grf::run(a),
         Command::Convert(a) => commands::convert::run(a),
         Command::Compare(a) => commands::compare::run(a),
+        Command::Gait(a) => commands::gait::run(a),
+        Command::Analyze(a) => commands::analyze::run(a),
     };
     std::process::exit(exit::code(result));
 }

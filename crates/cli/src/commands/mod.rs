@@ -10,3 +10,6 @@ pub mod demo;
 pub mod demo_signal;
 pub mod grf;
 pub mod inspect;
+pub mod analyze;
+pub mod demo;
+pub mod gait;
