@@ -3,6 +3,8 @@
 //!
 //! Every model kind implements [`Surrogate`], so the optimiser and the CLI treat them alike.
 
+pub mod anfis;
+
 /// A model that predicts one output from a fixed number of inputs, fitted from samples.
 ///
 /// Inputs and outputs are in the units of the data it was fitted on; a model records its
