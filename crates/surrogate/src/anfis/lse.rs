@@ -19,8 +19,9 @@ pub enum LseMethod {
     /// Householder QR of A (stable; cond(A) not squared). Rank-deficient A (a rule that never
     /// fires on the data) falls back to the minimum-norm SVD solution.
     Qr,
-    /// Normal equations (AᵀA + λI) θ = Aᵀy by Cholesky, with λ = 1e-12 · trace(AᵀA)/M; falls
-    /// back to QR when the Cholesky factorisation fails; two steps of iterative refinement on the
+    /// Normal equations (AᵀA + λI) θ = Aᵀy by Cholesky, with λ = 1e-15 · trace(AᵀA)/M; falls
+    /// back to QR when the Cholesky factorisation fails or its pivots show cond(A) above about
+    /// 1e7 (rank deficiency, e.g. duplicate rules); two steps of iterative refinement on the
     /// residual follow. Fastest for many samples.
     #[default]
     NormalEquations,
@@ -72,11 +73,21 @@ pub fn solve(a: DMatrix<f64>, y: &[f64], method: LseMethod) -> Result<Vec<f64>, 
         LseMethod::NormalEquations => {
             let mut ata = a.tr_mul(&a);
             let atb = a.tr_mul(&b);
-            let lambda = 1e-12 * ata.trace() / cols.max(1) as f64;
+            let lambda = 1e-15 * ata.trace() / cols.max(1) as f64;
             for k in 0..cols {
                 ata[(k, k)] += lambda; // ok: k < cols, ata is cols × cols
             }
-            match ata.cholesky() {
+            // a pivot of L below 1e-7 of the largest means cond(A) ≳ 1e7: the normal
+            // equations lose too many digits, and a (numerically) rank-deficient A needs the
+            // minimum-norm solution, so QR/SVD takes over
+            let chol = ata.cholesky().filter(|ch| {
+                let l = ch.l_dirty();
+                let d = (0..cols).map(|k| l[(k, k)].abs()); // ok: k < cols
+                let (lo, hi) =
+                    d.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+                lo > 1e-7 * hi
+            });
+            match chol {
                 Some(ch) => {
                     // two steps of iterative refinement, θ ← θ + (AᵀA + λI)⁻¹ Aᵀ(y − Aθ):
                     // recovers the accuracy the squared condition number costs and removes

@@ -29,13 +29,19 @@
 
 pub mod backward;
 pub mod data;
+pub mod describe;
 pub mod error;
+pub mod export;
+pub mod fcm;
+pub mod file;
 pub mod forward;
 pub mod grid;
 pub mod lse;
 pub mod membership;
 pub mod model;
+pub mod prune;
 pub mod step;
+pub mod subclust;
 pub mod train;
 
 pub use data::Dataset;

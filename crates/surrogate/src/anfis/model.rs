@@ -214,7 +214,6 @@ impl Anfis {
 
     /// Mutable access for structure edits inside the crate (pruning); callers must keep
     /// the invariants.
-    #[allow(dead_code)] // used by pruning
     pub(crate) fn parts_mut(&mut self) -> (&mut Vec<InputVariable>, &mut Vec<Rule>) {
         (&mut self.inputs, &mut self.rules)
     }
@@ -231,7 +230,6 @@ impl Anfis {
     }
 
     /// Renames the inputs' cached names after a structure edit.
-    #[allow(dead_code)] // used by pruning
     pub(crate) fn refresh(&mut self) {
         self.input_names = self.inputs.iter().map(|i| i.name.clone()).collect();
     }
