@@ -20,12 +20,15 @@ struct Cli {
 enum Command {
     /// Run each capability on built-in data and print a summary.
     Demo(commands::demo::Args),
+    /// ANFIS surrogates: train, predict, show, export (Takagi–Sugeno, hybrid learning).
+    Anfis(commands::anfis::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
+        Command::Anfis(a) => commands::anfis::run(a),
     };
     std::process::exit(exit::code(result));
 }

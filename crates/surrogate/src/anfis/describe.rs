@@ -81,14 +81,14 @@ pub fn describe(model: &Anfis) -> String {
     let _ = writeln!(s, "rules (if … then {} = Σ p·x + s):", model.output());
     let mut head = format!("{:>4}", "rule");
     for inp in model.inputs() {
-        let _ = write!(head, "  {:>10}", trunc(&inp.name));
+        let _ = write!(head, "  {:>12}", trunc(&inp.name));
     }
     let _ = writeln!(s, "{head}   consequent [p…, s]");
     for (r, rule) in model.rules().iter().enumerate() {
         let mut line = format!("{:>4}", r + 1);
         for (j, &m) in rule.antecedent.iter().enumerate() {
             let l = labels.get(j).and_then(|v| v.get(m)).map(String::as_str).unwrap_or("?");
-            let _ = write!(line, "  {l:>10}");
+            let _ = write!(line, "  {l:>12}");
         }
         let c: Vec<String> = rule.consequent.iter().map(|v| fmt(*v)).collect();
         let _ = writeln!(s, "{line}   [{}]", c.join(", "));
@@ -101,5 +101,5 @@ fn fmt(v: f64) -> String {
 }
 
 fn trunc(s: &str) -> String {
-    s.chars().take(10).collect()
+    s.chars().take(12).collect()
 }

@@ -1,0 +1,452 @@
+//! `exodyn anfis train|predict|show|export`: ANFIS (first-order Takagi–Sugeno) surrogates
+//! trained by Jang's hybrid rule on any CSV with named columns (seed 000 §4; issue 6).
+
+use crate::exit::UsageError;
+use anyhow::{Context, bail};
+use exodyn_report::{Provenance, write_atomic};
+use exodyn_surrogate::anfis::export::{Lang, export};
+use exodyn_surrogate::anfis::fcm::genfis3;
+use exodyn_surrogate::anfis::file::{ModelFile, TrainingInfo};
+use exodyn_surrogate::anfis::prune::{PruneOptions, prune};
+use exodyn_surrogate::anfis::subclust::genfis2;
+use exodyn_surrogate::anfis::{
+    Anfis, Dataset, GridOptions, LseMethod, MfKind, TrainOptions, describe::describe,
+    grid_partition, train,
+};
+use std::path::{Path, PathBuf};
+
+/// Arguments of `exodyn anfis`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    command: Sub,
+}
+
+#[derive(clap::Subcommand)]
+enum Sub {
+    /// Train a model on a CSV (header row; any named columns) and write it as JSON.
+    Train(TrainArgs),
+    /// Predict the output for every row of a CSV with a trained model.
+    Predict(PredictArgs),
+    /// Print a model's membership functions and rule base (linguistic labels per input).
+    Show(ShowArgs),
+    /// Write a model as dependency-free Rust or C source.
+    Export(ExportArgs),
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum MfArg {
+    Bell,
+    Gaussian,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum LseArg {
+    /// Normal equations by Cholesky with iterative refinement (fallback QR).
+    Normal,
+    /// Householder QR.
+    Qr,
+    /// Recursive least squares (gamma 1e6).
+    Recursive,
+}
+
+#[derive(clap::Args)]
+struct TrainArgs {
+    /// Training data (CSV with a header row).
+    #[arg(long)]
+    data: PathBuf,
+    /// Input columns, comma separated, e.g. knee_angle,knee_velocity,knee_acceleration.
+    #[arg(long, value_delimiter = ',', required = true)]
+    inputs: Vec<String>,
+    /// Output column, e.g. knee_moment.
+    #[arg(long)]
+    output: String,
+    /// Checking data (same columns); the model of least checking error is kept.
+    #[arg(long)]
+    check: Option<PathBuf>,
+    /// Grid partition: membership functions per input (one value, or one per input).
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["cluster_radius", "fcm"])]
+    mfs: Option<Vec<usize>>,
+    /// Scatter partition by subtractive clustering (genfis2) with this radius (fraction of
+    /// each column's range, 0–1].
+    #[arg(long, conflicts_with = "fcm")]
+    cluster_radius: Option<f64>,
+    /// Scatter partition by fuzzy c-means with this many clusters (seeded).
+    #[arg(long)]
+    fcm: Option<usize>,
+    /// Membership-function family.
+    #[arg(long, value_enum, default_value = "bell")]
+    mf: MfArg,
+    /// Training epochs.
+    #[arg(long, default_value_t = 100)]
+    epochs: usize,
+    /// Initial step size k of Jang's rule (premise-parameter units).
+    #[arg(long, default_value_t = 0.01)]
+    step_size: f64,
+    /// Least-squares method for the consequents.
+    #[arg(long, value_enum, default_value = "normal")]
+    lse: LseArg,
+    /// After training, merge similar membership functions and retrain while the error stays
+    /// within --prune-tolerance.
+    #[arg(long)]
+    prune: bool,
+    /// Allowed relative rise of the (checking) error while pruning.
+    #[arg(long, default_value_t = 0.1)]
+    prune_tolerance: f64,
+    /// Seed for randomised steps (fuzzy c-means initialisation).
+    #[arg(long)]
+    seed: u64,
+    /// Model file to write (JSON).
+    #[arg(short, long)]
+    output_file: PathBuf,
+    /// Overwrite an existing output.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(clap::Args)]
+struct PredictArgs {
+    /// Model file (JSON from `exodyn anfis train`).
+    #[arg(long)]
+    model: PathBuf,
+    /// Data (CSV with the model's input columns, by name).
+    #[arg(long)]
+    data: PathBuf,
+    /// Output CSV: `time` (when present), the inputs, then the prediction named after the
+    /// model's output.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Overwrite an existing output.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(clap::Args)]
+struct ShowArgs {
+    /// Model file.
+    #[arg(long)]
+    model: PathBuf,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum LangArg {
+    Rust,
+    C,
+}
+
+#[derive(clap::Args)]
+struct ExportArgs {
+    /// Model file.
+    #[arg(long)]
+    model: PathBuf,
+    /// Target language.
+    #[arg(long, value_enum)]
+    lang: LangArg,
+    /// Identifier prefix of the generated C function (`<name>_predict`); default: the
+    /// model's output name.
+    #[arg(long)]
+    name: Option<String>,
+    /// Source file to write.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Overwrite an existing output.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Runs `exodyn anfis <subcommand>`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    match args.command {
+        Sub::Train(a) => run_train(a),
+        Sub::Predict(a) => run_predict(a),
+        Sub::Show(a) => run_show(a),
+        Sub::Export(a) => run_export(a),
+    }
+}
+
+/// A CSV table: header names and numeric columns (every cell must parse as a finite number).
+pub struct Table {
+    /// Header names.
+    pub names: Vec<String>,
+    /// Columns, one per name.
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl Table {
+    /// Reads `path`; rejects ragged rows and non-numeric or non-finite cells with the line
+    /// number and column name.
+    pub fn read(path: &Path) -> anyhow::Result<Table> {
+        let mut rdr = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_path(path)
+            .with_context(|| format!("cannot open {}", path.display()))?;
+        let names: Vec<String> = rdr
+            .headers()
+            .with_context(|| format!("{}: cannot read the header row", path.display()))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        let mut columns = vec![Vec::new(); names.len()];
+        for rec in rdr.records() {
+            let rec = rec.with_context(|| format!("{}: malformed CSV", path.display()))?;
+            let line = rec.position().map(|p| p.line()).unwrap_or(0);
+            for ((cell, col), name) in rec.iter().zip(columns.iter_mut()).zip(&names) {
+                let v: f64 = cell.parse().map_err(|_| {
+                    anyhow::anyhow!(
+                        "{} line {line}, column '{name}': '{cell}' is not a number",
+                        path.display()
+                    )
+                })?;
+                if !v.is_finite() {
+                    bail!(
+                        "{} line {line}, column '{name}': {cell} is not finite; remove or fill that row",
+                        path.display()
+                    );
+                }
+                col.push(v);
+            }
+        }
+        Ok(Table { names, columns })
+    }
+
+    /// The column called `name`, or an error listing the columns there are.
+    pub fn column(&self, name: &str, path: &Path) -> anyhow::Result<&[f64]> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .and_then(|j| self.columns.get(j))
+            .map(Vec::as_slice)
+            .ok_or_else(|| {
+                anyhow::anyhow!(
+                    "{}: no column '{name}'; columns are: {}",
+                    path.display(),
+                    self.names.join(", ")
+                )
+            })
+    }
+
+    /// A dataset of the named inputs and output.
+    pub fn dataset(&self, inputs: &[String], output: &str, path: &Path) -> anyhow::Result<Dataset> {
+        let cols = inputs
+            .iter()
+            .map(|n| self.column(n, path).map(<[f64]>::to_vec))
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        let y = self.column(output, path)?.to_vec();
+        Dataset::from_columns(inputs.to_vec(), &cols, output.to_string(), y)
+            .with_context(|| format!("{}: rejected", path.display()))
+    }
+}
+
+fn read_model(path: &Path) -> anyhow::Result<ModelFile> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    ModelFile::from_json(&text).with_context(|| format!("{} is not a usable model", path.display()))
+}
+
+fn run_train(a: TrainArgs) -> anyhow::Result<()> {
+    if a.inputs.iter().any(|n| n == &a.output) {
+        return Err(UsageError(format!("--output '{}' is also an input", a.output)).into());
+    }
+    let kind = match a.mf {
+        MfArg::Bell => MfKind::Bell,
+        MfArg::Gaussian => MfKind::Gaussian,
+    };
+    let lse = match a.lse {
+        LseArg::Normal => LseMethod::NormalEquations,
+        LseArg::Qr => LseMethod::Qr,
+        LseArg::Recursive => LseMethod::Recursive { gamma: 1e6 },
+    };
+    let table = Table::read(&a.data)?;
+    let data = table.dataset(&a.inputs, &a.output, &a.data)?;
+    let check = match &a.check {
+        Some(p) => Some(Table::read(p)?.dataset(&a.inputs, &a.output, p)?),
+        None => None,
+    };
+    let (mut model, structure) = match (a.cluster_radius, a.fcm, &a.mfs) {
+        (Some(r), _, _) => (genfis2(&data, r, kind)?, format!("subtractive clustering radius {r}")),
+        (None, Some(c), _) => {
+            (genfis3(&data, c, kind, a.seed)?, format!("fuzzy c-means {c} clusters"))
+        }
+        (None, None, mfs) => {
+            let mfs = mfs.clone().unwrap_or_else(|| vec![3]);
+            let m = grid_partition(&data, &mfs, &GridOptions { kind, ..Default::default() })
+                .with_context(|| format!("{}: grid partition", a.data.display()))?;
+            let s = mfs.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(",");
+            (m, format!("grid {s} MFs per input"))
+        }
+    };
+    let opts = TrainOptions { epochs: a.epochs, step_size: a.step_size, lse, ..Default::default() };
+    let t0 = std::time::Instant::now();
+    let rep = train(&mut model, &data, check.as_ref(), &opts)
+        .with_context(|| format!("training on {}", a.data.display()))?;
+    let mut pruning = Vec::new();
+    if a.prune {
+        let popts = PruneOptions { tolerance: a.prune_tolerance, ..Default::default() };
+        for s in prune(&mut model, &data, check.as_ref(), &opts, &popts)? {
+            pruning.push(format!(
+                "merge MFs {} and {} of '{}' (Jaccard {:.3}) → {} rules, error {:.6}: {}",
+                s.merged[0] + 1,
+                s.merged[1] + 1,
+                s.input,
+                s.similarity,
+                s.rules,
+                s.error,
+                if s.accepted { "kept" } else { "rejected, stop" }
+            ));
+        }
+    }
+    let seconds = t0.elapsed().as_secs_f64();
+    let train_rmse = model.rmse(&data);
+    let check_rmse = check.as_ref().map(|c| model.rmse(c));
+    let info = TrainingInfo {
+        structure: format!(
+            "{structure} ({})",
+            if matches!(kind, MfKind::Bell) { "bell" } else { "gaussian" }
+        ),
+        epochs: a.epochs,
+        n_train: data.n_samples(),
+        n_check: check.as_ref().map_or(0, Dataset::n_samples),
+        train_rmse,
+        check_rmse,
+        seed: a.seed,
+        pruning: pruning.clone(),
+    };
+    let file = ModelFile::new(model.clone(), Some(info));
+    let mut prov = Provenance::for_this_run()
+        .unit(&a.output, "unit of the output column")
+        .setting("structure", &structure)
+        .setting("epochs", a.epochs)
+        .setting("step_size", a.step_size)
+        .setting("seed", a.seed)
+        .convention("inputs and output in the units and sign conventions of the training CSV");
+    prov.add_input(&a.data)?;
+    if let Some(p) = &a.check {
+        prov.add_input(p)?;
+    }
+    let mut json = serde_json::to_value(&file)?;
+    if let Some(obj) = json.as_object_mut() {
+        obj.insert("provenance".into(), serde_json::to_value(&prov)?);
+    }
+    write_atomic(&a.output_file, serde_json::to_string_pretty(&json)?.as_bytes(), a.force)?;
+    println!(
+        "trained ANFIS '{}' from [{}]: {}, {} rules, {} epochs in {:.3} s",
+        a.output,
+        a.inputs.join(", "),
+        structure,
+        model.n_rules(),
+        rep.train_rmse.len(),
+        seconds
+    );
+    println!("training RMSE {:.6} ({} samples)", train_rmse, data.n_samples());
+    if let (Some(e), Some(c)) = (check_rmse, &check) {
+        println!(
+            "checking RMSE {:.6} ({} samples), best epoch {}",
+            e,
+            c.n_samples(),
+            rep.best_epoch + 1
+        );
+    }
+    for l in &pruning {
+        println!("prune: {l}");
+    }
+    println!("wrote {}", a.output_file.display());
+    Ok(())
+}
+
+fn run_predict(a: PredictArgs) -> anyhow::Result<()> {
+    let mf = read_model(&a.model)?;
+    let model: &Anfis = &mf.model;
+    let table = Table::read(&a.data)?;
+    let cols: Vec<&[f64]> = model
+        .input_names()
+        .iter()
+        .map(|n| table.column(n, &a.data))
+        .collect::<anyhow::Result<_>>()?;
+    let time = table.column("time", &a.data).ok();
+    let rows = table.columns.first().map_or(0, Vec::len);
+    let mut out = String::new();
+    let mut head: Vec<&str> = Vec::new();
+    if time.is_some() {
+        head.push("time");
+    }
+    head.extend(model.input_names().iter().map(String::as_str));
+    if head.contains(&model.output()) {
+        bail!("model output '{}' has the name of one of its inputs", model.output());
+    }
+    head.push(model.output());
+    out.push_str(&head.join(","));
+    out.push('\n');
+    let mut x = vec![0.0; cols.len()];
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..rows {
+        for (xj, c) in x.iter_mut().zip(&cols) {
+            *xj = c.get(i).copied().unwrap_or(f64::NAN);
+        }
+        let y = model.eval(&x);
+        lo = lo.min(y);
+        hi = hi.max(y);
+        let mut cells: Vec<String> = Vec::with_capacity(head.len());
+        if let Some(t) = time {
+            cells.push(format!("{}", t.get(i).copied().unwrap_or(f64::NAN)));
+        }
+        cells.extend(x.iter().map(|v| format!("{v}")));
+        cells.push(format!("{y}"));
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    write_atomic(&a.output, out.as_bytes(), a.force)?;
+    let mut prov = Provenance::for_this_run()
+        .unit(model.output(), "unit of the model's training output")
+        .convention("prediction column named after the model's output; inputs copied unchanged");
+    prov.add_input(&a.model)?;
+    prov.add_input(&a.data)?;
+    let side = PathBuf::from(format!("{}.json", a.output.display()));
+    write_atomic(&side, prov.to_json().as_bytes(), a.force)?;
+    println!("predicted '{}' for {rows} rows (range {lo:.6} … {hi:.6})", model.output());
+    println!("wrote {} and {}", a.output.display(), side.display());
+    Ok(())
+}
+
+fn run_show(a: ShowArgs) -> anyhow::Result<()> {
+    let mf = read_model(&a.model)?;
+    print!("{}", describe(&mf.model));
+    if let Some(t) = &mf.training {
+        println!(
+            "training: {}, {} epochs, {} training samples (RMSE {:.6}), {} checking samples{}, seed {}",
+            t.structure,
+            t.epochs,
+            t.n_train,
+            t.train_rmse,
+            t.n_check,
+            t.check_rmse.map(|e| format!(" (RMSE {e:.6})")).unwrap_or_default(),
+            t.seed
+        );
+        for l in &t.pruning {
+            println!("prune: {l}");
+        }
+    }
+    Ok(())
+}
+
+fn run_export(a: ExportArgs) -> anyhow::Result<()> {
+    let mf = read_model(&a.model)?;
+    let lang = match a.lang {
+        LangArg::Rust => Lang::Rust,
+        LangArg::C => Lang::C,
+    };
+    let name = a.name.clone().unwrap_or_else(|| mf.model.output().to_string());
+    let src = export(&mf.model, lang, &name);
+    write_atomic(&a.output, src.as_bytes(), a.force)?;
+    println!(
+        "exported '{}' ({} rules) as {} to {}",
+        mf.model.output(),
+        mf.model.n_rules(),
+        match lang {
+            Lang::Rust => "Rust",
+            Lang::C => "C",
+        },
+        a.output.display()
+    );
+    Ok(())
+}
