@@ -450,3 +450,53 @@ fn run_export(a: ExportArgs) -> anyhow::Result<()> {
     );
     Ok(())
 }
+
+/// Demo part "anfis": trains a joint-torque surrogate on built-in synthetic data (the
+/// closed-form pendulum of examples/anfis/make_pendulum.sh, 400 samples; even samples train,
+/// odd samples check), prunes it, and writes the model to `dir/anfis_pendulum.json`.
+pub fn demo(dir: &Path) -> anyhow::Result<String> {
+    let (w1, w3) = (2.0 * std::f64::consts::PI, 6.0 * std::f64::consts::PI);
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for i in 0..400 {
+        let t = i as f64 / 400.0;
+        let th = (w1 * t).sin() + 0.3 * (w3 * t + 1.0).sin();
+        let om = w1 * (w1 * t).cos() + 0.3 * w3 * (w3 * t + 1.0).cos();
+        let al = -w1 * w1 * (w1 * t).sin() - 0.3 * w3 * w3 * (w3 * t + 1.0).sin();
+        x.extend([th, om, al]);
+        y.push(0.3 * al + 2.943 * th.sin() + 0.5 * om);
+    }
+    let names = vec!["angle".to_string(), "velocity".into(), "acceleration".into()];
+    let all = Dataset::new(names, "torque".into(), x, y)?;
+    let (tr, ck) = (all.select(|i| i % 2 == 0), all.select(|i| i % 2 == 1));
+    let mut model = grid_partition(&tr, &[2], &GridOptions::default())?;
+    let opts = TrainOptions { epochs: 50, ..Default::default() };
+    let t0 = std::time::Instant::now();
+    let rep = train(&mut model, &tr, Some(&ck), &opts)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let rules_before = model.n_rules();
+    let log = prune(&mut model, &tr, Some(&ck), &opts, &PruneOptions::default())?;
+    let path = dir.join("anfis_pendulum.json");
+    let info = TrainingInfo {
+        structure: "grid 2 MFs per input (bell)".into(),
+        epochs: opts.epochs,
+        n_train: tr.n_samples(),
+        n_check: ck.n_samples(),
+        train_rmse: model.rmse(&tr),
+        check_rmse: Some(model.rmse(&ck)),
+        seed: 0,
+        pruning: Vec::new(),
+    };
+    write_atomic(&path, ModelFile::new(model.clone(), Some(info)).to_json().as_bytes(), true)?;
+    Ok(format!(
+        "pendulum torque = 0.3 α + 2.943 sin θ + 0.5 ω [N m], 200 training / 200 checking samples\n\
+         trained {rules_before} rules × 50 epochs in {seconds:.3} s: training RMSE {:.2e}, checking RMSE {:.2e} N m (best epoch {})\n\
+         pruning: {} merges kept → {} rules, checking RMSE {:.2e} N m\nwrote {}",
+        rep.best_train_rmse,
+        rep.best_check_rmse,
+        rep.best_epoch + 1,
+        log.iter().filter(|s| s.accepted).count(),
+        model.n_rules(),
+        model.rmse(&ck),
+        path.display()
+    ))
+}
