@@ -19,7 +19,8 @@ pub enum LseMethod {
     /// Householder QR of A (stable; cond(A) not squared). Rank-deficient A (a rule that never
     /// fires on the data) falls back to the minimum-norm SVD solution.
     Qr,
-    /// Normal equations (AᵀA + λI) θ = Aᵀy by Cholesky, with λ = 1e-15 · trace(AᵀA)/M; falls
+    /// Normal equations with column equilibration, (D AᵀA D + λI) z = D Aᵀy, θ = D z,
+    /// D = diag(1/‖aₖ‖), by Cholesky with λ = 1e-15; falls
     /// back to QR when the Cholesky factorisation fails or its pivots show cond(A) above about
     /// 1e7 (rank deficiency, e.g. duplicate rules); two steps of iterative refinement on the
     /// residual follow. Fastest for many samples.
@@ -71,31 +72,52 @@ pub fn solve(a: DMatrix<f64>, y: &[f64], method: LseMethod) -> Result<Vec<f64>, 
     let theta = match method {
         LseMethod::Qr => solve_qr(a, b)?,
         LseMethod::NormalEquations => {
-            let mut ata = a.tr_mul(&a);
-            let atb = a.tr_mul(&b);
-            let lambda = 1e-15 * ata.trace() / cols.max(1) as f64;
-            for k in 0..cols {
-                ata[(k, k)] += lambda; // ok: k < cols, ata is cols × cols
+            // equilibrated normal equations: G = D AᵀA D with D = diag(1/‖aₖ‖), so that
+            // columns of very different scale (angle vs acceleration) do not inflate cond
+            let mut g = a.tr_mul(&a);
+            let d: Vec<f64> = (0..cols)
+                .map(|k| {
+                    let n = g[(k, k)].sqrt(); // ok: k < cols
+                    if n > 0.0 { 1.0 / n } else { 1.0 }
+                })
+                .collect();
+            for j in 0..cols {
+                for i in 0..cols {
+                    g[(i, j)] *= d[i] * d[j]; // ok: i, j < cols
+                }
+                g[(j, j)] += 1e-15; // λ relative to the unit diagonal
             }
-            // a pivot of L below 1e-7 of the largest means cond(A) ≳ 1e7: the normal
+            // a pivot of L below 1e-7 of the largest means cond(AD) ≳ 1e7: the normal
             // equations lose too many digits, and a (numerically) rank-deficient A needs the
             // minimum-norm solution, so QR/SVD takes over
-            let chol = ata.cholesky().filter(|ch| {
+            let chol = g.cholesky().filter(|ch| {
                 let l = ch.l_dirty();
-                let d = (0..cols).map(|k| l[(k, k)].abs()); // ok: k < cols
+                let diag = (0..cols).map(|k| l[(k, k)].abs()); // ok: k < cols
                 let (lo, hi) =
-                    d.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+                    diag.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
                 lo > 1e-7 * hi
             });
+            // θ = D G⁻¹ D Aᵀ r
+            let step = |ch: &nalgebra::Cholesky<f64, nalgebra::Dyn>, r: &DVector<f64>| {
+                let mut z = a.tr_mul(r);
+                for (zk, dk) in z.iter_mut().zip(&d) {
+                    *zk *= dk;
+                }
+                let mut z = ch.solve(&z);
+                for (zk, dk) in z.iter_mut().zip(&d) {
+                    *zk *= dk;
+                }
+                z
+            };
             match chol {
                 Some(ch) => {
-                    // two steps of iterative refinement, θ ← θ + (AᵀA + λI)⁻¹ Aᵀ(y − Aθ):
+                    // two steps of iterative refinement, θ ← θ + D G⁻¹ D Aᵀ(y − Aθ):
                     // recovers the accuracy the squared condition number costs and removes
                     // the bias of λ when AᵀA is regular
-                    let mut theta = ch.solve(&atb);
+                    let mut theta = step(&ch, &b);
                     for _ in 0..2 {
                         let r = &b - &a * &theta;
-                        theta += ch.solve(&a.tr_mul(&r));
+                        theta += step(&ch, &r);
                     }
                     theta
                 }
