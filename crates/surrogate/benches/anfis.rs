@@ -1,4 +1,4 @@
-//! ANFIS speed: one hybrid epoch for 1272 samples × 3 inputs × 3 MFs (27 rules), predict per
+//! ANFIS speed: 10 hybrid epochs for 1272 samples × 3 inputs × 3 MFs (27 rules), predict per
 //! sample, and 100 epochs on each Winter joint (the anfis-toolbox comparison of
 //! docs/performance.md, "ANFIS"). Run: `cargo bench -p exodyn-surrogate --bench anfis`.
 
@@ -12,24 +12,26 @@ use exodyn_surrogate::anfis::{
 };
 use std::hint::black_box;
 
-/// The closed-form pendulum of examples/anfis/make_pendulum.sh at t = i/n s.
-fn pendulum(n: usize) -> Dataset {
-    let (w1, w3) = (2.0 * std::f64::consts::PI, 6.0 * std::f64::consts::PI);
+/// Joint-torque-like data filling the input box: θ ∈ [−1, 1] rad, ω ∈ [−10, 10] rad/s,
+/// α ∈ [−100, 100] rad/s² from the R3 low-discrepancy sequence uᵢₖ = frac(0.5 + i/φ₃ᵏ),
+/// torque = 0.3 α + 2.943 sin θ + 0.5 ω + 0.05 ω|ω| [N m]. (The pendulum's samples lie on a
+/// curve, which makes a 27-rule design matrix nearly rank-deficient.)
+fn box_samples(n: usize) -> Dataset {
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for i in 0..n {
-        let t = i as f64 / n as f64;
-        let th = (w1 * t).sin() + 0.3 * (w3 * t + 1.0).sin();
-        let om = w1 * (w1 * t).cos() + 0.3 * w3 * (w3 * t + 1.0).cos();
-        let al = -w1 * w1 * (w1 * t).sin() - 0.3 * w3 * w3 * (w3 * t + 1.0).sin();
+        let fr = |a: f64| (0.5 + i as f64 * a).fract();
+        let th = -1.0 + 2.0 * fr(0.819_172_513_396_164_5);
+        let om = -10.0 + 20.0 * fr(0.671_043_606_703_789_3);
+        let al = -100.0 + 200.0 * fr(0.549_700_477_901_970_3);
         x.extend([th, om, al]);
-        y.push(0.3 * al + 2.943 * th.sin() + 0.5 * om);
+        y.push(0.3 * al + 2.943 * th.sin() + 0.5 * om + 0.05 * om * om.abs());
     }
     let names = vec!["angle".into(), "velocity".into(), "acceleration".into()];
     Dataset::new(names, "torque".into(), x, y).expect("finite data")
 }
 
 fn epoch(c: &mut Criterion) {
-    let data = pendulum(1272);
+    let data = box_samples(1272);
     let init = grid_partition(&data, &[3], &GridOptions::default()).expect("grid");
     for (name, lse) in [("normal", LseMethod::NormalEquations), ("qr", LseMethod::Qr)] {
         let opts = TrainOptions { epochs: 10, lse, ..Default::default() };
@@ -43,7 +45,7 @@ fn epoch(c: &mut Criterion) {
 }
 
 fn predict(c: &mut Criterion) {
-    let data = pendulum(1272);
+    let data = box_samples(1272);
     let mut m: Anfis = grid_partition(&data, &[3], &GridOptions::default()).expect("grid");
     train(&mut m, &data, None, &TrainOptions { epochs: 5, ..Default::default() }).expect("train");
     let rows: Vec<[f64; 3]> = data.x().chunks_exact(3).map(|r| [r[0], r[1], r[2]]).collect();

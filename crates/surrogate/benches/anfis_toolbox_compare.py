@@ -13,8 +13,10 @@ Settings (identical on the exodyn side, tests/anfis_gait.rs and benches/anfis.rs
   checking = even frames (2, 4, ..., 106); grid partition, 2 generalised-bell MFs per input
   (8 rules), range padded by 10 %, overlap 0.5 (a = spacing * 1.5 / 2, b = 2); hybrid learning
   (least squares + gradient descent on the premises), 100 epochs, learning rate 0.01.
-- speed: 1272 samples of the closed-form pendulum of examples/anfis/make_pendulum.sh
-  (t = i / 1272 s), 3 bell MFs per input (27 rules), seconds per hybrid epoch.
+- speed: 1272 samples filling the box theta in [-1, 1] rad, omega in [-10, 10] rad/s,
+  alpha in [-100, 100] rad/s^2 (R3 low-discrepancy sequence, box_samples in benches/anfis.rs),
+  torque = 0.3 alpha + 2.943 sin(theta) + 0.5 omega + 0.05 omega |omega|; 3 bell MFs per
+  input (27 rules); seconds per hybrid epoch (10-epoch fits, median of 3).
 
 anfis-toolbox's HybridTrainer never resets its premise gradients (they accumulate across
 epochs), so its parameters differ from a textbook per-epoch implementation: compare errors.
@@ -62,17 +64,18 @@ def gait(path):
     return out
 
 
-def pendulum(n):
-    t = np.arange(n) / n
-    w1, w3 = 2 * np.pi, 6 * np.pi
-    th = np.sin(w1 * t) + 0.3 * np.sin(w3 * t + 1)
-    om = w1 * np.cos(w1 * t) + 0.3 * w3 * np.cos(w3 * t + 1)
-    al = -w1 * w1 * np.sin(w1 * t) - 0.3 * w3 * w3 * np.sin(w3 * t + 1)
-    return np.column_stack([th, om, al]), 0.3 * al + 2.943 * np.sin(th) + 0.5 * om
+def box_samples(n):
+    """Same as box_samples in benches/anfis.rs (R3 low-discrepancy sequence)."""
+    i = np.arange(n, dtype=float)
+    fr = lambda a: np.modf(0.5 + i * a)[0]
+    th = -1.0 + 2.0 * fr(0.8191725133961645)
+    om = -10.0 + 20.0 * fr(0.6710436067037893)
+    al = -100.0 + 200.0 * fr(0.5497004779019703)
+    return np.column_stack([th, om, al]), 0.3 * al + 2.943 * np.sin(th) + 0.5 * om + 0.05 * om * np.abs(om)
 
 
 def speed():
-    X, y = pendulum(1272)
+    X, y = box_samples(1272)
     epochs = 10
     times = []
     for _ in range(3):

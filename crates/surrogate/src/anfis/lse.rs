@@ -74,7 +74,9 @@ pub fn solve(a: DMatrix<f64>, y: &[f64], method: LseMethod) -> Result<Vec<f64>, 
         LseMethod::NormalEquations => {
             // equilibrated normal equations: G = D AᵀA D with D = diag(1/‖aₖ‖), so that
             // columns of very different scale (angle vs acceleration) do not inflate cond
-            let mut g = a.tr_mul(&a);
+            // Aᵀ explicitly: the blocked GEMM of Aᵀ·A is several times faster than tr_mul
+            let at = a.transpose();
+            let mut g = &at * &a;
             let d: Vec<f64> = (0..cols)
                 .map(|k| {
                     let n = g[(k, k)].sqrt(); // ok: k < cols
@@ -99,7 +101,7 @@ pub fn solve(a: DMatrix<f64>, y: &[f64], method: LseMethod) -> Result<Vec<f64>, 
             });
             // θ = D G⁻¹ D Aᵀ r
             let step = |ch: &nalgebra::Cholesky<f64, nalgebra::Dyn>, r: &DVector<f64>| {
-                let mut z = a.tr_mul(r);
+                let mut z = &at * r;
                 for (zk, dk) in z.iter_mut().zip(&d) {
                     *zk *= dk;
                 }
