@@ -89,3 +89,32 @@ fn winter_joint_torque_surrogates_meet_bounds_and_beat_anfis_toolbox() {
         assert!(pruned <= ck * 1.1 + 1e-12);
     }
 }
+
+/// The speed benchmark's data (benches/anfis.rs `box_samples`): 1272 samples, 27 rules, 10
+/// epochs. exodyn's training error must be no worse than anfis-toolbox's on the same run.
+#[test]
+fn benchmark_problem_error_no_worse_than_anfis_toolbox() {
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for i in 0..1272 {
+        let fr = |a: f64| (0.5 + i as f64 * a).fract();
+        let th = -1.0 + 2.0 * fr(0.819_172_513_396_164_5);
+        let om = -10.0 + 20.0 * fr(0.671_043_606_703_789_3);
+        let al = -100.0 + 200.0 * fr(0.549_700_477_901_970_3);
+        x.extend([th, om, al]);
+        y.push(0.3 * al + 2.943 * th.sin() + 0.5 * om + 0.05 * om * om.abs());
+    }
+    let names = vec!["angle".into(), "velocity".into(), "acceleration".into()];
+    let data = Dataset::new(names, "torque".into(), x, y).unwrap();
+    let mut m = grid_partition(&data, &[3], &GridOptions::default()).unwrap();
+    assert_eq!(m.n_rules(), 27);
+    let rep =
+        train(&mut m, &data, None, &TrainOptions { epochs: 10, ..Default::default() }).unwrap();
+    let peer: serde_json::Value =
+        serde_json::from_str(include_str!("data/anfis_toolbox_winter.json")).unwrap();
+    let p = peer["speed"]["train_rmse_after_10_epochs"].as_f64().unwrap();
+    eprintln!(
+        "box 1272 × 27 rules, 10 epochs: exodyn {:.5}, anfis-toolbox {p:.5} N m",
+        rep.best_train_rmse
+    );
+    assert!(rep.best_train_rmse <= p, "{} vs anfis-toolbox {p}", rep.best_train_rmse);
+}
