@@ -38,6 +38,8 @@ enum Command {
     Gait(commands::gait::Args),
     /// End-to-end gait analysis: events, spatio-temporal, sagittal angles, moments, powers, cycles.
     Analyze(commands::analyze::Args),
+    /// ANFIS surrogates: train, predict, show, export (Takagi–Sugeno, hybrid learning).
+    Anfis(commands::anfis::Args),
 }
 
 fn main() {
@@ -53,6 +55,7 @@ fn main() {
         Command::Compare(a) => commands::compare::run(a),
         Command::Gait(a) => commands::gait::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
+        Command::Anfis(a) => commands::anfis::run(a),
     };
     std::process::exit(exit::code(result));
 }

@@ -17,6 +17,7 @@ type Part = (&'static str, fn(&Path) -> anyhow::Result<String>);
 /// The demo parts, in order.
 const PARTS: &[Part] = &[("dynamics", super::r#dyn::demo_part)];
 const PARTS: &[Part] = &[("signal processing and motion files", super::demo_signal::run)];
+const PARTS: &[Part] = &[("anfis", super::anfis::demo)];
 
 /// Runs every part; stops at the first failure.
 pub fn run(args: Args) -> anyhow::Result<()> {

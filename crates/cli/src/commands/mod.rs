@@ -1,6 +1,7 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<()>`.
 
 pub mod bench;
+pub mod anfis;
 pub mod demo;
 pub mod r#dyn;
 pub mod model;
