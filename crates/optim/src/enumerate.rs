@@ -1,0 +1,115 @@
+//! Exhaustive evaluation of a small grid of levels: the discrete mode. When each variable
+//! takes only a few listed values (e.g. its two bounds, 2⁶ = 64 designs for six inputs, as the
+//! MOGA of seed 003 §4.5 "converged after 64 evaluations, because all permutations have been
+//! evaluated"), every combination is evaluated and the exact Pareto set is known.
+
+use crate::OptimError;
+use crate::nsga2::{evaluate_all, survive};
+use crate::population::{Individual, Population};
+use crate::problem::{self, Problem, VarKind, Variable};
+
+/// Number of grid points of the discrete variables (saturating), or `None` when a variable is
+/// continuous. Integer variables count every whole number between their bounds.
+pub fn grid_size(vars: &[Variable]) -> Option<usize> {
+    vars.iter().try_fold(1usize, |acc, v| level_count(v).map(|c| acc.saturating_mul(c)))
+}
+
+fn level_count(v: &Variable) -> Option<usize> {
+    match &v.kind {
+        VarKind::Real => None,
+        VarKind::Levels(l) => Some(l.len()),
+        VarKind::Integer => {
+            let (lo, hi) = v.gene_range();
+            Some(((hi - lo).max(-1.0) + 1.0).min(usize::MAX as f64) as usize)
+        }
+    }
+}
+
+/// Evaluates every combination of levels (at most `limit` of them) and returns them all,
+/// ranked by constrained non-dominated sorting and sorted by rank and crowding distance.
+/// The first index varies slowest (row-major order) before sorting.
+pub fn enumerate_levels<P: Problem + ?Sized>(
+    problem: &P,
+    limit: usize,
+    parallel: bool,
+) -> Result<Population, OptimError> {
+    problem::validate_generic(problem)?;
+    let vars = problem.variables();
+    let counts: Vec<usize> = vars
+        .iter()
+        .enumerate()
+        .map(|(i, v)| level_count(v).ok_or(OptimError::NotDiscrete { index: i }))
+        .collect::<Result<_, _>>()?;
+    let size = counts.iter().fold(1usize, |a, &c| a.saturating_mul(c));
+    if size > limit {
+        return Err(OptimError::GridTooLarge { size, limit });
+    }
+    let mut idx = vec![0usize; vars.len()];
+    let mut members = Vec::with_capacity(size);
+    for _ in 0..size {
+        let genes = vars.iter().zip(&idx).map(|(v, &k)| v.gene_range().0 + k as f64).collect();
+        members.push(Individual::from_genes(problem, genes));
+        // mixed-radix increment, last variable fastest
+        for j in (0..idx.len()).rev() {
+            idx[j] += 1;
+            if idx[j] < counts[j] {
+                break;
+            }
+            idx[j] = 0;
+        }
+    }
+    evaluate_all(problem, &mut members, parallel);
+    survive(&mut members, size);
+    Ok(Population { members, evaluations: size, generations: 0 })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Corners(Vec<Variable>);
+    impl Problem for Corners {
+        fn variables(&self) -> &[Variable] {
+            &self.0
+        }
+        fn n_obj(&self) -> usize {
+            2
+        }
+        fn n_con(&self) -> usize {
+            1
+        }
+        fn evaluate(&self, x: &[f64], f: &mut [f64], g: &mut [f64]) {
+            f[0] = x[0] + x[1];
+            f[1] = x[2] - x[0];
+            g[0] = x[1] - 4.0; // x1 ≤ 4
+        }
+    }
+
+    #[test]
+    fn enumerates_every_combination_once() {
+        let p = Corners(vec![
+            Variable::levels(vec![1.0, 2.0]),
+            Variable::integer(3, 5),
+            Variable::levels(vec![0.0, 10.0]),
+        ]);
+        assert_eq!(grid_size(p.variables()), Some(12));
+        let pop = enumerate_levels(&p, 100, true).unwrap();
+        assert_eq!(pop.members.len(), 12);
+        let mut xs: Vec<Vec<f64>> = pop.members.iter().map(|m| m.x.clone()).collect();
+        xs.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        xs.dedup();
+        assert_eq!(xs.len(), 12);
+        // x1 = 5 violates the constraint: those 4 designs are ranked behind all feasible ones
+        let infeasible: Vec<_> = pop.members.iter().filter(|m| !m.feasible()).collect();
+        assert_eq!(infeasible.len(), 4);
+        assert!(pop.members[..8].iter().all(|m| m.feasible()));
+        // the front: min x0+x1 vs min x2−x0 → (1,3,0) gives (4,−1), (2,3,0) gives (5,−2)
+        let front: Vec<Vec<f64>> = pop.pareto_front().iter().map(|m| m.x.clone()).collect();
+        assert_eq!(front.len(), 2);
+        assert!(front.contains(&vec![1.0, 3.0, 0.0]) && front.contains(&vec![2.0, 3.0, 0.0]));
+        assert!(matches!(
+            enumerate_levels(&p, 10, false),
+            Err(OptimError::GridTooLarge { size: 12, .. })
+        ));
+    }
+}

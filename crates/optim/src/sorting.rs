@@ -1,0 +1,143 @@
+//! Pareto dominance, constrained non-dominated sorting and crowding distance
+//! (Deb, Pratap, Agarwal & Meyarivan 2002, IEEE TEC 6(2), §III-A, §III-B and §VI).
+//! See docs/theory/rsm-nsga2.md, Eqs. (10)–(12).
+
+use std::cmp::Ordering;
+
+/// True when `a` Pareto-dominates `b` (all objectives minimised): `a_k ≤ b_k` for every `k`
+/// and `a_k < b_k` for at least one (Eq. 10).
+pub fn dominates(a: &[f64], b: &[f64]) -> bool {
+    let mut strictly = false;
+    for (x, y) in a.iter().zip(b) {
+        if x > y {
+            return false;
+        }
+        if x < y {
+            strictly = true;
+        }
+    }
+    strictly
+}
+
+/// Constraint domination (Deb 2002 §VI, Eq. 11): a feasible design dominates an infeasible one;
+/// of two infeasible designs the one with the smaller total violation dominates; of two
+/// feasible designs, Pareto dominance decides. `va`, `vb` are total violations (0 = feasible).
+pub fn constrained_dominates(fa: &[f64], va: f64, fb: &[f64], vb: f64) -> bool {
+    match (va <= 0.0, vb <= 0.0) {
+        (true, true) => dominates(fa, fb),
+        (true, false) => true,
+        (false, true) => false,
+        (false, false) => va < vb,
+    }
+}
+
+/// Fast non-dominated sort under constraint domination: returns the fronts, each a list of
+/// indices into `f`, first front first. `violation` gives each point's total constraint
+/// violation; pass an empty slice when there are no constraints. O(M·N²) time.
+pub fn non_dominated_sort<F: AsRef<[f64]>>(f: &[F], violation: &[f64]) -> Vec<Vec<usize>> {
+    let n = f.len();
+    let v = |i: usize| violation.get(i).copied().unwrap_or(0.0);
+    // S_p (dominated sets, flattened) and n_p (domination counts)
+    let mut dominated_by: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut count = vec![0usize; n];
+    for p in 0..n {
+        for q in (p + 1)..n {
+            let (fp, fq) = (f[p].as_ref(), f[q].as_ref());
+            if constrained_dominates(fp, v(p), fq, v(q)) {
+                dominated_by[p].push(q);
+                count[q] += 1;
+            } else if constrained_dominates(fq, v(q), fp, v(p)) {
+                dominated_by[q].push(p);
+                count[p] += 1;
+            }
+        }
+    }
+    let mut fronts = Vec::new();
+    let mut current: Vec<usize> = (0..n).filter(|&i| count[i] == 0).collect();
+    while !current.is_empty() {
+        let mut next = Vec::new();
+        for &p in &current {
+            for &q in &dominated_by[p] {
+                count[q] -= 1;
+                if count[q] == 0 {
+                    next.push(q);
+                }
+            }
+        }
+        next.sort_unstable();
+        fronts.push(std::mem::take(&mut current));
+        current = next;
+    }
+    fronts
+}
+
+/// Crowding distance of the points `front` (indices into `f`), Deb 2002 §III-B, Eq. (12):
+/// for each objective, the boundary points get ∞ and an interior point adds the normalised
+/// gap between its two neighbours, `(f_{k}[i+1] − f_{k}[i−1]) / (f_k^max − f_k^min)`.
+/// Returned in the order of `front`.
+pub fn crowding_distance<F: AsRef<[f64]>>(f: &[F], front: &[usize]) -> Vec<f64> {
+    let m = front.len();
+    let mut d = vec![0.0; m];
+    if m <= 2 {
+        return vec![f64::INFINITY; m];
+    }
+    let n_obj = front.first().map_or(0, |&i| f[i].as_ref().len());
+    let mut order: Vec<usize> = (0..m).collect();
+    for k in 0..n_obj {
+        let val = |j: usize| f[front[j]].as_ref()[k];
+        order.sort_by(|&a, &b| val(a).total_cmp(&val(b)).then(a.cmp(&b)));
+        let (lo, hi) = (val(order[0]), val(order[m - 1]));
+        d[order[0]] = f64::INFINITY;
+        d[order[m - 1]] = f64::INFINITY;
+        let span = hi - lo;
+        if span.is_nan() || span <= 0.0 || span.is_infinite() {
+            continue;
+        }
+        for w in 1..m - 1 {
+            let gap = (val(order[w + 1]) - val(order[w - 1])) / span;
+            d[order[w]] += gap;
+        }
+    }
+    d
+}
+
+/// Crowded-comparison order (Deb 2002 §III-C): lower rank first, then larger crowding.
+pub(crate) fn crowded_cmp(rank_a: usize, crowd_a: f64, rank_b: usize, crowd_b: f64) -> Ordering {
+    rank_a.cmp(&rank_b).then(crowd_b.total_cmp(&crowd_a))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dominance_basics() {
+        assert!(dominates(&[1.0, 2.0], &[1.0, 3.0]));
+        assert!(!dominates(&[1.0, 2.0], &[1.0, 2.0]));
+        assert!(!dominates(&[0.0, 3.0], &[1.0, 2.0]));
+        assert!(constrained_dominates(&[9.0], 0.0, &[0.0], 0.1));
+        assert!(constrained_dominates(&[9.0], 0.05, &[0.0], 0.1));
+        assert!(!constrained_dominates(&[0.0], 0.1, &[9.0], 0.0));
+    }
+
+    #[test]
+    fn sort_finds_fronts_by_hand() {
+        // (1,4) (2,2) (4,1) are mutually non-dominated; (3,3) is dominated by (2,2); (5,5) by all.
+        let f =
+            vec![vec![3.0, 3.0], vec![1.0, 4.0], vec![5.0, 5.0], vec![2.0, 2.0], vec![4.0, 1.0]];
+        let fronts = non_dominated_sort(&f, &[]);
+        assert_eq!(fronts, vec![vec![1, 3, 4], vec![0], vec![2]]);
+        // an infeasible point goes behind every feasible one
+        let fronts = non_dominated_sort(&f, &[0.0, 0.5, 0.0, 0.0, 0.0]);
+        assert_eq!(fronts, vec![vec![3, 4], vec![0], vec![2], vec![1]]);
+    }
+
+    #[test]
+    fn crowding_by_hand() {
+        let f = vec![vec![0.0, 4.0], vec![1.0, 2.0], vec![3.0, 1.0], vec![4.0, 0.0]];
+        let d = crowding_distance(&f, &[0, 1, 2, 3]);
+        assert!(d[0].is_infinite() && d[3].is_infinite());
+        // point 1: (3−0)/4 + (4−1)/4 = 1.5; point 2: (4−1)/4 + (2−0)/4 = 1.25
+        assert!((d[1] - 1.5).abs() < 1e-12 && (d[2] - 1.25).abs() < 1e-12);
+    }
+}
