@@ -17,3 +17,5 @@ pub trait Surrogate {
     /// Prediction at one point `x` (length [`Surrogate::n_inputs`]). Must not allocate.
     fn predict(&self, x: &[f64]) -> f64;
 }
+
+pub mod doe;
