@@ -19,3 +19,5 @@ pub trait Surrogate {
 }
 
 pub mod doe;
+pub mod kriging;
+pub mod rsm;
