@@ -20,12 +20,21 @@ struct Cli {
 enum Command {
     /// Run each capability on built-in data and print a summary.
     Demo(commands::demo::Args),
+    /// Design of experiments (ccd, bbd, factorial, lhs) as a CSV table for an FE tool.
+    Doe(commands::doe::Args),
+    /// Response surfaces: fit polynomial or Kriging surrogates to design points.
+    Rsm(commands::rsm::Args),
+    /// Multi-objective optimisation (NSGA-II or level enumeration) on fitted surrogates.
+    Optimize(commands::optimize::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
+        Command::Doe(a) => commands::doe::run(a),
+        Command::Rsm(a) => commands::rsm::run(a),
+        Command::Optimize(a) => commands::optimize::run(a),
     };
     std::process::exit(exit::code(result));
 }

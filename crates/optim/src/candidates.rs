@@ -105,7 +105,7 @@ pub fn select_candidates<F: AsRef<[f64]>>(
         })
         .collect();
     scored.sort_by(|a, b| a.score.total_cmp(&b.score).then(a.index.cmp(&b.index)));
-    let mut out: Vec<Ranked> = Vec::with_capacity(n);
+    let mut out: Vec<Ranked> = Vec::with_capacity(n.min(scored.len()));
     for c in scored {
         if out.len() == n {
             break;

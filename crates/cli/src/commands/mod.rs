@@ -1,3 +1,6 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<()>`.
 
 pub mod demo;
+pub mod doe;
+pub mod optimize;
+pub mod rsm;

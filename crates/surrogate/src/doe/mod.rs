@@ -9,6 +9,7 @@ pub mod error;
 pub mod factorial;
 pub mod hull;
 pub mod lhs;
+pub mod region;
 
 pub use bbd::box_behnken;
 pub use ccd::{Alpha, CcdKind, central_composite};
@@ -16,6 +17,7 @@ pub use error::DoeError;
 pub use factorial::{fractional_factorial, full_factorial, parse_generators};
 pub use hull::in_convex_hull;
 pub use lhs::maximin_lhs;
+pub use region::DesignRegion;
 
 /// One factor: a name and its bounds in natural units (coded −1 ↔ `low`, +1 ↔ `high`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -62,6 +62,9 @@ pub struct ModelFile {
     pub design_outputs: Vec<Vec<f64>>,
     /// The models, in the order of `outputs`.
     pub models: Vec<SurrogateModel>,
+    /// Provenance of the fit (what produced it, from which data, with which settings); free JSON.
+    #[serde(default)]
+    pub provenance: serde_json::Value,
 }
 
 impl ModelFile {
@@ -81,6 +84,7 @@ impl ModelFile {
             design_inputs,
             design_outputs,
             models,
+            provenance: serde_json::Value::Null,
         };
         f.validate()?;
         Ok(f)

@@ -1,0 +1,276 @@
+//! `exodyn rsm fit`: fits response surfaces (polynomial by QR least squares, or Kriging) to a
+//! table of design points, prints the statistics and writes the model file (JSON).
+
+use crate::exit::UsageError;
+use anyhow::{Context, bail};
+use exodyn_report::{Provenance, write_atomic};
+use exodyn_surrogate::kriging::{KrigingSettings, fit_kriging};
+use exodyn_surrogate::rsm::{
+    ModelFile, ModelKind, ResponseSurface, SurrogateModel, fit_response_surface, parse_terms,
+};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Arguments of `exodyn rsm`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    action: Action,
+}
+
+#[derive(clap::Subcommand)]
+enum Action {
+    /// Fit one surface per output and write the model file.
+    Fit(FitArgs),
+}
+
+/// Arguments of `exodyn rsm fit`.
+#[derive(clap::Args)]
+pub struct FitArgs {
+    /// CSV table of design points (header row; columns not named in --inputs/--outputs are ignored).
+    #[arg(long)]
+    pub data: PathBuf,
+    /// Input columns, comma-separated, e.g. P1,P5,P6,P10,P11,P12.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub inputs: Vec<String>,
+    /// Output columns, one model each, e.g. P7,P8,P9.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub outputs: Vec<String>,
+    /// linear, interactions, quadratic (full second order), kriging, or terms (with --terms).
+    #[arg(long, default_value = "quadratic")]
+    pub model: String,
+    /// User term list for --model terms, e.g. "1,P1,P5,P1*P5,P1^2" (in coded inputs).
+    #[arg(long)]
+    pub terms: Option<String>,
+    /// Print only one summary line per output (no ANOVA or coefficient tables).
+    #[arg(long)]
+    pub brief: bool,
+    /// Output model file (JSON).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Overwrite an existing output file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Reads the named numeric columns of a CSV text; `source` names it in errors.
+pub fn read_columns(text: &str, source: &str, columns: &[String]) -> anyhow::Result<Vec<Vec<f64>>> {
+    let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
+    let headers: Vec<String> = rdr
+        .headers()
+        .with_context(|| format!("{source}: cannot read the header row"))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let idx: Vec<usize> = columns
+        .iter()
+        .map(|c| {
+            headers.iter().position(|h| h == c).ok_or_else(|| {
+                anyhow::anyhow!("{source}: no column {c:?}; the columns are {}", headers.join(","))
+            })
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let mut rows = Vec::new();
+    for (i, rec) in rdr.records().enumerate() {
+        let line = i + 2;
+        let rec = rec.with_context(|| format!("{source}, line {line}: malformed CSV record"))?;
+        let mut row = Vec::with_capacity(idx.len());
+        for (&j, name) in idx.iter().zip(columns) {
+            let cell = rec.get(j).unwrap_or("");
+            if cell.is_empty() {
+                bail!(
+                    "{source}, line {line}, column {name}: empty cell; fill in the design point's result or delete the row"
+                );
+            }
+            let v: f64 = cell.parse().map_err(|_| {
+                anyhow::anyhow!("{source}, line {line}, column {name}: {cell:?} is not a number")
+            })?;
+            if !v.is_finite() {
+                bail!("{source}, line {line}, column {name}: {cell} is not finite");
+            }
+            row.push(v);
+        }
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        bail!("{source}: no data rows");
+    }
+    Ok(rows)
+}
+
+/// Fits the models of `outputs` over `inputs` on the rows of `text`.
+pub fn fit_all(
+    text: &str,
+    source: &str,
+    inputs: &[String],
+    outputs: &[String],
+    model: &str,
+    terms: Option<&str>,
+) -> anyhow::Result<ModelFile> {
+    for name in outputs {
+        if inputs.contains(name) {
+            return Err(
+                UsageError(format!("{name} is named both as an input and an output")).into()
+            );
+        }
+    }
+    let all: Vec<String> = inputs.iter().chain(outputs).cloned().collect();
+    let rows = read_columns(text, source, &all)?;
+    let k = inputs.len();
+    let x: Vec<Vec<f64>> = rows.iter().map(|r| r[..k].to_vec()).collect();
+    let y: Vec<Vec<f64>> = rows.iter().map(|r| r[k..].to_vec()).collect();
+    let kind = match model {
+        "linear" => Some(ModelKind::Linear),
+        "interactions" => Some(ModelKind::Interactions),
+        "quadratic" => Some(ModelKind::Quadratic),
+        "terms" => {
+            let t = terms
+                .ok_or_else(|| UsageError("--model terms needs --terms \"1,P1,...\"".into()))?;
+            Some(ModelKind::Terms(parse_terms(t, inputs).map_err(|e| UsageError(e.to_string()))?))
+        }
+        "kriging" => None,
+        other => {
+            return Err(UsageError(format!(
+                "--model {other}: use linear, interactions, quadratic, terms or kriging"
+            ))
+            .into());
+        }
+    };
+    let mut models = Vec::new();
+    for (j, name) in outputs.iter().enumerate() {
+        let yj: Vec<f64> = y.iter().map(|r| r[j]).collect();
+        let m = match &kind {
+            Some(kind) => SurrogateModel::Polynomial(Box::new(
+                fit_response_surface(&x, &yj, inputs, name, kind)
+                    .with_context(|| format!("{source}: fitting {name}"))?,
+            )),
+            None => SurrogateModel::Kriging(Box::new(
+                fit_kriging(&x, &yj, inputs, name, &KrigingSettings::default())
+                    .with_context(|| format!("{source}: fitting {name}"))?,
+            )),
+        };
+        models.push(m);
+    }
+    Ok(ModelFile::new(inputs.to_vec(), x, y, models)?)
+}
+
+fn g(v: f64) -> String {
+    if v.is_nan() {
+        return "-".into();
+    }
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e5).contains(&a) { format!("{v:.4e}") } else { format!("{v:.6}") }
+}
+
+/// Text summary of a polynomial fit (with tables unless `brief`).
+pub fn describe_polynomial(m: &ResponseSurface, brief: bool) -> String {
+    let s = &m.stats;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{}: {} terms, {} points: R² {:.5}  adj R² {:.5}  pred R² {:.5}  RMSE {}  σ̂ {}  max|e| {}  PRESS {}",
+        m.output_name,
+        s.p,
+        s.n,
+        s.r2,
+        s.r2_adjusted,
+        s.r2_predicted,
+        g(s.rmse),
+        g(s.sigma),
+        g(s.max_abs_residual),
+        g(s.press)
+    );
+    for w in &s.warnings {
+        let _ = writeln!(o, "  warning: {w}");
+    }
+    if brief {
+        return o;
+    }
+    let a = &s.anova;
+    let _ = writeln!(o, "  ANOVA         df          SS          MS           F           p");
+    for (name, r) in [("regression", &a.regression), ("residual", &a.residual), ("total", &a.total)]
+    {
+        let _ = writeln!(
+            o,
+            "  {name:<10} {:>5} {:>11} {:>11} {:>11} {:>11}",
+            r.df,
+            g(r.ss),
+            g(r.ms),
+            g(r.f),
+            g(r.p)
+        );
+    }
+    let _ = writeln!(o, "  term (coded)        coefficient     std err     t value     p value");
+    for (i, t) in s.term_names.iter().enumerate() {
+        let _ = writeln!(
+            o,
+            "  {t:<16} {:>14} {:>11} {:>11} {:>11}",
+            g(m.coefficients[i]),
+            g(s.std_errors[i]),
+            g(s.t_values[i]),
+            g(s.p_values[i])
+        );
+    }
+    o
+}
+
+/// Text summary of every model in a file.
+pub fn describe(file: &ModelFile, brief: bool) -> String {
+    let mut o = String::new();
+    for m in &file.models {
+        match m {
+            SurrogateModel::Polynomial(p) => o.push_str(&describe_polynomial(p, brief)),
+            SurrogateModel::Kriging(k) => {
+                let scales: Vec<String> = k
+                    .theta
+                    .iter()
+                    .zip(&k.input_names)
+                    .map(|(t, n)| format!("{n} {:.3}", 1.0 / (2.0 * t).sqrt()))
+                    .collect();
+                let loo_rmse = (k.loo_residuals.iter().map(|e| e * e).sum::<f64>()
+                    / k.loo_residuals.len() as f64)
+                    .sqrt();
+                let _ = writeln!(
+                    o,
+                    "{}: kriging, {} points: ln L {:.3}  LOO pred R² {:.5}  LOO RMSE {}  length scales (coded) {}",
+                    k.output_name,
+                    k.z_train.len(),
+                    k.log_likelihood,
+                    k.r2_predicted,
+                    g(loo_rmse),
+                    scales.join(", ")
+                );
+            }
+        }
+    }
+    o
+}
+
+/// Runs `exodyn rsm`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let Action::Fit(a) = args.action;
+    let text = std::fs::read_to_string(&a.data)
+        .with_context(|| format!("cannot read {}", a.data.display()))?;
+    let source = a.data.display().to_string();
+    let mut file = fit_all(&text, &source, &a.inputs, &a.outputs, &a.model, a.terms.as_deref())?;
+    let mut prov = Provenance::for_this_run()
+        .setting("model", &a.model)
+        .setting("inputs", a.inputs.join(","))
+        .setting("outputs", a.outputs.join(","))
+        .unit("inputs and outputs", "units of the data columns")
+        .convention("polynomial coefficients are in coded inputs z = (x - c)/h, c and h the centre and half-range of each input in the data");
+    if let Some(t) = &a.terms {
+        prov = prov.setting("terms", t);
+    }
+    prov.add_input_bytes(&source, text.as_bytes());
+    file.provenance = serde_json::from_str(&prov.to_json()).unwrap_or_default();
+    super::doe::print_out(&describe(&file, a.brief));
+    write_atomic(&a.output, file.to_json().as_bytes(), a.force)?;
+    super::doe::print_out(&format!(
+        "wrote {} ({} models, {} design points)\n",
+        a.output.display(),
+        file.models.len(),
+        file.design_inputs.len()
+    ));
+    Ok(())
+}
