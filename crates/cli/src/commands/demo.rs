@@ -15,7 +15,7 @@ pub struct Args {
 type Part = (&'static str, fn(&Path) -> anyhow::Result<String>);
 
 /// The demo parts, in order.
-const PARTS: &[Part] = &[];
+const PARTS: &[Part] = &[("optimisation", optimisation)];
 
 /// Runs every part; stops at the first failure.
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -26,4 +26,64 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{}", part(&args.output)?);
     }
     Ok(())
+}
+
+/// Seed 003 §4: fits quadratic response surfaces to the 45 design points (Tables A1/A2),
+/// runs the discrete two-level mode (2⁶ = 64 permutations) and the continuous NSGA-II search
+/// (minimise P9 with P7 ≤ 0.2 mm and P8 ≤ 55 MPa), and writes both candidate tables.
+fn optimisation(dir: &Path) -> anyhow::Result<String> {
+    use super::optimize::{Study, candidates_csv, parse_constraint, search, variables};
+    use exodyn_optim::{Goal, Importance, Nsga2Settings, ObjectiveKind};
+    const DATA: &str = include_str!("../../../../examples/seed003/design_points.csv");
+    let names = |s: &str| s.split(',').map(String::from).collect::<Vec<_>>();
+    let file = super::rsm::fit_all(
+        DATA,
+        "examples/seed003/design_points.csv",
+        &names("P1,P5,P6,P10,P11,P12"),
+        &names("P7,P8,P9"),
+        "quadratic",
+        None,
+    )?;
+    let mut out = super::rsm::describe(&file, true);
+    std::fs::write(dir.join("seed003_rsm.json"), file.to_json())?;
+    let bounds = names("P1=27:33,P5=4.5:5.5,P6=2.7:3.3,P10=13.5:16.5,P11=4.5:5.5,P12=18:22");
+    let constraints = vec![parse_constraint(&file, "P7<=0.2")?, parse_constraint(&file, "P8<=55")?];
+    let goals =
+        vec![Goal { column: 2, kind: ObjectiveKind::Minimize, importance: Importance::Default }];
+    for (label, levels, file_name) in [
+        (
+            "discrete two-level mode (every input at one of its bounds)",
+            vec!["bounds".to_string()],
+            "seed003_candidates_discrete.csv",
+        ),
+        ("continuous NSGA-II search", vec![], "seed003_candidates_continuous.csv"),
+    ] {
+        let study = Study {
+            goals: goals.clone(),
+            constraints: constraints.clone(),
+            variables: variables(&file, &bounds, &levels)?,
+            nsga2: Nsga2Settings { pop_size: 100, generations: 200, seed: 1, ..Default::default() },
+            n_candidates: 3,
+            interval: 0.95,
+            separation: 0.05,
+        };
+        let outcome = search(&file, &study)?;
+        std::fs::write(dir.join(file_name), candidates_csv(&file, &outcome))?;
+        out.push_str(&format!("-- {label}: minimise P9, P7 <= 0.2 mm, P8 <= 55 MPa\n"));
+        for (i, c) in outcome.candidates.iter().enumerate() {
+            let x: Vec<String> =
+                file.inputs.iter().zip(&c.x).map(|(n, v)| format!("{n}={v:.3}")).collect();
+            out.push_str(&format!(
+                "  #{} {}  P7={:.4} mm P8={:.2} MPa P9={:.4} kg{}\n",
+                i + 1,
+                x.join(" "),
+                c.y[0],
+                c.y[1],
+                c.y[2],
+                if c.inside_hull { "" } else { "  (outside the sampled region: verify by FE)" }
+            ));
+        }
+    }
+    out.push_str("paper (Table 3): Candidate Point 1 P1=27 P5=4.5 P6=3.3 P10=16.5 P11=5.5 P12=18, P9=0.5421 kg");
+    Ok(out)
 }

@@ -103,6 +103,15 @@ pub fn parse_bound(text: &str) -> Result<Factor, UsageError> {
 
 /// Runs `exodyn doe`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let common = match &args.design {
+        DesignArgs::Ccd { common, .. }
+        | DesignArgs::Bbd { common, .. }
+        | DesignArgs::Factorial { common, .. }
+        | DesignArgs::Lhs { common, .. } => common,
+    };
+    let factors: Vec<Factor> =
+        common.bounds.iter().map(|b| parse_bound(b)).collect::<Result<_, _>>()?;
+    exodyn_surrogate::doe::validate_factors(&factors).map_err(|e| UsageError(e.to_string()))?;
     let (common, design, settings): (Common, Design, Vec<(&str, String)>) = match args.design {
         DesignArgs::Ccd { common, kind, alpha, generators, center } => {
             let k = common.bounds.len();
