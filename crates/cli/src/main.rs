@@ -40,6 +40,12 @@ enum Command {
     Analyze(commands::analyze::Args),
     /// ANFIS surrogates: train, predict, show, export (Takagi–Sugeno, hybrid learning).
     Anfis(commands::anfis::Args),
+    /// Design of experiments (ccd, bbd, factorial, lhs) as a CSV table for an FE tool.
+    Doe(commands::doe::Args),
+    /// Response surfaces: fit polynomial or Kriging surrogates to design points.
+    Rsm(commands::rsm::Args),
+    /// Multi-objective optimisation (NSGA-II or level enumeration) on fitted surrogates.
+    Optimize(commands::optimize::Args),
 }
 
 fn main() {
@@ -56,6 +62,9 @@ fn main() {
         Command::Gait(a) => commands::gait::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
         Command::Anfis(a) => commands::anfis::run(a),
+        Command::Doe(a) => commands::doe::run(a),
+        Command::Rsm(a) => commands::rsm::run(a),
+        Command::Optimize(a) => commands::optimize::run(a),
     };
     std::process::exit(exit::code(result));
 }

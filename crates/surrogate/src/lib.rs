@@ -19,3 +19,7 @@ pub trait Surrogate {
     /// Prediction at one point `x` (length [`Surrogate::n_inputs`]). Must not allocate.
     fn predict(&self, x: &[f64]) -> f64;
 }
+
+pub mod doe;
+pub mod kriging;
+pub mod rsm;

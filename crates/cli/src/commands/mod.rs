@@ -14,3 +14,6 @@ pub mod inspect;
 pub mod analyze;
 pub mod demo;
 pub mod gait;
+pub mod doe;
+pub mod optimize;
+pub mod rsm;
