@@ -1,1 +1,29 @@
-//! Planar linkages: mechanisms, Assur dyads, loop closure, kinetostatics, synthesis.
+//! Planar linkages: mechanisms described in TOML, Assur-dyad and Newton–Raphson position
+//! analysis, velocities and accelerations, kinetostatics (joint reactions and drive torque),
+//! the seed 003 Chebyshev–pantograph exoskeleton leg, and link-length synthesis.
+//!
+//! Theory: docs/theory/linkage.md; file format: docs/linkage-format.md.
+
+// `!(x > 0.0)` is used on purpose: it also rejects NaN. Index loops mirror the equations' rows.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
+pub mod analysis;
+pub mod closed_forms;
+pub mod constraints;
+pub mod dyad;
+pub mod error;
+pub mod format;
+pub mod kinematics;
+pub mod kinetostatics;
+pub mod lu;
+pub mod mechanism;
+pub mod presets;
+pub mod structure;
+pub mod sweep;
+pub mod vec2;
+
+pub use analysis::Analysis;
+pub use error::LinkageError;
+pub use format::MechanismSpec;
+pub use mechanism::{Branch, Mechanism};
+pub use vec2::{Pose2, Vec2};

@@ -1,0 +1,314 @@
+//! Position, velocity and acceleration analysis (docs/theory/linkage.md §3–4).
+//!
+//! Positions: group by group in the plan's order; dyads in closed form (the branch chosen once
+//! in the plan, angles kept continuous), Newton groups by Newton–Raphson from the previous
+//! solution. Velocities and accelerations: `Φ_q q̇ = −Φ_t` and `Φ_q q̈ = γ`, solved by block
+//! forward substitution over the block lower-triangular Φ_q (one LU per group, shared by the
+//! velocity, acceleration and load solves of the position).
+
+use crate::analysis::Analysis;
+use crate::constraints::evaluate;
+use crate::dyad::{DyadSolution, rrp, rrr};
+use crate::error::LinkageError;
+use crate::lu;
+use crate::mechanism::{JointKind, LinkId};
+use crate::structure::{GroupKind, local_on, other};
+use crate::vec2::{Pose2, Vec2, nearest_angle};
+
+/// Below this |sin| of the angle between a dyad's links the position counts as a dead centre.
+pub const DEAD_CENTRE_SINE: f64 = 1e-7;
+/// Relative pivot below which a group's Jacobian block counts as singular.
+pub const SINGULAR_PIVOT: f64 = 1e-10;
+/// Newton–Raphson: largest crank step taken at once [rad], iterations, tolerance [m].
+pub const NEWTON_STEP: f64 = 0.05;
+const NEWTON_ITERATIONS: usize = 50;
+const NEWTON_TOL: f64 = 1e-13;
+
+impl Analysis<'_> {
+    /// Solves the positions at crank angle `phi` [rad] and factors the Jacobian blocks.
+    pub fn solve_position(&mut self, phi: f64) -> Result<(), LinkageError> {
+        if self.has_newton {
+            let steps = ((phi - self.phi).abs() / NEWTON_STEP).ceil().max(1.0) as usize;
+            let start = self.phi;
+            for k in 1..steps {
+                self.position_once(start + (phi - start) * k as f64 / steps as f64)?;
+            }
+        }
+        self.position_once(phi)?;
+        self.factor_blocks()
+    }
+
+    fn set_pose(&mut self, l: LinkId, pose: Pose2) {
+        if let Some(i) = self.mech.coord(l) {
+            self.q[i] = pose.pos.x;
+            self.q[i + 1] = pose.pos.y;
+            self.q[i + 2] = pose.angle;
+        }
+    }
+
+    /// Pose of link `l` through two of its points: `s1` at world `p1`, `s2` at world `p2`.
+    fn place(&mut self, l: LinkId, s1: Vec2, p1: Vec2, s2: Vec2, p2: Vec2) {
+        let prev = self.mech.pose(&self.q, l).angle;
+        let theta = nearest_angle((p2 - p1).angle() - (s2 - s1).angle(), prev);
+        let pos = p1 - s1.rotated(theta);
+        self.set_pose(l, Pose2 { pos, angle: theta });
+    }
+
+    fn joint_world(&self, j: usize, on: LinkId) -> Vec2 {
+        let s = local_on(self.mech, j, on).unwrap_or_default();
+        self.mech.pose(&self.q, on).transform(s)
+    }
+
+    fn position_once(&mut self, phi: f64) -> Result<(), LinkageError> {
+        let mech = self.mech;
+        for g in 0..self.plan.groups.len() {
+            let kind = self.plan.groups[g].kind; // ok: g < len
+            match kind {
+                GroupKind::Crank { link, known } => {
+                    let dj = mech.driver.joint;
+                    let Some(jt) = mech.joints.get(dj) else { continue };
+                    let rel = phi - mech.driver.phi_ref;
+                    let base = self.mech.pose(&self.q, known).angle;
+                    let theta = if jt.b == link { base + rel } else { base - rel };
+                    let p = self.joint_world(dj, known);
+                    let s = local_on(mech, dj, link).unwrap_or_default();
+                    self.set_pose(link, Pose2 { pos: p - s.rotated(theta), angle: theta });
+                }
+                GroupKind::Rrr { l1, l2, j1, jm, j2, branch } => {
+                    let (k1, k2) =
+                        (other(mech, j1, l1).unwrap_or(0), other(mech, j2, l2).unwrap_or(0));
+                    let (p1, p2) = (self.joint_world(j1, k1), self.joint_world(j2, k2));
+                    let s1 = local_on(mech, j1, l1).unwrap_or_default();
+                    let m1 = local_on(mech, jm, l1).unwrap_or_default();
+                    let s2 = local_on(mech, j2, l2).unwrap_or_default();
+                    let m2 = local_on(mech, jm, l2).unwrap_or_default();
+                    match rrr(p1, p2, (m1 - s1).norm(), (m2 - s2).norm(), branch) {
+                        DyadSolution::Open { distance, min_reach, max_reach } => {
+                            return Err(self.open_error(g, phi, distance, min_reach, max_reach));
+                        }
+                        DyadSolution::Assembled { mid, sine } => {
+                            if sine < DEAD_CENTRE_SINE {
+                                return Err(self.dead_error(g, phi, sine));
+                            }
+                            self.transmission[g] = sine;
+                            self.place(l1, s1, p1, m1, mid);
+                            self.place(l2, s2, p2, m2, mid);
+                        }
+                    }
+                }
+                GroupKind::Rrp { l1, l2, j1, jm, j2, branch } => {
+                    let Some(jt) = mech.joints.get(j2) else { continue };
+                    let JointKind::Prismatic { axis } = jt.kind else { continue };
+                    let k1 = other(mech, j1, l1).unwrap_or(0);
+                    let p1 = self.joint_world(j1, k1);
+                    let guide = self.mech.pose(&self.q, jt.a);
+                    let s1 = local_on(mech, j1, l1).unwrap_or_default();
+                    let m1 = local_on(mech, jm, l1).unwrap_or_default();
+                    let m2 = local_on(mech, jm, l2).unwrap_or_default();
+                    let theta2 = guide.angle; // relative rotation zero, as at the reference pose
+                    let line0 = guide.transform(jt.s_a) + (m2 - jt.s_b).rotated(theta2);
+                    let u = guide.rotate(axis);
+                    match rrp(p1, line0, u, (m1 - s1).norm(), branch) {
+                        DyadSolution::Open { distance, min_reach, max_reach } => {
+                            return Err(self.open_error(g, phi, distance, min_reach, max_reach));
+                        }
+                        DyadSolution::Assembled { mid, sine } => {
+                            if sine < DEAD_CENTRE_SINE {
+                                return Err(self.dead_error(g, phi, sine));
+                            }
+                            self.transmission[g] = sine;
+                            self.place(l1, s1, p1, m1, mid);
+                            self.set_pose(
+                                l2,
+                                Pose2 { pos: mid - m2.rotated(theta2), angle: theta2 },
+                            );
+                        }
+                    }
+                }
+                GroupKind::Newton => self.newton(g, phi)?,
+            }
+        }
+        self.phi = phi;
+        Ok(())
+    }
+
+    fn open_error(&self, g: usize, phi: f64, distance: f64, min: f64, max: f64) -> LinkageError {
+        LinkageError::CannotAssemble {
+            mechanism: self.mech.name.clone(),
+            dyad: self.plan.groups.get(g).map(|x| x.name.clone()).unwrap_or_default(),
+            angle: phi,
+            distance,
+            min_reach: min,
+            max_reach: max,
+        }
+    }
+
+    fn dead_error(&self, g: usize, phi: f64, sine: f64) -> LinkageError {
+        LinkageError::DeadCentre {
+            mechanism: self.mech.name.clone(),
+            dyad: self.plan.groups.get(g).map(|x| x.name.clone()).unwrap_or_default(),
+            angle: phi,
+            sine,
+        }
+    }
+
+    /// Newton–Raphson on group `g`: `Φ_q,gg Δq_g = −Φ_g`, from the current coordinates.
+    fn newton(&mut self, g: usize, phi: f64) -> Result<(), LinkageError> {
+        let mech = self.mech;
+        let dim = self.plan.groups[g].dim; // ok: g < len
+        let mut residual = f64::INFINITY;
+        for it in 0..NEWTON_ITERATIONS {
+            residual = self.assemble_group(g, phi);
+            if residual < NEWTON_TOL {
+                return Ok(());
+            }
+            let (lu, piv) = (&mut self.lu[g], &mut self.piv[g]); // ok: g < len
+            if let Err((_, ratio)) = lu::factor(lu, dim, piv, SINGULAR_PIVOT) {
+                return Err(LinkageError::DeadCentre {
+                    mechanism: mech.name.clone(),
+                    dyad: self.plan.groups[g].name.clone(), // ok: g < len
+                    angle: phi,
+                    sine: ratio,
+                });
+            }
+            let rhs = &mut self.rhs[..dim];
+            lu::solve(lu, dim, piv, rhs);
+            let group = &self.plan.groups[g]; // ok: g < len
+            for (li, &l) in group.links.iter().enumerate() {
+                if let Some(c) = mech.coord(l) {
+                    for k in 0..3 {
+                        self.q[c + k] -= self.rhs[3 * li + k];
+                    }
+                }
+            }
+            if it + 1 == NEWTON_ITERATIONS {
+                break;
+            }
+        }
+        Err(LinkageError::NoConvergence {
+            mechanism: mech.name.clone(),
+            group: self.plan.groups[g].name.clone(), // ok: g < len
+            angle: phi,
+            iterations: NEWTON_ITERATIONS,
+            residual,
+        })
+    }
+
+    /// Evaluates group `g`'s equations at the current q: its Jacobian block into `lu[g]`, its
+    /// residual into `rhs`. Returns the largest |Φ| of the group.
+    fn assemble_group(&mut self, g: usize, phi: f64) -> f64 {
+        let mech = self.mech;
+        let group = &self.plan.groups[g]; // ok: g < len
+        let dim = group.dim;
+        let lu = &mut self.lu[g]; // ok: g < len
+        lu.iter_mut().for_each(|v| *v = 0.0);
+        let mut row = 0;
+        let mut worst: f64 = 0.0;
+        for &e in &group.equations {
+            let eq = &self.plan.equations[e]; // ok: e from the plan
+            let blk = &mut self.blocks[e]; // ok: same length as equations
+            evaluate(mech, eq, &self.q, None, phi, blk);
+            for r in 0..eq.rows {
+                self.rhs[row + r] = blk.residual[r];
+                worst = worst.max(blk.residual[r].abs());
+                for (li, &l) in group.links.iter().enumerate() {
+                    let jac = if eq.a == l {
+                        &blk.jac_a
+                    } else if eq.b == l {
+                        &blk.jac_b
+                    } else {
+                        continue;
+                    };
+                    for k in 0..3 {
+                        lu[(row + r) * dim + 3 * li + k] += jac[r][k];
+                    }
+                }
+            }
+            row += eq.rows;
+        }
+        worst
+    }
+
+    /// Evaluates every equation's blocks at the current position and LU-factors each group's
+    /// diagonal block of Φ_q (a singular block is a dead centre).
+    fn factor_blocks(&mut self) -> Result<(), LinkageError> {
+        for g in 0..self.plan.groups.len() {
+            self.assemble_group(g, self.phi);
+            let dim = self.plan.groups[g].dim; // ok: g < len
+            match lu::factor(&mut self.lu[g], dim, &mut self.piv[g], SINGULAR_PIVOT) {
+                Ok(ratio) => {
+                    if self.plan.groups[g].kind == GroupKind::Newton {
+                        self.transmission[g] = ratio;
+                    }
+                }
+                Err((_, ratio)) => {
+                    return Err(LinkageError::DeadCentre {
+                        mechanism: self.mech.name.clone(),
+                        dyad: self.plan.groups[g].name.clone(), // ok: g < len
+                        angle: self.phi,
+                        sine: ratio,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Block forward substitution of `Φ_q x = b`, where `b` comes from `term(blocks, row)` and
+    /// the result is written to `x` (q̇ or q̈ layout).
+    fn forward_substitute(&mut self, accel: bool) {
+        let mech = self.mech;
+        for g in 0..self.plan.groups.len() {
+            let group = &self.plan.groups[g]; // ok: g < len
+            let dim = group.dim;
+            let mut row = 0;
+            for &e in &group.equations {
+                let eq = &self.plan.equations[e]; // ok: from the plan
+                let blk = &self.blocks[e]; // ok: same length
+                for r in 0..eq.rows {
+                    let mut b = if accel { blk.gamma[r] } else { -blk.phi_t[r] };
+                    // move the columns of links located earlier to the right-hand side
+                    for (l, jac) in [(eq.a, &blk.jac_a), (eq.b, &blk.jac_b)] {
+                        if self.group_of_link.get(l).copied() == Some(g) {
+                            continue;
+                        }
+                        if let Some(c) = mech.coord(l) {
+                            let x = if accel { &self.qdd } else { &self.qd };
+                            b -= jac[r][0] * x[c] + jac[r][1] * x[c + 1] + jac[r][2] * x[c + 2];
+                        }
+                    }
+                    self.rhs[row + r] = b;
+                }
+                row += eq.rows;
+            }
+            let rhs = &mut self.rhs[..dim];
+            lu::solve(&self.lu[g], dim, &self.piv[g], rhs); // ok: g < len
+            let x = if accel { &mut self.qdd } else { &mut self.qd };
+            for (li, &l) in group.links.iter().enumerate() {
+                if let Some(c) = mech.coord(l) {
+                    x[c..c + 3].copy_from_slice(&self.rhs[3 * li..3 * li + 3]);
+                }
+            }
+        }
+    }
+
+    /// Velocities from `Φ_q q̇ = −Φ_t` at the current position.
+    pub fn solve_velocity(&mut self) -> Result<(), LinkageError> {
+        self.forward_substitute(false);
+        Ok(())
+    }
+
+    /// Accelerations from `Φ_q q̈ = γ(q, q̇)` at the current position and velocity.
+    pub fn solve_acceleration(&mut self) -> Result<(), LinkageError> {
+        let mech = self.mech;
+        for (e, eq) in self.plan.equations.iter().enumerate() {
+            let mut tmp = crate::constraints::EquationBlocks::default();
+            evaluate(mech, eq, &self.q, Some(&self.qd), self.phi, &mut tmp);
+            if let Some(b) = self.blocks.get_mut(e) {
+                b.gamma = tmp.gamma;
+            }
+        }
+        self.forward_substitute(true);
+        Ok(())
+    }
+}

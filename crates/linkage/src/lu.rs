@@ -1,0 +1,129 @@
+//! Dense LU factorisation with partial pivoting on caller-owned buffers (no allocation), with
+//! solves for `A x = b` and `Aᵀ x = b` from the same factors. Used on the diagonal blocks of the
+//! block-triangular constraint Jacobian and on Newton groups.
+
+/// Factors the row-major `n × n` matrix `a` in place (`P A = L U`, unit lower L), recording the
+/// row permutation in `piv`. Returns `Err(k)` when the pivot of column `k` is below
+/// `tol · max|a|` (the matrix is singular to working precision), with `Ok(min_pivot_ratio)`
+/// otherwise (smallest |pivot| / max|a|, a conditioning indicator).
+pub fn factor(a: &mut [f64], n: usize, piv: &mut [usize], tol: f64) -> Result<f64, (usize, f64)> {
+    let scale = a.iter().take(n * n).fold(0.0_f64, |m, v| m.max(v.abs()));
+    if !(scale > 0.0) || a.len() < n * n || piv.len() < n {
+        return Err((0, 0.0));
+    }
+    let mut min_ratio = f64::INFINITY;
+    for k in 0..n {
+        // pivot: largest |a[i][k]| for i ≥ k
+        let mut p = k;
+        let mut best = a[k * n + k].abs();
+        for i in k + 1..n {
+            let v = a[i * n + k].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        piv[k] = p;
+        let ratio = best / scale;
+        min_ratio = min_ratio.min(ratio);
+        if !(ratio > tol) {
+            return Err((k, ratio));
+        }
+        if p != k {
+            for c in 0..n {
+                a.swap(k * n + c, p * n + c);
+            }
+        }
+        let d = a[k * n + k];
+        for i in k + 1..n {
+            let f = a[i * n + k] / d;
+            a[i * n + k] = f;
+            if f != 0.0 {
+                for c in k + 1..n {
+                    a[i * n + c] -= f * a[k * n + c];
+                }
+            }
+        }
+    }
+    Ok(min_ratio)
+}
+
+/// Solves `A x = b` in place with the factors of [`factor`].
+pub fn solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
+    for k in 0..n {
+        b.swap(k, piv[k]);
+    }
+    // L y = P b
+    for i in 1..n {
+        let mut s = b[i];
+        for c in 0..i {
+            s -= lu[i * n + c] * b[c];
+        }
+        b[i] = s;
+    }
+    // U x = y
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for c in i + 1..n {
+            s -= lu[i * n + c] * b[c];
+        }
+        b[i] = s / lu[i * n + i];
+    }
+}
+
+/// Solves `Aᵀ x = b` in place with the factors of [`factor`]: `Uᵀ z = b`, `Lᵀ w = z`, `x = Pᵀ w`.
+pub fn solve_transposed(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
+    // Uᵀ z = b (forward)
+    for i in 0..n {
+        let mut s = b[i];
+        for r in 0..i {
+            s -= lu[r * n + i] * b[r];
+        }
+        b[i] = s / lu[i * n + i];
+    }
+    // Lᵀ w = z (backward, unit diagonal)
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for r in i + 1..n {
+            s -= lu[r * n + i] * b[r];
+        }
+        b[i] = s;
+    }
+    for k in (0..n).rev() {
+        b.swap(k, piv[k]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_and_transposed_solves_match_nalgebra() {
+        let n = 5;
+        let a: Vec<f64> =
+            (0..n * n).map(|i| ((i * 7 + 3) % 11) as f64 - 5.0 + (i % 6) as f64 * 0.1).collect();
+        let m = nalgebra::DMatrix::from_row_slice(n, n, &a);
+        let b: Vec<f64> = (0..n).map(|i| i as f64 - 1.5).collect();
+        let mut lu = a.clone();
+        let mut piv = vec![0; n];
+        factor(&mut lu, n, &mut piv, 1e-14).unwrap();
+        let mut x = b.clone();
+        solve(&lu, n, &piv, &mut x);
+        let r = &m * nalgebra::DVector::from_column_slice(&x)
+            - nalgebra::DVector::from_column_slice(&b);
+        assert!(r.norm() < 1e-12, "{r}");
+        let mut y = b.clone();
+        solve_transposed(&lu, n, &piv, &mut y);
+        let r = m.transpose() * nalgebra::DVector::from_column_slice(&y)
+            - nalgebra::DVector::from_column_slice(&b);
+        assert!(r.norm() < 1e-12, "{r}");
+    }
+
+    #[test]
+    fn singular_is_reported() {
+        let mut a = vec![1.0, 2.0, 2.0, 4.0];
+        let mut piv = vec![0; 2];
+        assert!(factor(&mut a, 2, &mut piv, 1e-12).is_err());
+    }
+}
