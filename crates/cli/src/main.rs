@@ -20,12 +20,15 @@ struct Cli {
 enum Command {
     /// Run each capability on built-in data and print a summary.
     Demo(commands::demo::Args),
+    /// Planar linkages: solve positions and angles, loads (joint reactions, drive torque), synthesis.
+    Linkage(commands::linkage::Args),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
+        Command::Linkage(a) => commands::linkage::run(a),
     };
     std::process::exit(exit::code(result));
 }

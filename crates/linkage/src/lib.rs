@@ -9,6 +9,7 @@
 
 pub mod analysis;
 pub mod closed_forms;
+pub mod compass;
 pub mod constraints;
 pub mod dyad;
 pub mod error;
@@ -16,10 +17,12 @@ pub mod format;
 pub mod kinematics;
 pub mod kinetostatics;
 pub mod lu;
+pub mod mannequin;
 pub mod mechanism;
 pub mod presets;
 pub mod structure;
 pub mod sweep;
+pub mod synthesis;
 pub mod vec2;
 
 pub use analysis::Analysis;

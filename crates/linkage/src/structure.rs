@@ -154,7 +154,7 @@ impl Plan {
                             known[u] = true;
                             groups.push(Group {
                                 kind: GroupKind::Crank { link: u, known: k },
-                                name: format!("crank {}", mech.links[u].name),
+                                name: pname(mech.driver.joint),
                                 links: vec![u],
                                 equations: vec![je, de],
                                 dim: 3,

@@ -83,3 +83,31 @@ fn quasi_static_drive_torque_equals_virtual_work_of_gravity() {
         );
     }
 }
+
+#[test]
+fn carried_segment_adds_mass_by_the_parallel_axis_theorem() {
+    use exodyn_linkage::mannequin::{CarriedSegment, carry_segment};
+    let mut spec = seed003_leg(&LegGeometry::seed003(), LegMasses { linear_density: 0.0 }).unwrap();
+    // massless leg + a point-like 7 kg thigh at 43.3 % of F→H: the link's mass, COM and inertia
+    // become the segment's
+    let seg = CarriedSegment {
+        name: "thigh".into(),
+        mass: 7.0,
+        com_from_proximal: 0.433 * 0.43,
+        inertia_com: 0.1,
+    };
+    carry_segment(&mut spec, "femur", "F", "H", &seg).unwrap();
+    let femur = spec.links.iter().find(|l| l.name == "femur").unwrap();
+    assert_eq!(femur.mass, 7.0);
+    assert!((femur.inertia - 0.1).abs() < 1e-15);
+    // twice the same segment: double mass, same COM, double inertia
+    carry_segment(&mut spec, "femur", "F", "H", &seg).unwrap();
+    let femur = spec.links.iter().find(|l| l.name == "femur").unwrap().clone();
+    assert!((femur.mass - 14.0).abs() < 1e-12 && (femur.inertia - 0.2).abs() < 1e-12);
+    // the loaded leg still satisfies the power balance
+    let mech = spec.build().unwrap();
+    let s = exodyn_linkage::sweep::sweep(&mech, 360, true).unwrap();
+    assert!(s.power_residual.iter().all(|r| *r < 1e-9));
+    let err = carry_segment(&mut spec, "thigh", "F", "H", &seg).unwrap_err().to_string();
+    assert!(err.contains("no link \"thigh\""), "{err}");
+}

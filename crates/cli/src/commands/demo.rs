@@ -15,7 +15,7 @@ pub struct Args {
 type Part = (&'static str, fn(&Path) -> anyhow::Result<String>);
 
 /// The demo parts, in order.
-const PARTS: &[Part] = &[];
+const PARTS: &[Part] = &[("linkage", crate::commands::linkage::demo)];
 
 /// Runs every part; stops at the first failure.
 pub fn run(args: Args) -> anyhow::Result<()> {

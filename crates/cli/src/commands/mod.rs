@@ -1,3 +1,5 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<()>`.
 
 pub mod demo;
+pub mod linkage;
+pub mod linkage_synth;

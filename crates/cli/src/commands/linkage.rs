@@ -1,0 +1,402 @@
+//! `exodyn linkage`: planar mechanisms. `solve` writes positions and joint angles over one crank
+//! turn, `loads` the joint reactions and drive torque, `synth` fits the seed 003 leg's link
+//! lengths to a target foot path and hip/knee ranges.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use exodyn_linkage::mannequin::{CarriedSegment, carry_segment};
+use exodyn_linkage::presets::{LegGeometry, LegMasses, four_bar, seed003_leg, slider_crank};
+use exodyn_linkage::sweep::{Sweep, sweep};
+use exodyn_linkage::{Branch, Mechanism, MechanismSpec};
+use exodyn_model::anthropometry::{BspTable, Subject};
+use exodyn_report::{Provenance, write_atomic};
+
+use crate::exit::UsageError;
+
+/// Arguments of `exodyn linkage`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    pub command: Sub,
+}
+
+/// The linkage subcommands.
+#[derive(clap::Subcommand)]
+pub enum Sub {
+    /// Positions of every named point and the named joint angles over one crank turn.
+    Solve(SolveArgs),
+    /// Joint reaction forces and drive torque over one crank turn (kinetostatics).
+    Loads(LoadsArgs),
+    /// Fit the seed 003 leg's link lengths to a target foot path and hip/knee ranges (NSGA-II).
+    Synth(crate::commands::linkage_synth::SynthArgs),
+}
+
+/// Which mechanism to analyse.
+#[derive(clap::Args, Clone)]
+pub struct Input {
+    /// Mechanism file (TOML, docs/linkage-format.md).
+    pub mechanism: Option<PathBuf>,
+    /// A built-in mechanism instead of a file: seed003-leg, four-bar, slider-crank.
+    #[arg(long)]
+    pub preset: Option<String>,
+    /// Crank positions over one turn.
+    #[arg(long, default_value_t = 360)]
+    pub steps: usize,
+    /// Link mass per length of the preset's bars [kg/m] (presets only).
+    #[arg(long, default_value_t = 1.2)]
+    pub density: f64,
+    /// Also write the mechanism (e.g. the preset) as a TOML file.
+    #[arg(long)]
+    pub save_mechanism: Option<PathBuf>,
+}
+
+/// Arguments of `exodyn linkage solve`.
+#[derive(clap::Args)]
+pub struct SolveArgs {
+    #[command(flatten)]
+    pub input: Input,
+    /// Output CSV (a JSON provenance sidecar `<file>.json` is written beside it).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Overwrite existing outputs.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Arguments of `exodyn linkage loads`.
+#[derive(clap::Args)]
+pub struct LoadsArgs {
+    #[command(flatten)]
+    pub input: Input,
+    /// Carry a human thigh and shank (Dempster/Winter segment parameters) on links "femur"
+    /// (along F→H) and "tibia" (along H→M); needs --body-mass and --height.
+    #[arg(long)]
+    pub mannequin: bool,
+    /// Body mass for --mannequin [kg].
+    #[arg(long)]
+    pub body_mass: Option<f64>,
+    /// Stature for --mannequin [m] (gives the shank length; the thigh is |FH|).
+    #[arg(long)]
+    pub height: Option<f64>,
+    /// Output CSV (a JSON provenance sidecar `<file>.json` is written beside it).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Overwrite existing outputs.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Runs `exodyn linkage`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    match args.command {
+        Sub::Solve(a) => run_solve(a),
+        Sub::Loads(a) => run_loads(a),
+        Sub::Synth(a) => crate::commands::linkage_synth::run(a),
+    }
+}
+
+/// Loads the mechanism spec named by `input`, with its provenance entry.
+pub fn load_spec(input: &Input, prov: &mut Provenance) -> anyhow::Result<MechanismSpec> {
+    let spec = match (&input.mechanism, &input.preset) {
+        (Some(_), Some(_)) => {
+            return Err(
+                UsageError("give either a mechanism file or --preset, not both".into()).into()
+            );
+        }
+        (None, None) => {
+            return Err(UsageError("give a mechanism file or --preset seed003-leg".into()).into());
+        }
+        (Some(path), None) => {
+            prov.add_input(path).with_context(|| format!("cannot read {}", path.display()))?;
+            MechanismSpec::read(path)?
+        }
+        (None, Some(name)) => {
+            if !(input.density.is_finite() && input.density >= 0.0) {
+                return Err(
+                    UsageError("--density must be a finite number ≥ 0 [kg/m]".into()).into()
+                );
+            }
+            let masses = LegMasses { linear_density: input.density };
+            let spec = match name.as_str() {
+                "seed003-leg" => seed003_leg(&LegGeometry::seed003(), masses),
+                "four-bar" => four_bar(0.04, 0.12, 0.09, 0.10, 0.0, Branch::Left, input.density),
+                "slider-crank" => slider_crank(0.05, 0.20, 0.01, 0.0, input.density),
+                other => {
+                    return Err(UsageError(format!(
+                        "unknown preset \"{other}\"; presets: seed003-leg, four-bar, slider-crank"
+                    ))
+                    .into());
+                }
+            };
+            let spec = spec.context("the preset does not assemble")?;
+            prov.add_input_bytes(&format!("preset:{name}"), spec.to_toml().as_bytes());
+            spec
+        }
+    };
+    if input.steps < 3 || input.steps > 1_000_000 {
+        return Err(UsageError("--steps must be between 3 and 1000000".into()).into());
+    }
+    Ok(spec)
+}
+
+fn save_mechanism(input: &Input, spec: &MechanismSpec, force: bool) -> anyhow::Result<()> {
+    if let Some(p) = &input.save_mechanism {
+        write_atomic(p, spec.to_toml().as_bytes(), force)?;
+    }
+    Ok(())
+}
+
+fn base_provenance(mech: &Mechanism, steps: usize) -> Provenance {
+    Provenance::for_this_run()
+        .unit("crank_angle", "rad")
+        .unit("time", "s")
+        .unit("<point>_x, <point>_y", "m")
+        .unit("angles", "rad")
+        .setting("mechanism", &mech.name)
+        .setting("steps", steps)
+        .setting("crank_speed_rad_per_s", mech.driver.omega)
+        .setting("gravity_m_per_s2", format!("{},{}", mech.gravity.x, mech.gravity.y))
+        .convention("x horizontal, y up, in the mechanism file's frame; angles counter-clockwise positive unless the angle's sign is -1")
+        .convention("crank_angle: direction of the driven joint -> driver.toward point; one row per crank position over one turn from phi0")
+}
+
+fn write_csv_with_sidecar(
+    path: &Path,
+    text: &str,
+    prov: &Provenance,
+    force: bool,
+) -> anyhow::Result<()> {
+    let side = PathBuf::from(format!("{}.json", path.display()));
+    if side.exists() && !force {
+        bail!("{} already exists; pass --force to overwrite it", side.display());
+    }
+    write_atomic(path, text.as_bytes(), force)?;
+    write_atomic(&side, prov.to_json().as_bytes(), force)?;
+    Ok(())
+}
+
+fn run_solve(a: SolveArgs) -> anyhow::Result<()> {
+    let mut prov = Provenance::for_this_run();
+    let spec = load_spec(&a.input, &mut prov)?;
+    let mech = spec.build()?;
+    let s = sweep(&mech, a.input.steps, false)?;
+    let mut text = String::from("crank_angle,time");
+    for p in &mech.points {
+        text.push_str(&format!(",{0}_x,{0}_y", p.name));
+    }
+    for ang in &mech.angles {
+        text.push_str(&format!(",{}", ang.name));
+    }
+    text.push('\n');
+    for k in 0..s.crank_angle.len() {
+        text.push_str(&format!("{},{}", s.crank_angle[k], s.time[k]));
+        for p in &s.points[k] {
+            text.push_str(&format!(",{},{}", p.x, p.y));
+        }
+        for v in &s.angles[k] {
+            text.push_str(&format!(",{v}"));
+        }
+        text.push('\n');
+    }
+    let p = base_provenance(&mech, a.input.steps);
+    let p = Provenance { inputs: prov.inputs, ..p };
+    write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
+    save_mechanism(&a.input, &spec, a.force)?;
+    print!("{}", kinematic_summary(&mech, &s));
+    println!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
+    Ok(())
+}
+
+/// Summary lines of a kinematic sweep.
+pub fn kinematic_summary(mech: &Mechanism, s: &Sweep) -> String {
+    let mut out = format!(
+        "{}: {} moving links, {} joints; crank {:.3} rad/s, period {:.4} s\n",
+        mech.name,
+        mech.moving_links(),
+        mech.joints.len(),
+        mech.driver.omega,
+        mech.period()
+    );
+    let an = exodyn_linkage::Analysis::new(mech);
+    if let Ok(an) = an {
+        for (g, grp) in an.plan.groups.iter().enumerate() {
+            let kind = match grp.kind {
+                exodyn_linkage::structure::GroupKind::Crank { .. } => "crank".to_string(),
+                exodyn_linkage::structure::GroupKind::Rrr { branch, .. } => {
+                    format!("RRR dyad, branch {branch:?}")
+                }
+                exodyn_linkage::structure::GroupKind::Rrp { branch, .. } => {
+                    format!("RRP dyad, branch {branch:?}")
+                }
+                exodyn_linkage::structure::GroupKind::Newton => {
+                    "Newton-Raphson loop closure".into()
+                }
+            };
+            let t = s.min_transmission.get(g).copied().unwrap_or(f64::NAN);
+            out.push_str(&format!(
+                "  group {}: {kind}; smallest transmission |sin| {t:.3}\n",
+                grp.name
+            ));
+        }
+    }
+    let worst = s.closure_residual.iter().fold(0.0_f64, |m, v| m.max(*v));
+    out.push_str(&format!("  largest loop-closure residual {worst:.2e}\n"));
+    out.push_str("  point  x range [mm]          y range [mm]          stroke x × y [mm]\n");
+    for (i, p) in mech.points.iter().enumerate() {
+        let ((x0, x1), (y0, y1)) = s.point_range(i);
+        if x1 - x0 < 1e-12 && y1 - y0 < 1e-12 {
+            continue;
+        }
+        out.push_str(&format!(
+            "  {:<5} {:>8.1} … {:<8.1}    {:>8.1} … {:<8.1}    {:.1} × {:.1}\n",
+            p.name,
+            x0 * 1e3,
+            x1 * 1e3,
+            y0 * 1e3,
+            y1 * 1e3,
+            (x1 - x0) * 1e3,
+            (y1 - y0) * 1e3
+        ));
+    }
+    for (k, ang) in mech.angles.iter().enumerate() {
+        let (lo, hi) = s.angle_range(k);
+        out.push_str(&format!(
+            "  {}: {:.2}° … {:.2}° (swing {:.2}°)\n",
+            ang.name,
+            lo.to_degrees(),
+            hi.to_degrees(),
+            (hi - lo).to_degrees()
+        ));
+    }
+    out
+}
+
+fn mannequin(spec: &mut MechanismSpec, body_mass: f64, height: f64) -> anyhow::Result<String> {
+    let at = |n: &str| {
+        spec.points
+            .iter()
+            .find(|p| p.name == n)
+            .map(|p| exodyn_linkage::Vec2::new(p.at[0], p.at[1]))
+    };
+    let (Some(f), Some(h), Some(_m)) = (at("F"), at("H"), at("M")) else {
+        bail!("--mannequin needs points F (hip), H (knee) and M (ankle) and links femur and tibia");
+    };
+    let subject = Subject::new(body_mass, height)?.with_length("Thigh", (h - f).norm())?;
+    let thigh = subject.scale(BspTable::DempsterWinter, "Thigh")?;
+    let shank = subject.scale(BspTable::DempsterWinter, "Leg")?;
+    let seg = |name: &str, s: &exodyn_model::anthropometry::SegmentInertia| CarriedSegment {
+        name: name.into(),
+        mass: s.mass,
+        com_from_proximal: s.com_from_proximal,
+        inertia_com: s.inertia_com[0].unwrap_or(0.0),
+    };
+    carry_segment(spec, "femur", "F", "H", &seg("thigh", &thigh))?;
+    carry_segment(spec, "tibia", "H", "M", &seg("shank", &shank))?;
+    Ok(format!(
+        "mannequin (Dempster/Winter, {body_mass} kg, {height} m): thigh {:.2} kg, COM {:.3} m from F, I {:.4} kg m²; shank {:.2} kg, length {:.3} m, COM {:.3} m from H along H→M, I {:.4} kg m²\n",
+        thigh.mass,
+        thigh.com_from_proximal,
+        thigh.inertia_com[0].unwrap_or(0.0),
+        shank.mass,
+        shank.length,
+        shank.com_from_proximal,
+        shank.inertia_com[0].unwrap_or(0.0)
+    ))
+}
+
+fn run_loads(a: LoadsArgs) -> anyhow::Result<()> {
+    let mut prov = Provenance::for_this_run();
+    let mut spec = load_spec(&a.input, &mut prov)?;
+    let mut notes = String::new();
+    if a.mannequin {
+        let (Some(bm), Some(h)) = (a.body_mass, a.height) else {
+            return Err(UsageError("--mannequin needs --body-mass KG and --height M".into()).into());
+        };
+        notes = mannequin(&mut spec, bm, h)?;
+    } else if a.body_mass.is_some() || a.height.is_some() {
+        return Err(
+            UsageError("--body-mass and --height are used only with --mannequin".into()).into()
+        );
+    }
+    let mech = spec.build()?;
+    let s = sweep(&mech, a.input.steps, true)?;
+    let mut text = String::from("crank_angle,time,drive_torque,drive_power");
+    for j in &mech.joints {
+        text.push_str(&format!(",{0}_fx,{0}_fy,{0}_f", j.name));
+    }
+    text.push_str(",power_balance_residual\n");
+    for k in 0..s.crank_angle.len() {
+        let tau = s.drive_torque[k];
+        text.push_str(&format!(
+            "{},{},{},{}",
+            s.crank_angle[k],
+            s.time[k],
+            tau,
+            tau * mech.driver.omega
+        ));
+        for f in &s.reactions[k] {
+            text.push_str(&format!(",{},{},{}", f.x, f.y, f.norm()));
+        }
+        text.push_str(&format!(",{}\n", s.power_residual[k]));
+    }
+    let p = base_provenance(&mech, a.input.steps)
+        .unit("drive_torque", "N m")
+        .unit("drive_power", "W")
+        .unit("<joint>_fx, <joint>_fy, <joint>_f", "N")
+        .setting("link_density_kg_per_m", a.input.density)
+        .setting("mannequin", if a.mannequin { notes.trim() } else { "none" })
+        .convention("<joint>_fx/_fy: force of the joint's first link on its second, world axes (for the preset: ground on femur at F, femur on tibia at H)")
+        .convention("drive_torque: torque on the crank from the link it is pivoted on, counter-clockwise positive; kinetostatics with the crank law prescribed")
+        .convention("power_balance_residual: |tau*omega - (dT/dt + dV/dt - P_ext)| / largest term");
+    let p = Provenance { inputs: prov.inputs, ..p };
+    write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
+    save_mechanism(&a.input, &spec, a.force)?;
+    let total: f64 = mech.links.iter().map(|l| l.mass).sum();
+    print!("{}", notes);
+    println!("{}: total moving mass {:.3} kg", mech.name, total);
+    let (tmin, tmax) = s
+        .drive_torque
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let rms =
+        (s.drive_torque.iter().map(|v| v * v).sum::<f64>() / s.drive_torque.len() as f64).sqrt();
+    let pmax = s.drive_torque.iter().fold(0.0_f64, |m, v| m.max((v * mech.driver.omega).abs()));
+    println!("  drive torque {tmin:.3} … {tmax:.3} N m (RMS {rms:.3}); peak |power| {pmax:.3} W");
+    println!("  peak joint reaction [N]:");
+    for (j, jt) in mech.joints.iter().enumerate() {
+        let peak =
+            s.reactions.iter().filter_map(|r| r.get(j)).fold(0.0_f64, |m, f| m.max(f.norm()));
+        println!("    {:<6} {peak:9.2}", jt.name);
+    }
+    let worst = s.power_residual.iter().fold(0.0_f64, |m, v| m.max(*v));
+    println!("  power balance: largest relative residual {worst:.2e}");
+    println!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
+    Ok(())
+}
+
+/// Demo part "linkage": solves the seed 003 leg over a turn and its loads with a 75 kg, 1.75 m
+/// mannequin; writes `linkage_leg.csv` and `linkage_loads.csv` (with sidecars) into `dir`.
+pub fn demo(dir: &Path) -> anyhow::Result<String> {
+    let input = Input {
+        mechanism: None,
+        preset: Some("seed003-leg".into()),
+        steps: 360,
+        density: 1.2,
+        save_mechanism: None,
+    };
+    run_solve(SolveArgs {
+        input: input.clone(),
+        output: dir.join("linkage_leg.csv"),
+        force: true,
+    })?;
+    run_loads(LoadsArgs {
+        input,
+        mannequin: true,
+        body_mass: Some(75.0),
+        height: Some(1.75),
+        output: dir.join("linkage_loads.csv"),
+        force: true,
+    })?;
+    Ok("seed 003 leg: linkage_leg.csv (points A..M, hip/knee angles), linkage_loads.csv (reactions, drive torque)".into())
+}
