@@ -240,3 +240,75 @@ fn synth_fits_a_target_path_csv() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("line 3"));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn simulate_torque_driven_crank_and_solve_refuses_it() {
+    let d = tmp("simulate");
+    let out = d.join("sim.csv");
+    let o = exodyn()
+        .args([
+            "linkage",
+            "simulate",
+            "--preset",
+            "slider-crank",
+            "--torque",
+            "-0.01",
+            "--duration",
+            "0.5",
+            "--dt",
+            "0.001",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (h, rows) = read_csv(&out);
+    assert_eq!(&h[..4], &["time", "crank_angle", "crank_rate", "crank_accel"]);
+    assert_eq!(rows.len(), 501);
+    // a driving torque takes the crank further than a braking one in the same time
+    let out2 = d.join("sim2.csv");
+    let o = exodyn()
+        .args([
+            "linkage",
+            "simulate",
+            "--preset",
+            "slider-crank",
+            "--torque",
+            "0.01",
+            "--duration",
+            "0.5",
+            "--dt",
+            "0.001",
+            "-o",
+        ])
+        .arg(&out2)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let (_, rows2) = read_csv(&out2);
+    assert!(rows2[500][1] > rows[500][1], "{} vs {}", rows2[500][1], rows[500][1]);
+    // a torque-driven mechanism file is refused by solve (exit 1) with a hint
+    let toml = d.join("m.toml");
+    let o = exodyn()
+        .args(["linkage", "solve", "--preset", "slider-crank", "--save-mechanism"])
+        .arg(&toml)
+        .arg("-o")
+        .arg(d.join("s.csv"))
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let text =
+        std::fs::read_to_string(&toml).unwrap().replace("omega = 1.0", "omega = 1.0\ntorque = 0.2");
+    std::fs::write(&toml, text).unwrap();
+    let o = exodyn()
+        .args(["linkage", "solve"])
+        .arg(&toml)
+        .arg("-o")
+        .arg(d.join("s2.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("linkage simulate"));
+    std::fs::remove_dir_all(&d).unwrap();
+}

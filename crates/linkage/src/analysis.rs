@@ -27,6 +27,10 @@ pub struct Analysis<'m> {
     pub lambda: Vec<f64>,
     /// Crank angle of the current state [rad].
     pub phi: f64,
+    /// Crank rate φ̇ used by the velocity solve [rad/s] (the driver's ω unless set).
+    pub rate: f64,
+    /// Crank acceleration φ̈ used by the acceleration solve [rad/s²] (0 unless set).
+    pub crank_accel: f64,
     /// |sin| of the transmission angle of each group at the current position (1 for the crank
     /// and Newton groups; the smallest LU pivot ratio for Newton groups).
     pub transmission: Vec<f64>,
@@ -37,6 +41,7 @@ pub struct Analysis<'m> {
     pub(crate) group_of_link: Vec<usize>,
     pub(crate) touching: Vec<Vec<usize>>,
     pub(crate) generalized: Vec<f64>,
+    pub(crate) vel_unit: Vec<f64>,
     pub(crate) has_newton: bool,
 }
 
@@ -79,12 +84,15 @@ impl<'m> Analysis<'m> {
             qdd: vec![0.0; n],
             lambda: vec![0.0; rows],
             phi: mech.driver.phi_ref,
+            rate: mech.driver.omega,
+            crank_accel: 0.0,
             lu,
             piv,
             rhs: vec![0.0; max_dim],
             group_of_link,
             touching,
             generalized: vec![0.0; n],
+            vel_unit: vec![0.0; n],
             has_newton,
         })
     }

@@ -124,6 +124,10 @@ pub struct DriverSpec {
     /// Crank angle at t = 0 [rad]; default the reference pose's crank angle.
     #[serde(default)]
     pub phi0: Option<f64>,
+    /// Constant drive torque [N m]: the crank is torque-driven (forward dynamics from `omega` at
+    /// t = 0) instead of turning at constant `omega`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque: Option<f64>,
 }
 
 /// A constant external load.
@@ -376,7 +380,9 @@ impl MechanismSpec {
         if djoint.kind != JointKind::Revolute {
             return Err(bad(format!("{dfield} joint"), "the driven joint must be revolute".into()));
         }
-        if !self.driver.omega.is_finite() || self.driver.omega == 0.0 {
+        if !self.driver.omega.is_finite()
+            || (self.driver.omega == 0.0 && self.driver.torque.is_none())
+        {
             return Err(bad(
                 format!("{dfield} omega"),
                 "must be finite and non-zero [rad/s]".into(),
@@ -401,7 +407,16 @@ impl MechanismSpec {
         if !phi0.is_finite() {
             return Err(bad(format!("{dfield} phi0"), "must be finite".into()));
         }
-        let driver = Driver { joint: dj, phi_ref, phi0, omega: self.driver.omega };
+        if self.driver.torque.is_some_and(|t| !t.is_finite()) {
+            return Err(bad(format!("{dfield} torque"), "must be finite [N m]".into()));
+        }
+        let driver = Driver {
+            joint: dj,
+            phi_ref,
+            phi0,
+            omega: self.driver.omega,
+            torque: self.driver.torque,
+        };
         // loads
         let mut loads = Vec::with_capacity(self.loads.len());
         for (k, ls) in self.loads.iter().enumerate() {

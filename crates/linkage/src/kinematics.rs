@@ -7,7 +7,7 @@
 //! velocity, acceleration and load solves of the position).
 
 use crate::analysis::Analysis;
-use crate::constraints::evaluate;
+use crate::constraints::{EquationKind, evaluate};
 use crate::dyad::{DyadSolution, rrp, rrr};
 use crate::error::LinkageError;
 use crate::lu;
@@ -265,8 +265,15 @@ impl Analysis<'_> {
             for &e in &group.equations {
                 let eq = &self.plan.equations[e]; // ok: from the plan
                 let blk = &self.blocks[e]; // ok: same length
+                let driver = eq.kind == EquationKind::Driver;
                 for r in 0..eq.rows {
-                    let mut b = if accel { blk.gamma[r] } else { -blk.phi_t[r] };
+                    // the driver row: Φ_t = −φ̇, γ = φ̈ (the crank law's rate and acceleration)
+                    let mut b = match (accel, driver) {
+                        (true, true) => self.crank_accel,
+                        (false, true) => self.rate,
+                        (true, false) => blk.gamma[r],
+                        (false, false) => -blk.phi_t[r],
+                    };
                     // move the columns of links located earlier to the right-hand side
                     for (l, jac) in [(eq.a, &blk.jac_a), (eq.b, &blk.jac_b)] {
                         if self.group_of_link.get(l).copied() == Some(g) {
@@ -290,6 +297,13 @@ impl Analysis<'_> {
                 }
             }
         }
+    }
+
+    /// Sets the crank rate φ̇ [rad/s] and acceleration φ̈ [rad/s²] used by the next velocity and
+    /// acceleration solves (by default the driver's constant ω and 0).
+    pub fn set_crank_motion(&mut self, rate: f64, accel: f64) {
+        self.rate = rate;
+        self.crank_accel = accel;
     }
 
     /// Velocities from `Φ_q q̇ = −Φ_t` at the current position.

@@ -207,7 +207,7 @@ impl Analysis<'_> {
             external += ld.force.dot(vp) + ld.torque * w;
         }
         PowerBalance {
-            drive: self.drive_torque() * mech.driver.omega,
+            drive: self.drive_torque() * self.rate,
             kinetic_rate,
             potential_rate,
             external,

@@ -12,6 +12,7 @@ pub mod closed_forms;
 pub mod compass;
 pub mod constraints;
 pub mod dyad;
+pub mod dynamics;
 pub mod error;
 pub mod format;
 pub mod kinematics;

@@ -90,8 +90,12 @@ pub struct Driver {
     pub phi_ref: f64,
     /// Crank angle at t = 0 [rad].
     pub phi0: f64,
-    /// Crank speed ω [rad/s]; positive counter-clockwise.
+    /// Crank speed ω [rad/s]; positive counter-clockwise. For a torque-driven crank, the crank
+    /// speed at t = 0.
     pub omega: f64,
+    /// A constant drive torque [N m] instead of the speed law (forward dynamics,
+    /// [`crate::dynamics`]); `None` for the speed law.
+    pub torque: Option<f64>,
 }
 
 /// A constant external load on a link: a force [N] (world frame) at a point and a couple [N m].

@@ -236,6 +236,7 @@ pub fn seed003_leg(geom: &LegGeometry, masses: LegMasses) -> Option<MechanismSpe
             toward: "B".into(),
             omega: geom.omega,
             phi0: Some(0.0),
+            torque: None,
         },
         loads: Vec::new(),
         angles: vec![
@@ -301,7 +302,13 @@ pub fn four_bar(
             joint("C", "coupler", "rocker"),
             joint("D", "ground", "rocker"),
         ],
-        driver: DriverSpec { joint: "A".into(), toward: "B".into(), omega: 1.0, phi0: None },
+        driver: DriverSpec {
+            joint: "A".into(),
+            toward: "B".into(),
+            omega: 1.0,
+            phi0: None,
+            torque: None,
+        },
         loads: Vec::new(),
         angles: vec![AngleSpec {
             name: "rocker_angle".into(),
@@ -387,7 +394,13 @@ pub fn slider_crank(r: f64, l: f64, e: f64, theta: f64, density: f64) -> Option<
                 axis: Some([1.0, 0.0]),
             },
         ],
-        driver: DriverSpec { joint: "A".into(), toward: "B".into(), omega: 1.0, phi0: None },
+        driver: DriverSpec {
+            joint: "A".into(),
+            toward: "B".into(),
+            omega: 1.0,
+            phi0: None,
+            torque: None,
+        },
         loads: Vec::new(),
         angles: Vec::new(),
         dyads: Vec::new(),

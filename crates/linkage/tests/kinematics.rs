@@ -187,3 +187,19 @@ fn jacobian_is_block_triangular_and_matches_finite_differences() {
     }
     assert!(jac.clone().lu().determinant().abs() > 1e-12);
 }
+
+#[test]
+fn dead_centre_is_reported_with_the_dyad_and_angle() {
+    // a = c, b = d: at θ₂ = 0 all four links lie on the x axis (folded coupler and rocker)
+    let spec = four_bar(0.05, 0.10, 0.05, 0.10, 1.0, Branch::Left, 0.0).unwrap();
+    let mech = spec.build().unwrap();
+    let mut an = Analysis::new(&mech).unwrap();
+    an.solve_position(1.0).unwrap();
+    let err = an.solve_position(0.0).unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, LinkageError::DeadCentre { .. }), "{msg}");
+    assert!(
+        msg.contains("B-C-D") && msg.contains("dead-centre") && msg.contains("0.000000 rad"),
+        "{msg}"
+    );
+}

@@ -30,6 +30,30 @@ pub enum Sub {
     Loads(LoadsArgs),
     /// Fit the seed 003 leg's link lengths to a target foot path and hip/knee ranges (NSGA-II).
     Synth(crate::commands::linkage_synth::SynthArgs),
+    /// Forward dynamics of a torque-driven crank (RK4): crank angle, rate and point paths in time.
+    Simulate(SimulateArgs),
+}
+
+/// Arguments of `exodyn linkage simulate`.
+#[derive(clap::Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub input: Input,
+    /// Drive torque [N m] (default: the file's `driver.torque`, else 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub torque: Option<f64>,
+    /// Simulated time [s].
+    #[arg(long, default_value_t = 2.0)]
+    pub duration: f64,
+    /// Time step [s] (RK4).
+    #[arg(long, default_value_t = 1e-3)]
+    pub dt: f64,
+    /// Output CSV (a JSON provenance sidecar `<file>.json` is written beside it).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Overwrite existing outputs.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Which mechanism to analyse.
@@ -93,6 +117,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Sub::Solve(a) => run_solve(a),
         Sub::Loads(a) => run_loads(a),
         Sub::Synth(a) => crate::commands::linkage_synth::run(a),
+        Sub::Simulate(a) => run_simulate(a),
     }
 }
 
@@ -176,10 +201,81 @@ fn write_csv_with_sidecar(
     Ok(())
 }
 
+fn speed_driven(mech: &Mechanism) -> anyhow::Result<()> {
+    if mech.driver.torque.is_some() {
+        bail!(
+            "{}: the driver is torque-driven (driver.torque is set); solve and loads need the \
+             crank speed law: remove driver.torque, or use `exodyn linkage simulate`",
+            mech.name
+        );
+    }
+    Ok(())
+}
+
+fn run_simulate(a: SimulateArgs) -> anyhow::Result<()> {
+    let mut prov = Provenance::for_this_run();
+    let spec = load_spec(&a.input, &mut prov)?;
+    let mech = spec.build()?;
+    if !(a.dt > 0.0 && a.duration > 0.0 && a.duration / a.dt <= 1e7) {
+        return Err(
+            UsageError("--dt and --duration must be positive, at most 1e7 steps".into()).into()
+        );
+    }
+    let torque = a.torque.or(mech.driver.torque).unwrap_or(0.0);
+    let steps = (a.duration / a.dt).round() as usize;
+    let states = exodyn_linkage::dynamics::simulate(
+        &mech,
+        torque,
+        mech.driver.phi0,
+        mech.driver.omega,
+        a.dt,
+        steps,
+    )?;
+    let mut an = exodyn_linkage::Analysis::new(&mech)?;
+    let mut text = String::from("time,crank_angle,crank_rate,crank_accel");
+    for p in &mech.points {
+        text.push_str(&format!(",{0}_x,{0}_y", p.name));
+    }
+    for ang in &mech.angles {
+        text.push_str(&format!(",{}", ang.name));
+    }
+    text.push('\n');
+    for st in &states {
+        an.solve_position(st.phi)?;
+        text.push_str(&format!("{},{},{},{}", st.t, st.phi, st.rate, st.accel));
+        for p in 0..mech.points.len() {
+            let v = an.point_position(p);
+            text.push_str(&format!(",{},{}", v.x, v.y));
+        }
+        for k in 0..mech.angles.len() {
+            text.push_str(&format!(",{}", an.angle(k)));
+        }
+        text.push('\n');
+    }
+    let p = base_provenance(&mech, steps)
+        .unit("crank_rate", "rad/s")
+        .unit("crank_accel", "rad/s^2")
+        .setting("drive_torque_n_m", torque)
+        .setting("dt_s", a.dt)
+        .setting("integrator", "RK4 on (crank angle, crank rate), reduced equation (V^T M V) phi'' = tau + V^T (Q - M A)");
+    let p = Provenance { inputs: prov.inputs, ..p };
+    write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
+    let last = states.last().copied();
+    if let Some(l) = last {
+        println!(
+            "{}: drive torque {torque} N m, {} RK4 steps of {} s: crank angle {:.4} rad, rate {:.4} rad/s at t = {:.3} s",
+            mech.name, steps, a.dt, l.phi, l.rate, l.t
+        );
+    }
+    println!("wrote {} ({} rows)", a.output.display(), states.len());
+    Ok(())
+}
+
 fn run_solve(a: SolveArgs) -> anyhow::Result<()> {
     let mut prov = Provenance::for_this_run();
     let spec = load_spec(&a.input, &mut prov)?;
     let mech = spec.build()?;
+    speed_driven(&mech)?;
     let s = sweep(&mech, a.input.steps, false)?;
     let mut text = String::from("crank_angle,time");
     for p in &mech.points {
@@ -320,6 +416,7 @@ fn run_loads(a: LoadsArgs) -> anyhow::Result<()> {
         );
     }
     let mech = spec.build()?;
+    speed_driven(&mech)?;
     let s = sweep(&mech, a.input.steps, true)?;
     let mut text = String::from("crank_angle,time,drive_torque,drive_power");
     for j in &mech.joints {
