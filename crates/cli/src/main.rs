@@ -46,6 +46,8 @@ enum Command {
     Rsm(commands::rsm::Args),
     /// Multi-objective optimisation (NSGA-II or level enumeration) on fitted surrogates.
     Optimize(commands::optimize::Args),
+    /// Planar linkages: solve positions and angles, loads (joint reactions, drive torque), synthesis.
+    Linkage(commands::linkage::Args),
 }
 
 fn main() {
@@ -65,6 +67,7 @@ fn main() {
         Command::Doe(a) => commands::doe::run(a),
         Command::Rsm(a) => commands::rsm::run(a),
         Command::Optimize(a) => commands::optimize::run(a),
+        Command::Linkage(a) => commands::linkage::run(a),
     };
     std::process::exit(exit::code(result));
 }

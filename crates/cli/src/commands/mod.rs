@@ -17,3 +17,5 @@ pub mod gait;
 pub mod doe;
 pub mod optimize;
 pub mod rsm;
+pub mod linkage;
+pub mod linkage_synth;
