@@ -31,6 +31,7 @@
 //! See [`JointKind`] for what each coordinate means (quaternion order is w, x, y, z; spherical
 //! and free velocities are expressed in the child joint frame).
 
+pub mod anthropometry;
 mod compile;
 mod error;
 mod function;
