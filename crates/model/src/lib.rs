@@ -37,11 +37,12 @@ mod error;
 mod function;
 mod joint;
 mod model;
+pub mod osim;
 pub mod samples;
 mod spec;
 
 pub use error::ModelError;
-pub use function::{AxisFunction, NaturalCubicSpline};
+pub use function::{AxisFunction, NaturalCubicSpline, PiecewiseLinear, SimmSpline};
 pub use joint::{CustomJoint, JointKind, TransformAxis};
 pub use model::{
     DofId, Frame, FrameId, Joint, JointId, JointModel, MergedSegment, Model, Segment, SegmentId,
