@@ -15,11 +15,13 @@ pub struct Args {
 type Part = (&'static str, fn(&Path) -> anyhow::Result<String>);
 
 /// The demo parts, in order.
-const PARTS: &[Part] = &[("dynamics", super::r#dyn::demo_part)];
-const PARTS: &[Part] = &[("signal processing and motion files", super::demo_signal::run)];
-const PARTS: &[Part] = &[("anfis", super::anfis::demo)];
-const PARTS: &[Part] = &[("optimisation", optimisation)];
-const PARTS: &[Part] = &[("linkage", crate::commands::linkage::demo)];
+const PARTS: &[Part] = &[
+    ("dynamics", super::r#dyn::demo_part),
+    ("signal processing and motion files", super::demo_signal::run),
+    ("anfis", super::anfis::demo),
+    ("optimisation", optimisation),
+    ("linkage", crate::commands::linkage::demo),
+];
 
 /// Runs every part; stops at the first failure.
 pub fn run(args: Args) -> anyhow::Result<()> {

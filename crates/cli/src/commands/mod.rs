@@ -1,21 +1,19 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<()>`.
 
-pub mod bench;
+pub mod analyze;
 pub mod anfis;
-pub mod demo;
-pub mod r#dyn;
-pub mod model;
+pub mod bench;
 pub mod compare;
 pub mod convert;
 pub mod demo;
 pub mod demo_signal;
+pub mod doe;
+pub mod r#dyn;
+pub mod gait;
 pub mod grf;
 pub mod inspect;
-pub mod analyze;
-pub mod demo;
-pub mod gait;
-pub mod doe;
-pub mod optimize;
-pub mod rsm;
 pub mod linkage;
 pub mod linkage_synth;
+pub mod model;
+pub mod optimize;
+pub mod rsm;

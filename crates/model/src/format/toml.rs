@@ -95,6 +95,8 @@ enum FunctionToml {
     Constant { value: f64 },
     Linear { slope: f64, intercept: f64 },
     Spline { x: Vec<f64>, y: Vec<f64> },
+    SimmSpline { x: Vec<f64>, y: Vec<f64> },
+    PiecewiseLinear { x: Vec<f64>, y: Vec<f64> },
     Multiplier { scale: f64, function: Box<FunctionToml> },
 }
 
@@ -278,6 +280,12 @@ fn function(f: &FunctionToml) -> Result<AxisFunction, String> {
         FunctionToml::Spline { x, y } => AxisFunction::NaturalCubicSpline(
             NaturalCubicSpline::new(x.clone(), y.clone()).map_err(|e| e.to_string())?,
         ),
+        FunctionToml::SimmSpline { x, y } => AxisFunction::SimmSpline(
+            crate::SimmSpline::new(x.clone(), y.clone()).map_err(|e| e.to_string())?,
+        ),
+        FunctionToml::PiecewiseLinear { x, y } => AxisFunction::PiecewiseLinear(
+            crate::PiecewiseLinear::new(x.clone(), y.clone()).map_err(|e| e.to_string())?,
+        ),
         FunctionToml::Multiplier { scale, function: inner } => {
             AxisFunction::Multiplier { function: Box::new(function(inner)?), scale: *scale }
         }
@@ -392,6 +400,12 @@ fn function_toml(f: &AxisFunction) -> String {
         }
         AxisFunction::NaturalCubicSpline(sp) => {
             format!("{{ type = \"spline\", x = {:?}, y = {:?} }}", sp.x(), sp.y())
+        }
+        AxisFunction::SimmSpline(sp) => {
+            format!("{{ type = \"simm_spline\", x = {:?}, y = {:?} }}", sp.x(), sp.y())
+        }
+        AxisFunction::PiecewiseLinear(sp) => {
+            format!("{{ type = \"piecewise_linear\", x = {:?}, y = {:?} }}", sp.x(), sp.y())
         }
         AxisFunction::Multiplier { function, scale } => format!(
             "{{ type = \"multiplier\", scale = {scale:?}, function = {} }}",
