@@ -68,8 +68,17 @@ proptest! {
         let r2 = Rot3::from_quaternion(q[0], q[1], q[2], q[3]);
         prop_assert!((r.m - r2.m).norm() < 1e-12);
         let r3 = Rot3::exp(&r.log());
-        prop_assert!((r.m - r3.m).norm() < 1e-9);
+        prop_assert!((r.m - r3.m).norm() < 1e-12);
         prop_assert!((r.m.determinant() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn log_is_accurate_near_pi(axis in v3(), eps in -9.0..0.0f64) {
+        // Regression: |w| = 3.1418 (rotation angle π − 2e-4) gave exp(log R) off by 6e-9.
+        let a = axis / axis.norm().max(1e-3);
+        let r = Rot3::exp(&(a * (std::f64::consts::PI - 10f64.powf(eps))));
+        let r3 = Rot3::exp(&r.log());
+        prop_assert!((r.m - r3.m).norm() < 1e-12);
     }
 
     #[test]
