@@ -7,11 +7,12 @@ Builds the chains exactly as `exodyn_model::samples::{planar7_spec, spatial21_sp
 revolutes about z, spatial21 by revolutes about x, y, z through massless bodies; gravity
 (0, -9.81, 0)) and
 
-  * times pinocchio.rneaInParallel(1 thread) over N random states (ns per call), and
+  * times pinocchio.rneaInParallel(1 thread) over N random states (ns per call, wall clock and
+    process CPU time, median and minimum over the repetitions), and
   * with --fixtures DIR writes tau = RNEA(q, v, a) and M = CRBA(q) for a few seeded states as
     CSV, the peer reference values of crates/dynamics/tests/pinocchio_peer.rs.
 
-Run:  /work/venv/bin/python crates/dynamics/benches/pinocchio_reference.py [--n 4000] [--reps 50]
+Run:  /work/venv/bin/python crates/dynamics/benches/pinocchio_reference.py [--n 4000] [--reps 200]
 """
 import argparse
 import json
@@ -54,12 +55,14 @@ def time_rnea(model, n, reps, seed=1):
     tau = np.zeros((model.nv, n))
     pool = pin.ModelPool(model, 1)
     pin.rneaInParallel(1, pool, Q, V, A, tau)  # warm-up
-    best = []
+    wall, cpu = [], []
     for _ in range(reps):
+        c0 = time.process_time_ns()
         t0 = time.perf_counter_ns()
         pin.rneaInParallel(1, pool, Q, V, A, tau)
-        best.append((time.perf_counter_ns() - t0) / n)
-    return float(np.median(best)), float(np.min(best))
+        wall.append((time.perf_counter_ns() - t0) / n)
+        cpu.append((time.process_time_ns() - c0) / n)
+    return (float(np.median(wall)), float(np.min(wall)), float(np.median(cpu)), float(np.min(cpu)))
 
 
 def fixtures(model, name, out):
@@ -84,16 +87,17 @@ def fixtures(model, name, out):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=4000)
-    ap.add_argument("--reps", type=int, default=50)
+    ap.add_argument("--reps", type=int, default=200)
     ap.add_argument("--fixtures")
     args = ap.parse_args()
     for name in ["planar7", "spatial21"]:
         model = build(name)
         if args.fixtures:
             fixtures(model, name, args.fixtures)
-        med, best = time_rnea(model, args.n, args.reps)
+        med, best, cmed, cbest = time_rnea(model, args.n, args.reps)
         print(json.dumps({"peer": f"pinocchio {pin.__version__}", "model": name, "algorithm": "rnea",
-                          "dofs": model.nv, "ns_per_call": round(med, 1), "ns_per_call_min": round(best, 1)}))
+                          "dofs": model.nv, "ns_per_call": round(med, 1), "ns_per_call_min": round(best, 1),
+                          "cpu_ns_per_call": round(cmed, 1), "cpu_ns_per_call_min": round(cbest, 1)}))
 
 
 if __name__ == "__main__":

@@ -31,7 +31,7 @@ pub fn aba<'w>(
         let qj = &q[j.q_offset..j.q_offset + j.nq];
         let vj = &v[j.v_offset..j.v_offset + j.nv];
         let st = joint_kinematics(&j.model, qj, vj, &mut ws.s[j.v_offset..j.v_offset + j.nv]);
-        let x = j.placement * st.x;
+        let x = crate::workspace::place(ws.pure_translation[i], &j.placement, &st.x);
         ws.pose_parent[i] = x;
         let (pw, vp) = match seg.parent {
             Some(p) => (ws.pose_world[p.0], ws.vel_local[p.0]),

@@ -14,7 +14,11 @@ pub fn fk_positions(model: &Model, ws: &mut Workspace, q: &[f64]) -> Result<(), 
     check_len("q", q, model.nq())?;
     for (i, (j, seg)) in model.joints().iter().zip(model.segments()).enumerate() {
         let qj = &q[j.q_offset..j.q_offset + j.nq];
-        let x = j.placement * joint_transform(&j.model, qj);
+        let x = crate::workspace::place(
+            ws.pure_translation[i],
+            &j.placement,
+            &joint_transform(&j.model, qj),
+        );
         joint_subspace(&j.model, qj, &mut ws.s[j.v_offset..j.v_offset + j.nv]);
         ws.pose_parent[i] = x;
         ws.pose_world[i] = match seg.parent {
@@ -44,7 +48,7 @@ pub fn fk(
         let vj = &v[j.v_offset..j.v_offset + j.nv];
         let s = &mut ws.s[j.v_offset..j.v_offset + j.nv];
         let st = joint_kinematics(&j.model, qj, vj, s);
-        let x = j.placement * st.x;
+        let x = crate::workspace::place(ws.pure_translation[i], &j.placement, &st.x);
         ws.pose_parent[i] = x;
         let (pw, vp, ap) = match seg.parent {
             Some(p) => (ws.pose_world[p.0], ws.vel_local[p.0], ws.acc_local[p.0]),

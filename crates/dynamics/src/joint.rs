@@ -93,7 +93,7 @@ pub(crate) fn joint_kinematics(
         }
         JointModel::Planar => {
             // X_J = Trans(x, y) Rz(θ); S = [(0; Rᵀ e_x), (0; Rᵀ e_y), (e_z; 0)]
-            let (sn, cs) = q[2].sin_cos();
+            let (sn, cs) = exodyn_spatial::sin_cos(q[2]);
             let ex = Vec3::new(cs, -sn, 0.0);
             let ey = Vec3::new(sn, cs, 0.0);
             s[0] = Motion::new(z, ex);

@@ -3,7 +3,6 @@
 //! generalised forces depend only on them (the out-of-plane parts are constraint reactions).
 //! Exact, not an approximation; `tests/planar.rs` checks it against the general path.
 
-use crate::Workspace;
 use exodyn_model::{JointModel, Model};
 use exodyn_spatial::Force;
 
@@ -56,6 +55,11 @@ pub(crate) struct PlanarModel {
     acc: Vec<[f64; 3]>,
     force: Vec<[f64; 3]>,
     world: Vec<Pose2>,
+    /// Every joint is a revolute about ±z and joint i has DOF i (chains and trees of hinges,
+    /// e.g. planar7): the specialised loop [`PlanarModel::rnea_hinges`] applies.
+    hinges: bool,
+    /// sin and cos of each hinge angle (computed in one independent pass, which pipelines).
+    sc: Vec<(f64, f64)>,
 }
 
 impl PlanarModel {
@@ -94,7 +98,14 @@ impl PlanarModel {
             });
         }
         let n = links.len();
+        let hinges = links
+            .iter()
+            .enumerate()
+            .all(|(i, l)| matches!(l.kind, Kind::Rev(_)) && l.q == i && l.v == i)
+            && model.nv() == n;
         Some(PlanarModel {
+            hinges,
+            sc: vec![(0.0, 1.0); n],
             links,
             pose: vec![Pose2::default(); n],
             vel: vec![[0.0; 3]; n],
@@ -105,11 +116,11 @@ impl PlanarModel {
     }
 
     /// Planar RNEA (same equations as the general path, 3-component vectors; inputs checked by
-    /// the caller). Writes `ws.tau`.
+    /// the caller). Writes `tau`.
     pub(crate) fn rnea(
         &mut self,
         model: &Model,
-        ws: &mut Workspace,
+        tau: &mut [f64],
         q: &[f64],
         v: &[f64],
         a: &[f64],
@@ -117,13 +128,17 @@ impl PlanarModel {
     ) {
         let g = model.gravity();
         let a0 = [0.0, -g.x, -g.y];
+        if self.hinges && f_ext_world.is_none() {
+            self.rnea_hinges(tau, q, v, a, a0);
+            return;
+        }
         let n = self.links.len();
         for i in 0..n {
             let l = self.links[i];
             // joint transform composed with the placement; joint velocity/acceleration in child coords
             let (pose, vj, aj) = match l.kind {
                 Kind::Rev(sign) => {
-                    let (s, c) = (sign * q[l.q]).sin_cos();
+                    let (s, c) = exodyn_spatial::sin_cos(sign * q[l.q]);
                     let p = l.placement;
                     let pose = if l.straight {
                         Pose2 { c, s, x: p.x, y: p.y }
@@ -145,7 +160,7 @@ impl PlanarModel {
                 }
                 Kind::Planar => {
                     let p = l.placement;
-                    let (s, c) = q[l.q + 2].sin_cos();
+                    let (s, c) = exodyn_spatial::sin_cos(q[l.q + 2]);
                     let (x, y) = (q[l.q], q[l.q + 1]);
                     let pose = Pose2 {
                         c: p.c * c - p.s * s,
@@ -208,13 +223,13 @@ impl PlanarModel {
             let l = self.links[i];
             let f = self.force[i];
             match l.kind {
-                Kind::Rev(sign) => ws.tau[l.v] = sign * f[0],
-                Kind::Prism(ax, ay) => ws.tau[l.v] = ax * f[1] + ay * f[2],
+                Kind::Rev(sign) => tau[l.v] = sign * f[0],
+                Kind::Prism(ax, ay) => tau[l.v] = ax * f[1] + ay * f[2],
                 Kind::Planar => {
-                    let (s, c) = q[l.q + 2].sin_cos();
-                    ws.tau[l.v] = c * f[1] - s * f[2];
-                    ws.tau[l.v + 1] = s * f[1] + c * f[2];
-                    ws.tau[l.v + 2] = f[0];
+                    let (s, c) = exodyn_spatial::sin_cos(q[l.q + 2]);
+                    tau[l.v] = c * f[1] - s * f[2];
+                    tau[l.v + 1] = s * f[1] + c * f[2];
+                    tau[l.v + 2] = f[0];
                 }
                 Kind::Fixed => {}
             }
@@ -225,6 +240,66 @@ impl PlanarModel {
                 let nz = f[0] + p.x * fy - p.y * fx;
                 let fp = &mut self.force[l.parent];
                 fp[0] += nz;
+                fp[1] += fx;
+                fp[2] += fy;
+            }
+        }
+    }
+}
+
+impl PlanarModel {
+    /// The all-hinge case of [`PlanarModel::rnea`] (same equations with `S = (±1, 0, 0)`
+    /// substituted: no joint-kind dispatch, no products with the zero entries of S).
+    fn rnea_hinges(&mut self, tau: &mut [f64], q: &[f64], v: &[f64], a: &[f64], a0: [f64; 3]) {
+        let n = self.links.len();
+        for ((sc, l), &qi) in self.sc.iter_mut().zip(&self.links).zip(q) {
+            let sign = if let Kind::Rev(s) = l.kind { s } else { 1.0 };
+            *sc = exodyn_spatial::sin_cos(sign * qi);
+        }
+        for (i, ((l, &vi), &ai)) in self.links.iter().zip(v).zip(a).enumerate().take(n) {
+            let sign = if let Kind::Rev(s) = l.kind { s } else { 1.0 };
+            let (s, c) = self.sc[i];
+            let p = l.placement;
+            let pose = if l.straight {
+                Pose2 { c, s, x: p.x, y: p.y }
+            } else {
+                Pose2 { c: p.c * c - p.s * s, s: p.s * c + p.c * s, x: p.x, y: p.y }
+            };
+            let (vp, ap) = if l.parent == NONE {
+                ([0.0; 3], a0)
+            } else {
+                (self.vel[l.parent], self.acc[l.parent])
+            };
+            let (sqd, sqdd) = (sign * vi, sign * ai);
+            // v_i = X_{i←p} v_p + (±q̇, 0, 0)
+            let (w, vx, vy) = inv_act(&pose, vp);
+            let vel = [w + sqd, vx, vy];
+            // a_i = X_{i←p} a_p + (±q̈, 0, 0) + v_i × (±q̇, 0, 0)
+            let (aw, ax, ay) = inv_act(&pose, ap);
+            let acc = [aw + sqdd, ax + vel[2] * sqd, ay - vel[1] * sqd];
+            let iv = inertia_mul(l, vel);
+            let ia = inertia_mul(l, acc);
+            self.force[i] = [
+                ia[0] + vel[1] * iv[2] - vel[2] * iv[1],
+                ia[1] - vel[0] * iv[2],
+                ia[2] + vel[0] * iv[1],
+            ];
+            self.pose[i] = pose;
+            self.vel[i] = vel;
+            self.acc[i] = acc;
+        }
+        for i in (0..n).rev() {
+            let l = &self.links[i];
+            let f = self.force[i];
+            if let Kind::Rev(sign) = l.kind {
+                tau[i] = sign * f[0];
+            }
+            if l.parent != NONE {
+                let p = self.pose[i];
+                let fx = p.c * f[1] - p.s * f[2];
+                let fy = p.s * f[1] + p.c * f[2];
+                let fp = &mut self.force[l.parent];
+                fp[0] += f[0] + p.x * fy - p.y * fx;
                 fp[1] += fx;
                 fp[2] += fy;
             }

@@ -24,9 +24,8 @@ pub fn rnea<'w>(
     f_ext_world: Option<&[Force]>,
 ) -> Result<&'w [f64], DynamicsError> {
     check_inputs(model, ws, q, v, a, f_ext_world)?;
-    if let Some(mut pl) = ws.planar.take() {
-        pl.rnea(model, ws, q, v, a, f_ext_world);
-        ws.planar = Some(pl);
+    if let Some(pl) = ws.planar.as_mut() {
+        pl.rnea(model, &mut ws.tau, q, v, a, f_ext_world);
         return Ok(&ws.tau);
     }
     general(model, ws, q, v, a, f_ext_world, model.gravity());
@@ -88,7 +87,7 @@ pub(crate) fn general(
         let vj = &v[j.v_offset..j.v_offset + j.nv];
         let s = &mut ws.s[j.v_offset..j.v_offset + j.nv];
         let st = joint_kinematics(&j.model, qj, vj, s);
-        let x = j.placement * st.x;
+        let x = crate::workspace::place(ws.pure_translation[i], &j.placement, &st.x);
         ws.pose_parent[i] = x;
         let (pw, vp, ap) = match seg.parent {
             Some(p) => (ws.pose_world[p.0], ws.vel_local[p.0], ws.acc_local[p.0]),

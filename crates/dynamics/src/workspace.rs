@@ -37,6 +37,8 @@ pub struct Workspace {
     pub(crate) com_jacobian: DMatrix<f64>,
     pub(crate) regressor: DMatrix<f64>,
     pub(crate) planar: Option<PlanarModel>,
+    /// Per joint: the placement has no rotation (then `placement · X_J` is `(R_J, t_p + t_J)`).
+    pub(crate) pure_translation: Vec<bool>,
 }
 
 impl Workspace {
@@ -67,6 +69,11 @@ impl Workspace {
             com_jacobian: DMatrix::zeros(3, nv),
             regressor: DMatrix::zeros(nv, 10 * n),
             planar: PlanarModel::new(model),
+            pure_translation: model
+                .joints()
+                .iter()
+                .map(|j| j.placement.rot.m == exodyn_spatial::Mat3::identity())
+                .collect(),
         }
     }
 
@@ -110,5 +117,16 @@ impl Workspace {
             });
         }
         Ok(())
+    }
+}
+
+/// `parent_X_body = placement · X_J`, skipping the rotation product when the placement is a
+/// pure translation (`pure_translation`, precomputed per joint in the workspace).
+#[inline(always)]
+pub(crate) fn place(pure_translation: bool, placement: &Pose, xj: &Pose) -> Pose {
+    if pure_translation {
+        Pose { rot: xj.rot, trans: placement.trans + xj.trans }
+    } else {
+        *placement * *xj
     }
 }

@@ -19,12 +19,14 @@ mod inertia;
 mod motion;
 mod pose;
 mod rot;
+mod trig;
 
 pub use force::Force;
 pub use inertia::SpatialInertia;
 pub use motion::Motion;
 pub use pose::Pose;
 pub use rot::Rot3;
+pub use trig::sin_cos;
 
 /// 3-vector of `f64` (stack allocated).
 pub type Vec3 = nalgebra::Vector3<f64>;

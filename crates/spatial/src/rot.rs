@@ -34,21 +34,21 @@ impl Rot3 {
     /// Rotation by `angle` [rad] about the x axis.
     #[inline]
     pub fn rot_x(angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = crate::sin_cos(angle);
         Rot3 { m: Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c) }
     }
 
     /// Rotation by `angle` [rad] about the y axis.
     #[inline]
     pub fn rot_y(angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = crate::sin_cos(angle);
         Rot3 { m: Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c) }
     }
 
     /// Rotation by `angle` [rad] about the z axis.
     #[inline]
     pub fn rot_z(angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = crate::sin_cos(angle);
         Rot3 { m: Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0) }
     }
 
@@ -56,7 +56,7 @@ impl Rot3 {
     /// The axis must have unit length (not checked here; the model validates axes).
     #[inline]
     pub fn from_axis_angle(axis: &Vec3, angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = crate::sin_cos(angle);
         Self::from_axis_sin_cos(axis, s, c)
     }
 
