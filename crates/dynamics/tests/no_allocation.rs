@@ -9,9 +9,20 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // only the measuring thread counts (the test harness's own threads may allocate meanwhile)
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn counted() {
+    if COUNTING.with(|c| c.get()) {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        counted();
         // SAFETY: forwards to the system allocator with the caller's layout.
         unsafe { System.alloc(layout) }
     }
@@ -20,7 +31,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        counted();
         // SAFETY: as above.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -31,11 +42,12 @@ static GLOBAL: Counting = Counting;
 
 fn count<R>(f: impl FnOnce() -> R) -> (usize, R) {
     let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
     let r = f();
+    COUNTING.with(|c| c.set(false));
     (ALLOCATIONS.load(Ordering::SeqCst) - before, r)
 }
 
-// One test function only: the counter is global, parallel tests would disturb it.
 #[test]
 fn per_call_algorithms_do_not_allocate() {
     for name in samples::NAMES {
