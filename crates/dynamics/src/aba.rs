@@ -67,6 +67,15 @@ pub fn aba<'w>(
         }
         let d_inv = if nvj == 0 {
             Mat6::identity()
+        } else if nvj == 1 {
+            // 1-DOF joint: D is a scalar
+            let d00 = d[(0, 0)];
+            if d00 == 0.0 || !d00.is_finite() {
+                return Err(DynamicsError::SingularJointInertia { joint: j.name.clone() });
+            }
+            let mut m = Mat6::identity();
+            m[(0, 0)] = 1.0 / d00;
+            m
         } else {
             match d.try_inverse() {
                 Some(m) if m.iter().all(|x| x.is_finite()) => m,

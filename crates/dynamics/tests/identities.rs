@@ -146,3 +146,29 @@ fn wrong_sizes_are_errors() {
     assert!(rnea(&other, &mut ws, &[0.0; 7], &[0.0; 7], &[0.0; 7], None).is_err());
     assert!(rnea(&m, &mut ws, &[0.0; 2], &[0.0; 2], &[0.0; 2], Some(&[Force::zero()])).is_err());
 }
+
+#[test]
+fn aba_rejects_a_massless_leaf() {
+    let mut s = exodyn_model::ModelSpec::new("m", Vec3::new(0.0, -9.81, 0.0));
+    let i = exodyn_model::Mat3::from_diagonal(&Vec3::new(0.1, 0.1, 0.1));
+    s.segment(
+        "a",
+        None,
+        exodyn_model::JointSpec::new("ja", exodyn_model::JointKind::revolute_z()),
+        1.0,
+        Vec3::new(0.0, -0.5, 0.0),
+        i,
+    );
+    s.segment(
+        "b",
+        Some("a"),
+        exodyn_model::JointSpec::new("jb", exodyn_model::JointKind::revolute_z()),
+        0.0,
+        Vec3::zeros(),
+        exodyn_model::Mat3::zeros(),
+    );
+    let m = s.compile().unwrap();
+    let mut ws = Workspace::new(&m);
+    let e = aba(&m, &mut ws, &[0.1, 0.2], &[0.0; 2], &[0.0; 2], None).unwrap_err();
+    assert_eq!(e, DynamicsError::SingularJointInertia { joint: "jb".into() });
+}
