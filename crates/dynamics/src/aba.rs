@@ -100,9 +100,7 @@ pub fn aba<'w>(
             pa_a += ia_a * ws.c[i].to_vec6();
             let x = &ws.pose_parent[i];
             // X_{p←i}^* I^a X_{i←p}
-            let xf = x.force_matrix();
-            let xm_inv = x.inverse().motion_matrix();
-            ws.ia[p.0] += xf * ia_a * xm_inv;
+            ws.ia[p.0] += transform_articulated(x, &ia_a);
             let pf = x.act_force(&Force::from_vec6(&pa_a));
             ws.pa[p.0] += pf.to_vec6();
         }
@@ -132,4 +130,41 @@ pub fn aba<'w>(
         ws.acc_local[i] = acc;
     }
     Ok(&ws.qdd)
+}
+
+/// `a_X_b^* I b_X_a` for a symmetric 6×6 (articulated) inertia `I = [[J, H], [Hᵀ, K]]` on
+/// (ω; v), blockwise with 3×3 products: rotate each block (`R · Rᵀ`), then shift by `T = [t]×`:
+/// `K' = K_r`, `H' = H_r + T K_r`, `J' = J_r + T H_rᵀ − H_r T − T K_r T`.
+fn transform_articulated(x: &Pose, ia: &Mat6) -> Mat6 {
+    let r = x.rot.m;
+    let rt = r.transpose();
+    let j = r * ia.fixed_view::<3, 3>(0, 0) * rt;
+    let h = r * ia.fixed_view::<3, 3>(0, 3) * rt;
+    let k = r * ia.fixed_view::<3, 3>(3, 3) * rt;
+    let t = exodyn_spatial::skew(&x.trans);
+    let tk = t * k;
+    let h2 = h + tk;
+    let th = t * h.transpose();
+    let j2 = j + th + th.transpose() - tk * t;
+    let mut out = Mat6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&j2);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&h2);
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&h2.transpose());
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&k);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::transform_articulated;
+    use exodyn_spatial::{Mat6, Pose, Rot3, Vec3};
+
+    #[test]
+    fn blockwise_transform_matches_the_6x6_product() {
+        let x = Pose::new(Rot3::exp(&Vec3::new(0.3, -0.7, 1.1)), Vec3::new(0.2, -0.4, 0.9));
+        let a = Mat6::from_fn(|i, j| ((i * 7 + j * 3) % 11) as f64 - 4.0);
+        let ia = a * a.transpose();
+        let expect = x.force_matrix() * ia * x.inverse().motion_matrix();
+        assert!((transform_articulated(&x, &ia) - expect).abs().max() < 1e-11 * expect.abs().max());
+    }
 }

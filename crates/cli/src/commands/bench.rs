@@ -102,10 +102,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "model", "dofs", "rnea ns", "crba ns", "aba ns"
         );
         for chunk in rows.chunks(3) {
-            let g = |i: usize, k: &str| chunk[i][k].clone();
+            // Display of a JSON value ignores widths: format plain strings first
+            let g = |i: usize, k: &str| match &chunk[i][k] {
+                serde_json::Value::String(s) => s.clone(),
+                v => v.to_string(),
+            };
             println!(
                 "{:<20} {:>5} {:>12} {:>12} {:>12}",
-                g(0, "model").as_str().unwrap_or(""),
+                g(0, "model"),
                 g(0, "dofs"),
                 g(0, "ns_per_call"),
                 g(1, "ns_per_call"),
