@@ -103,7 +103,10 @@ impl TransformAxis {
 /// `R = R(r1.axis, f1) · R(r2.axis, f2) · R(r3.axis, f3)` (each rotation about an axis fixed in
 /// the frame produced by the rotations before it), and
 /// `p = f4 · t1.axis + f5 · t2.axis + f6 · t3.axis` (translations along axes of the parent
-/// joint frame), so the joint transform is `Pose { rot: R, trans: p }`.
+/// joint frame), so the joint transform is `Pose { rot: R, trans: p }`. This is OpenSim 4.6's
+/// convention (checked against OpenSim with non-orthogonal axes in
+/// `crates/dynamics/tests/opensim_custom_joint.rs`). The joint's coordinates are its DOFs
+/// (`v = q̇`); [`crate::JointSpec::coordinates`] names them (OpenSim coordinate names).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CustomJoint {
     /// The three rotation axes, applied in order.
