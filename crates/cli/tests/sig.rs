@@ -94,7 +94,7 @@ fn convert_tables_and_usage_errors() {
     let mot = d.join("grf.mot");
     assert_eq!(exodyn(&["convert", s(&grf), s(&mot)]).0, 0);
     assert_eq!(exodyn_mocap::read_sto(&mot).unwrap().data, orig.data);
-    // Usage errors exit 2; C3D is not readable in this build yet (data error, 1).
+    // Usage errors exit 2.
     assert_eq!(exodyn(&["convert", s(&grf), s(&d.join("g.sto")), "--units", "m"]).0, 2);
     assert_eq!(exodyn(&["convert", s(&grf), s(&d.join("g.txt"))]).0, 2);
     assert_eq!(exodyn(&["convert", s(&grf), s(&d.join("g.sto")), "--filter-hz", "-3"]).0, 2);
@@ -173,4 +173,41 @@ fn compare_reports_rmse_max_deviation_and_correlation() {
     assert_eq!(code, 1);
     assert!(stderr.contains("\"nope\""), "{stderr}");
     assert_eq!(exodyn(&["compare", s(&a), s(&b), "--normalize-cycles", "1"]).0, 2);
+}
+
+#[test]
+fn convert_c3d_to_trc_sto_and_c3d_and_compare_them() {
+    let Some(c3d) = exodyn_testdata::require("btkdata/Input/C3DSamples/others/Gait.c3d") else {
+        return;
+    };
+    let d = scratch("c3d");
+    let trc = d.join("gait.trc");
+    let (code, stdout, stderr) = exodyn(&["convert", s(&c3d), s(&trc)]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains("487 frames x 33 markers at 100 Hz (mm), 28 analog channels at 1000 Hz"),
+        "{stdout}"
+    );
+    // The TRC holds the C3D's markers exactly: compare reports zero where both have data.
+    let (code, stdout, stderr) =
+        exodyn(&["compare", s(&c3d), s(&trc), "--columns", "RKNE_x,LHEE_z", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["columns"][0]["rmse"], 0.0);
+    assert_eq!(v["columns"][0]["n"], 194, "frames where RKNE is present");
+    // Analogs to STO, filtered at the same cut-off as the markers.
+    let sto = d.join("gait_analogs.sto");
+    let (code, stdout, _) = exodyn(&["convert", s(&c3d), s(&sto), "--filter-hz", "6"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("analogs: Butterworth"), "{stdout}");
+    let t = exodyn_mocap::read_sto(&sto).unwrap();
+    assert_eq!(t.n_columns(), 28);
+    assert!(t.header_value("setting.analog_lowpass").is_some());
+    // C3D → C3D with a sidecar; --units with force plates in a C3D output is refused.
+    let out = d.join("gait.c3d");
+    assert_eq!(exodyn(&["convert", s(&c3d), s(&out)]).0, 0);
+    assert!(Path::new(&format!("{}.json", out.display())).exists());
+    let (code, _, stderr) = exodyn(&["convert", s(&c3d), s(&d.join("m.c3d")), "--units", "m"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("force plates"), "{stderr}");
 }

@@ -39,6 +39,9 @@ pub enum FormatError {
         /// What is inconsistent.
         message: String,
     },
+    /// A C3D file could not be read or written.
+    #[error(transparent)]
+    C3d(#[from] crate::c3d::C3dError),
     /// The file's extension names no format exodyn knows, or one not supported for this use.
     #[error("{path}: {message}")]
     Unsupported {
@@ -144,17 +147,21 @@ impl Format {
 /// (MOT, STO, CSV).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Motion {
-    /// Markers (and, from C3D, analogs, plates, events); the TRC header extras when from TRC.
+    /// Markers from a TRC file, with the TRC header extras.
     Trial(Box<Trial>, Option<TrcMeta>),
+    /// A C3D file: the trial (markers, analogs, plates, events) with its parameters and the
+    /// reader's warnings.
+    C3d(Box<crate::c3d::C3dFile>),
     /// Time series with named columns.
     Table(Table),
 }
 
-/// Reads a trial (markers, analogs …) from a `.trc` file (`.c3d` once the C3D reader is
-/// merged). MOT/STO/CSV hold tables: use [`read_table`].
+/// Reads a trial (markers, analogs …) from a `.c3d` or `.trc` file. MOT/STO/CSV hold tables:
+/// use [`read_table`].
 pub fn read_trial(path: &Path) -> Result<Trial, FormatError> {
     match read_motion(path)? {
         Motion::Trial(t, _) => Ok(*t),
+        Motion::C3d(f) => Ok(f.trial),
         Motion::Table(_) => Err(FormatError::Unsupported {
             path: path.to_path_buf(),
             message: "holds a table of time series, not markers; read it with read_table".into(),
@@ -181,18 +188,8 @@ pub fn read_motion(path: &Path) -> Result<Motion, FormatError> {
             let (t, meta) = crate::trc::read_trc(path)?;
             Ok(Motion::Trial(Box::new(t), Some(meta)))
         }
-        Format::C3d => Err(c3d_not_supported(path)),
+        Format::C3d => Ok(Motion::C3d(Box::new(crate::c3d::read_c3d(path)?))),
         _ => Ok(Motion::Table(read_table(path)?)),
-    }
-}
-
-fn c3d_not_supported(path: &Path) -> FormatError {
-    FormatError::Unsupported {
-        path: path.to_path_buf(),
-        message:
-            "C3D is not supported by this build yet (the C3D reader/writer lands separately); \
-                  convert to TRC with another tool meanwhile"
-                .into(),
     }
 }
 
@@ -249,17 +246,34 @@ pub fn write_table(
             message: "a table of time series cannot be written as TRC; write .mot, .sto or .csv"
                 .into(),
         }),
-        Format::C3d => Err(c3d_not_supported(path)),
+        Format::C3d => Err(FormatError::Unsupported {
+            path: path.to_path_buf(),
+            message: "a table of time series cannot be written as C3D; write .mot, .sto or .csv"
+                .into(),
+        }),
     }
 }
 
-/// Serialises a trial for `path`'s extension: `.trc` writes the markers (with `meta`, or
+/// Serialises a trial for `path`'s extension: `.c3d` writes everything (Intel, reals; a
+/// `source` C3D contributes its other parameters); `.trc` writes the markers (with `meta`, or
 /// defaults from the trial); `.mot`/`.sto`/`.csv` write the analog channels when the trial has
 /// any, else the markers as `<label>_x/_y/_z` columns.
 pub fn write_trial(
     path: &Path,
     trial: &Trial,
     meta: Option<&TrcMeta>,
+    extra_header_lines: &[String],
+) -> Result<Vec<u8>, FormatError> {
+    write_trial_from(path, trial, meta, None, extra_header_lines)
+}
+
+/// [`write_trial`] with the C3D file the trial came from (its parameters are kept in a C3D
+/// output).
+pub fn write_trial_from(
+    path: &Path,
+    trial: &Trial,
+    meta: Option<&TrcMeta>,
+    source: Option<&crate::c3d::C3dFile>,
     extra_header_lines: &[String],
 ) -> Result<Vec<u8>, FormatError> {
     match Format::from_path(path)? {
@@ -270,7 +284,7 @@ pub fn write_trial(
             m.file_name = name;
             Ok(crate::trc::write_trc(trial, &m)?.into_bytes())
         }
-        Format::C3d => Err(c3d_not_supported(path)),
+        Format::C3d => Ok(crate::c3d::write_c3d_bytes(trial, source)?),
         _ => {
             let table = match analogs_table(trial) {
                 Some(t) => t,

@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 /// Arguments of `exodyn compare`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// First file (reference, e.g. measured): .trc, .mot, .sto or .csv.
+    /// First file (reference, e.g. measured): .c3d or .trc (markers), .mot, .sto or .csv.
     pub a: PathBuf,
     /// Second file (e.g. simulated), same formats.
     pub b: PathBuf,
@@ -25,8 +25,9 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', value_name = "A,B")]
     pub columns: Option<Vec<String>>,
     /// Treat each file as one cycle: time-normalise to 0–100 % and resample to N points
-    /// (cubic spline) before comparing. Without it, B is interpolated at A's times where they
-    /// overlap.
+    /// (cubic spline) before comparing. Without it, files with the same sample times are
+    /// compared sample by sample (skipping gaps), otherwise B is interpolated at A's times
+    /// where they overlap.
     #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "101")]
     pub normalize_cycles: Option<usize>,
     /// Also report the 2-D RMSE (seed 003, Eq. 16) of this pair of columns, e.g. `--rmse-2d X_M,Y_M`.
@@ -73,26 +74,50 @@ fn load(path: &Path) -> Result<Table> {
     Ok(match read_motion(path)? {
         Motion::Table(t) => t,
         Motion::Trial(t, meta) => markers_table(&t, meta.map(|m| m.start_time_s)),
+        Motion::C3d(f) => markers_table(&f.trial, None),
     })
 }
 
 /// The two aligned series of `col`.
-fn aligned(a: &Table, b: &Table, col: &str, norm: Option<usize>) -> Result<(Vec<f64>, Vec<f64>)> {
+fn aligned(
+    (a, pa): (&Table, &Path),
+    (b, pb): (&Table, &Path),
+    col: &str,
+    norm: Option<usize>,
+) -> Result<(Vec<f64>, Vec<f64>)> {
     let get = |t: &Table, which: &Path| {
         t.column_by_name(col)
             .with_context(|| format!("column {col:?} is not in {}", which.display()))
     };
-    let (xa, xb) = (get(a, Path::new("A"))?, get(b, Path::new("B"))?);
-    if xa.iter().chain(&xb).any(|v| !v.is_finite()) {
-        bail!("column {col:?} has gaps (NaN); fill them first (exodyn convert --fill-gaps N)");
-    }
+    let (xa, xb) = (get(a, pa)?, get(b, pb)?);
+    let has_gaps = xa.iter().chain(&xb).any(|v| !v.is_finite());
     match norm {
+        Some(_) if has_gaps => bail!(
+            "column {col:?} has gaps (NaN); a cycle cannot be normalised across them; fill them \
+             first (exodyn convert --fill-gaps N)"
+        ),
         Some(n) => Ok((normalize_cycle(&xa, n)?, normalize_cycle(&xb, n)?)),
         None => {
             if a.time.len() == b.time.len()
                 && a.time.iter().zip(&b.time).all(|(x, y)| (x - y).abs() < 1e-6)
             {
-                return Ok((xa, xb));
+                // Same samples: compare where both are present (gaps are skipped, n says how many).
+                let (ka, kb): (Vec<f64>, Vec<f64>) = xa
+                    .iter()
+                    .zip(&xb)
+                    .filter(|(p, q)| p.is_finite() && q.is_finite())
+                    .map(|(p, q)| (*p, *q))
+                    .unzip();
+                if ka.is_empty() {
+                    bail!("column {col:?} has no sample present in both files");
+                }
+                return Ok((ka, kb));
+            }
+            if has_gaps {
+                bail!(
+                    "column {col:?} has gaps (NaN) and the files' times differ, so B cannot be \
+                     interpolated across them; fill them first (exodyn convert --fill-gaps N)"
+                );
             }
             // B at A's times inside the overlap.
             let (b0, b1) =
@@ -129,7 +154,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let mut reports = Vec::with_capacity(columns.len());
     for col in &columns {
-        let (xa, xb) = aligned(&a, &b, col, args.normalize_cycles)?;
+        let (xa, xb) = aligned((&a, &args.a), (&b, &args.b), col, args.normalize_cycles)?;
         reports.push(ColumnReport {
             column: col.clone(),
             n: xa.len(),
@@ -140,8 +165,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     let r2 = match &args.rmse_2d {
         Some(pair) if pair.len() == 2 => {
-            let (xa, xb) = aligned(&a, &b, &pair[0], args.normalize_cycles)?;
-            let (ya, yb) = aligned(&a, &b, &pair[1], args.normalize_cycles)?;
+            let (xa, xb) = aligned((&a, &args.a), (&b, &args.b), &pair[0], args.normalize_cycles)?;
+            let (ya, yb) = aligned((&a, &args.a), (&b, &args.b), &pair[1], args.normalize_cycles)?;
             Some(Rmse2d {
                 x: pair[0].clone(),
                 y: pair[1].clone(),

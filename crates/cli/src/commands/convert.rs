@@ -3,7 +3,7 @@
 
 use crate::exit::UsageError;
 use anyhow::{Context, Result, bail};
-use exodyn_mocap::io::{Format, Motion, read_motion, write_table, write_trial};
+use exodyn_mocap::io::{Format, Motion, read_motion, write_table, write_trial_from};
 use exodyn_mocap::{LengthUnit, Table, Trial};
 use exodyn_report::{Provenance, write_atomic};
 use exodyn_signal::{ZeroLag, fill_gaps};
@@ -161,6 +161,12 @@ fn table_rate(t: &Table, path: &Path) -> Result<f64> {
     Ok(1.0 / dt)
 }
 
+/// What was read, once the C3D specifics are set aside.
+enum Input {
+    Trial(Box<Trial>, Option<exodyn_mocap::TrcMeta>),
+    Table(Table),
+}
+
 /// Runs `exodyn convert`.
 pub fn run(args: Args) -> Result<()> {
     Format::from_path(&args.input).map_err(|e| UsageError(e.to_string()))?;
@@ -177,8 +183,17 @@ pub fn run(args: Args) -> Result<()> {
     prov.add_input(&args.input).with_context(|| format!("cannot read {}", args.input.display()))?;
     let mut summary = Vec::new();
     let mut extra: Vec<String> = Vec::new();
-    let bytes = match motion {
-        Motion::Trial(trial, meta) => {
+    // A C3D keeps its parameters for a C3D output; a TRC its header extras for a TRC output.
+    let (input, source) = match motion {
+        Motion::C3d(f) => {
+            summary.extend(f.warnings.iter().map(|w| format!("note: {w}")));
+            (Input::Trial(Box::new(f.trial.clone()), None), Some(*f))
+        }
+        Motion::Trial(t, meta) => (Input::Trial(t, meta), None),
+        Motion::Table(t) => (Input::Table(t), None),
+    };
+    let bytes = match input {
+        Input::Trial(trial, meta) => {
             let mut trial = *trial;
             if let Some(meta) = &meta {
                 summary.extend(meta.warnings.iter().map(|w| format!("note: {w}")));
@@ -199,6 +214,14 @@ pub fn run(args: Args) -> Result<()> {
             if let Some(names) = &args.markers {
                 select_markers(&mut trial, names)?;
                 summary.push(format!("kept {} markers: {}", names.len(), names.join(", ")));
+            }
+            if args.units.is_some() && out_fmt == Format::C3d && !trial.force_plates.is_empty() {
+                bail!(
+                    "--units with a C3D output that has force plates would leave the plate moments \
+                     (analog channels in N·{}) inconsistent with POINT:UNITS; write the markers to \
+                     .trc instead, or convert without --units",
+                    trial.point_units.symbol()
+                );
             }
             if let Some(u) = args.units {
                 let to = match u {
@@ -265,9 +288,16 @@ pub fn run(args: Args) -> Result<()> {
                 }
             }
             extra.extend(prov.sto_lines());
-            write_trial(&args.output, &trial, meta.as_ref(), &extra)?
+            let keep_source = args.markers.is_none() && args.units.is_none();
+            write_trial_from(
+                &args.output,
+                &trial,
+                meta.as_ref(),
+                source.as_ref().filter(|_| keep_source),
+                &extra,
+            )?
         }
-        Motion::Table(mut table) => {
+        Input::Table(mut table) => {
             if args.markers.is_some() || args.units.is_some() {
                 return Err(UsageError(format!(
                     "--markers and --units apply to marker files (.c3d, .trc); {} is a table",
@@ -311,7 +341,7 @@ pub fn run(args: Args) -> Result<()> {
         }
     };
     write_atomic(&args.output, &bytes, args.force)?;
-    if matches!(out_fmt, Format::Csv | Format::Trc) {
+    if matches!(out_fmt, Format::Csv | Format::Trc | Format::C3d) {
         let side = PathBuf::from(format!("{}.json", args.output.display()));
         write_atomic(&side, prov.to_json().as_bytes(), args.force)?;
         summary.push(format!(
