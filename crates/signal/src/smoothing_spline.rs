@@ -535,7 +535,21 @@ impl SmoothingSpline {
     /// Value, first and second derivative at `t` (what OpenSim's ID tool takes from its
     /// coordinate splines: q, q̇, q̈).
     pub fn eval_derivatives(&self, t: f64) -> [f64; 3] {
-        [self.eval(t, 0), self.eval(t, 1), self.eval(t, 2)]
+        let d = 2 * self.half_order - 1;
+        let (x0, x1) = (self.knots[0], self.knots[self.knots.len() - 1]);
+        if t < x0 || t > x1 {
+            return [self.eval(t, 0), self.eval(t, 1), self.eval(t, 2)];
+        }
+        // One basis evaluation for all three orders.
+        let nb = self.coef.len();
+        let s = find_span(&self.knots, d, nb, t);
+        let mut buf = [[0.0; MAX_DEGREE + 1]; MAX_DEGREE + 1];
+        basis_derivatives(&self.knots, d, s, t, 2.min(d), &mut buf);
+        let mut out = [0.0; 3];
+        for (k, o) in out.iter_mut().enumerate().take(d.min(2) + 1) {
+            *o = (0..=d).map(|j| buf[k][j] * self.coef[s - d + j]).sum();
+        }
+        out
     }
 
     /// Degree of the spline, `2m − 1`.
