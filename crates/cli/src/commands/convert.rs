@@ -240,8 +240,19 @@ pub fn run(args: Args) -> Result<()> {
             }
             prov =
                 prov.unit("marker coordinates", exodyn_mocap::trc::unit_symbol(trial.point_units));
+            // STO/MOT analog tables carry `units.<label>` in their own header already.
+            if let Some(a) =
+                trial.analogs.as_ref().filter(|_| matches!(out_fmt, Format::Csv | Format::C3d))
+            {
+                for (l, u) in a.labels.iter().zip(&a.units) {
+                    prov = prov.unit(l, u);
+                }
+            }
             let writes_analogs = out_fmt != Format::Trc && trial.analogs.is_some();
-            if let Some(n) = args.fill_gaps {
+            // A MOT/STO/CSV output of a trial with analogs holds only the analogs.
+            let writes_markers =
+                matches!(out_fmt, Format::Trc | Format::C3d) || trial.analogs.is_none();
+            if let Some(n) = args.fill_gaps.filter(|_| writes_markers) {
                 let cols = 3 * trial.markers.n_markers();
                 let s = fill_columns(&mut trial.markers.xyz, cols, n)?;
                 let m = &trial.markers;
@@ -264,21 +275,23 @@ pub fn run(args: Args) -> Result<()> {
                 prov = prov.setting("gap_fill_max_frames", n);
             }
             if let Some(fc) = args.filter_hz {
-                let mut f = ZeroLag::lowpass(4, fc, trial.rate_hz)?;
-                let (done, short) = {
-                    let cols = 3 * trial.markers.n_markers();
-                    filter_runs(&mut trial.markers.xyz, cols, &mut f)?
-                };
-                summary.push(format!(
-                    "markers: {} ({done} runs filtered{})",
-                    f.description,
-                    if short > 0 {
-                        format!(", {short} runs between gaps too short to filter, left raw")
-                    } else {
-                        String::new()
-                    }
-                ));
-                prov = prov.setting("marker_lowpass", &f.description);
+                if writes_markers {
+                    let mut f = ZeroLag::lowpass(4, fc, trial.rate_hz)?;
+                    let (done, short) = {
+                        let cols = 3 * trial.markers.n_markers();
+                        filter_runs(&mut trial.markers.xyz, cols, &mut f)?
+                    };
+                    summary.push(format!(
+                        "markers: {} ({done} runs filtered{})",
+                        f.description,
+                        if short > 0 {
+                            format!(", {short} runs between gaps too short to filter, left raw")
+                        } else {
+                            String::new()
+                        }
+                    ));
+                    prov = prov.setting("marker_lowpass", &f.description);
+                }
                 if writes_analogs && let Some(a) = trial.analogs.as_mut() {
                     let mut fa = ZeroLag::lowpass(4, fc, a.rate_hz)?;
                     let cols = a.labels.len();
