@@ -325,11 +325,17 @@ pub fn write_trc(trial: &Trial, meta: &TrcMeta) -> Result<String, FormatError> {
         out.push_str(&(trial.first_frame + f).to_string());
         out.push('\t');
         num(meta.start_time_s + f as f64 / trial.rate_hz, &mut out);
-        for &v in m.xyz.get(f * nm * 3..(f + 1) * nm * 3).unwrap_or(&[]) {
+        let row = m.xyz.get(f * nm * 3..(f + 1) * nm * 3).unwrap_or(&[]);
+        for &v in row {
             out.push('\t');
             if !v.is_nan() {
                 num(v, &mut out);
             }
+        }
+        // OpenSim's TRC reader drops a trailing empty field; one more tab keeps the count right
+        // when the last coordinate is a gap.
+        if row.last().is_some_and(|v| v.is_nan()) {
+            out.push('\t');
         }
         out.push('\n');
     }
@@ -362,6 +368,10 @@ Frame#\tTime\tA\t\t\tB\t\t\n\
         assert!(t.markers.get(2, 1).iter().all(|v| v.is_nan()));
         let text = write_trc(&t, &meta).unwrap();
         assert!(text.contains("\n2\t0.01\t\t\t\t7\t8\t9\n"), "{text}");
+        assert!(
+            text.contains("\n3\t0.02\t1.5\t2.5\t3.5\t\t\t\t\n"),
+            "trailing gap + one tab: {text}"
+        );
         let (back, _) = parse_trc(&text, Path::new("again.trc")).unwrap();
         assert_eq!(back.markers.labels, t.markers.labels);
         for (a, b) in back.markers.xyz.iter().zip(&t.markers.xyz) {

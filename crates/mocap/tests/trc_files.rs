@@ -67,3 +67,35 @@ fn known_values_and_gaps() {
         assert_eq!(meta.warnings.len(), 1);
     }
 }
+
+/// OpenSim 4.6 read exodyn's TRC output of these two files (tests/data/opensim_reads_exodyn_trc.py):
+/// rows, markers, missing points, sum of the present coordinates.
+#[test]
+fn opensim_reads_what_exodyn_writes() {
+    let cases = [
+        ("btkdata/Input/C3DSamples/others/Gait.c3d", 487, 33, 9682, 8766962.491577864),
+        ("btkdata/Input/TRCSamples/Gait.trc", 487, 105, 39015, 10706212.381419973),
+    ];
+    for (rel, rows, markers, missing, sum) in cases {
+        let Some(p) = exodyn_testdata::require(rel) else { return };
+        let trial = exodyn_mocap::read_trial(&p).unwrap();
+        let text = write_trc(&trial, &exodyn_mocap::TrcMeta::for_trial(&trial, "x.trc")).unwrap();
+        // Every data line has 2 + 3·markers fields as OpenSim counts them (a trailing empty
+        // field is dropped by its tokenizer, so exodyn adds one tab after a trailing gap).
+        for line in text.lines().skip(6) {
+            let mut fields: Vec<&str> = line.split('\t').collect();
+            if fields.last() == Some(&"") {
+                fields.pop();
+            }
+            assert_eq!(fields.len(), 2 + 3 * markers, "{rel}: {line:.60}");
+        }
+        let (t, _) = parse_trc(&text, Path::new(rel)).unwrap();
+        assert_eq!(t.markers.n_frames, rows);
+        assert_eq!(t.markers.n_markers(), markers);
+        let m = &t.markers;
+        let nan = (0..rows * markers).filter(|&k| m.xyz[3 * k].is_nan()).count();
+        let s: f64 = m.xyz.iter().filter(|v| !v.is_nan()).sum();
+        assert_eq!(nan, missing, "{rel}");
+        assert!((s - sum).abs() < 1e-6 * sum.abs(), "{rel}: {s} vs OpenSim {sum}");
+    }
+}

@@ -7,7 +7,7 @@
 //! ([`ZeroLag`]); none allocates inside its per-sample loop. Bad input (too short, NaN, a
 //! cut-off at or above Nyquist) is a [`SignalError`], never a panic.
 
-pub mod bspline;
+mod bspline;
 pub mod butterworth;
 pub mod cubic_spline;
 pub mod cycles;
@@ -28,6 +28,6 @@ pub use error::{Result, SignalError};
 pub use filtfilt::{ZeroLag, double_pass_correction, filtfilt};
 pub use gap_fill::{DEFAULT_MAX_GAP, Gap, GapReport, fill_gaps};
 pub use metrics::{max_abs_deviation, pearson, rmse, rmse_2d};
-pub use opensim_iir::{opensim_filter_padded, opensim_lowpass_iir};
+pub use opensim_iir::{opensim_filter_padded, opensim_lowpass_iir, opensim_storage_lowpass};
 pub use resample::{Interpolation, resample, resample_uniform};
 pub use smoothing_spline::{SmoothingSpline, woltring_p_for_cutoff};
