@@ -29,3 +29,28 @@ def quintic():
     return s.derivative(2)(t).sum()
 print("natural quintic interpolation + 2nd derivative at 1000 points: %.3f ms" % med(quintic, 5))
 print("cubic smoothing spline with GCV, 1000 points: %.3f ms" % med(lambda: make_smoothing_spline(t, data[0]), 3))
+
+# OpenSim 4.6: Storage.lowpassIIR on the same 100 channels (exactly uniform times i/128 s so
+# that OpenSim does not resample first; padding excluded, as in the exodyn case).
+try:
+    import opensim as osim
+    def make_storage():
+        st = osim.Storage()
+        labels = osim.ArrayStr(); labels.append("time")
+        for c in range(CH):
+            labels.append("c%d" % c)
+        st.setColumnLabels(labels)
+        for i in range(N):
+            v = osim.Vector(CH, 0.0)
+            for c in range(CH):
+                v.set(c, float(data[c, i]))
+            st.append(i / 128.0, v)
+        return st
+    base = make_storage()
+    def run():
+        s = osim.Storage(base)
+        s.lowpassIIR(6.0)
+    print("OpenSim %s Storage.lowpassIIR, 100 channels (copy of the storage included): %.3f ms" % (osim.GetVersion(), med(run, 3)))
+    print("OpenSim Storage copy alone: %.3f ms" % med(lambda: osim.Storage(base), 3))
+except ImportError:
+    pass
