@@ -7,12 +7,12 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum C3dError {
     /// The file could not be opened or read.
-    #[error("cannot read {path}: {source}")]
+    #[error("cannot read {path}: {error}")]
     Io {
         /// The file.
         path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
+        /// The underlying error (shown in the message, so not chained as a source).
+        error: std::io::Error,
     },
     /// The file ends before a structure the header promises.
     #[error(
@@ -80,18 +80,18 @@ pub enum C3dError {
     #[error("cannot write C3D: {0}")]
     Write(String),
     /// An error in a named file.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     InFile {
         /// The file.
         path: PathBuf,
-        /// What went wrong.
-        source: Box<C3dError>,
+        /// What went wrong (shown in the message, so not chained as a source).
+        error: Box<C3dError>,
     },
 }
 
 impl C3dError {
     /// Attaches a file name.
     pub fn in_file(self, path: impl Into<PathBuf>) -> Self {
-        C3dError::InFile { path: path.into(), source: Box::new(self) }
+        C3dError::InFile { path: path.into(), error: Box::new(self) }
     }
 }

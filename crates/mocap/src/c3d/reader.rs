@@ -61,7 +61,7 @@ pub struct C3dFile {
 /// Reads a C3D file from disk.
 pub fn read_c3d(path: &Path) -> Result<C3dFile, C3dError> {
     let bytes =
-        std::fs::read(path).map_err(|source| C3dError::Io { path: path.to_path_buf(), source })?;
+        std::fs::read(path).map_err(|error| C3dError::Io { path: path.to_path_buf(), error })?;
     read_c3d_bytes(&bytes).map_err(|e| e.in_file(path))
 }
 

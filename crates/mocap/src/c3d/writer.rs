@@ -17,7 +17,7 @@ use std::path::Path;
 /// writer. `source` carries the parameters and camera masks of the file the trial came from.
 pub fn write_c3d(path: &Path, trial: &Trial, source: Option<&C3dFile>) -> Result<(), C3dError> {
     let bytes = write_c3d_bytes(trial, source)?;
-    std::fs::write(path, bytes).map_err(|e| C3dError::Io { path: path.to_path_buf(), source: e })
+    std::fs::write(path, bytes).map_err(|e| C3dError::Io { path: path.to_path_buf(), error: e })
 }
 
 fn err(msg: impl Into<String>) -> C3dError {
