@@ -15,7 +15,10 @@ pub struct Args {
 type Part = (&'static str, fn(&Path) -> anyhow::Result<String>);
 
 /// The demo parts, in order.
-const PARTS: &[Part] = &[("signal processing and motion files", super::demo_signal::run)];
+const PARTS: &[Part] = &[
+    ("signal processing and motion files", super::demo_signal::run),
+    ("C3D and force plates", super::demo_c3d::run),
+];
 
 /// Runs every part; stops at the first failure.
 pub fn run(args: Args) -> anyhow::Result<()> {
