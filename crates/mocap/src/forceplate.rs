@@ -36,7 +36,10 @@ pub enum PlateError {
         count: usize,
     },
     /// The trial has plates but no analog data.
-    #[error("force plate {plate}: the trial has no analog channels to read the plate from")]
+    #[error(
+        "force plate {plate}: the trial has no analog data to read the plate from (no channels, \
+         or fewer values than samples × channels)"
+    )]
     NoAnalogs {
         /// 1-based plate number.
         plate: usize,
@@ -190,6 +193,9 @@ pub fn plate_loads(
     let k1 = index + 1;
     let a = trial.analogs.as_ref().ok_or(PlateError::NoAnalogs { plate: k1 })?;
     let nch = a.labels.len();
+    if a.values.len() < a.n_samples * nch {
+        return Err(PlateError::NoAnalogs { plate: k1 });
+    }
     let want = match plate.plate_type {
         1 | 2 | 4 => 6,
         3 => 8,
@@ -328,7 +334,7 @@ pub fn plate_loads(
     if opts.subtract_zero
         && let Some([z0, z1]) = plate.zero
     {
-        let s0 = (z0 - 1) * spf;
+        let s0 = z0.saturating_sub(1) * spf;
         let s1 = (z1 * spf).min(n);
         if s1 > s0 {
             let mut sum = [0.0f64; 8];

@@ -36,7 +36,7 @@ fn gaps(t: &Trial) -> Vec<(String, usize)> {
     let mut missing = vec![0usize; n];
     for f in 0..m.n_frames {
         for (k, miss) in missing.iter_mut().enumerate() {
-            if m.xyz[(f * n + k) * 3].is_nan() {
+            if m.xyz.get((f * n + k) * 3).is_none_or(|x| x.is_nan()) {
                 *miss += 1;
             }
         }
