@@ -343,3 +343,70 @@ fn type3_cop_lies_under_the_foot() {
         }
     }
 }
+
+/// Header events against the c3d package's header reading, and trial events against ezc3d's
+/// EVENT parameters (or, without an EVENT group, the header's events), for every file.
+#[test]
+fn events_match_the_independent_readers() {
+    let index = load("index.json");
+    let (mut header_checked, mut param_checked) = (0, 0);
+    for e in index.as_array().unwrap() {
+        let file = e["file"].as_str().unwrap();
+        let Some(path) = exodyn_testdata::require(file) else { return };
+        let r = load(e["fixture"].as_str().unwrap());
+        let f = read_c3d(&path).unwrap();
+        if let Some(h) = r["c3dpkg"]["header_events_c3dpkg"].as_object() {
+            let n = h["count"].as_u64().unwrap() as usize;
+            assert_eq!(f.header.events.len(), n, "{file}: header event count");
+            for (i, (label, t, _)) in f.header.events.iter().enumerate() {
+                assert_eq!(label, h["labels"][i].as_str().unwrap(), "{file}");
+                assert!(
+                    close(f64::from(*t), h["times"][i].as_f64().unwrap(), 2e-6, 1e-9),
+                    "{file}"
+                );
+            }
+            header_checked += n;
+        }
+        let mut expect: Vec<(f64, String, String)> = match r["event_parameters"].as_object() {
+            Some(p) if p["used"].as_u64().unwrap_or(0) > 0 => {
+                let n = p["used"].as_u64().unwrap() as usize;
+                (0..n)
+                    .map(|i| {
+                        (
+                            p["times_s"][i].as_f64().unwrap(),
+                            p["labels"][i].as_str().unwrap().to_string(),
+                            p["contexts"][i].as_str().unwrap_or("").to_string(),
+                        )
+                    })
+                    .collect()
+            }
+            _ => f
+                .header
+                .events
+                .iter()
+                .map(|(l, t, _)| (f64::from(*t), l.clone(), String::new()))
+                .collect(),
+        };
+        if r["event_parameters"]["used"].as_u64().unwrap_or(0) > 0 {
+            param_checked += expect.len();
+        }
+        expect.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let ours: Vec<(f64, String, String)> =
+            f.trial.events.iter().map(|e| (e.time_s, e.label.clone(), e.context.clone())).collect();
+        assert_eq!(ours.len(), expect.len(), "{file}: events");
+        for (o, x) in ours.iter().zip(&expect) {
+            assert!(close(o.0, x.0, 2e-6, 1e-6), "{file}: event time {} vs {}", o.0, x.0);
+            // Equal times may come in either order; compare the multiset per time below.
+        }
+        let key = |v: &[(f64, String, String)]| {
+            let mut k: Vec<String> =
+                v.iter().map(|(t, l, c)| format!("{:.4} {l} {c}", t)).collect();
+            k.sort();
+            k
+        };
+        assert_eq!(key(&ours), key(&expect), "{file}: event labels/contexts");
+    }
+    eprintln!("{header_checked} header events, {param_checked} EVENT-parameter events checked");
+    assert!(header_checked >= 80, "{header_checked} header events checked");
+    assert!(param_checked >= 50, "{param_checked} EVENT-parameter events checked");
+}

@@ -94,3 +94,46 @@ fn c3d_round_trips_reproduce_data_and_parameters() {
         assert_eq!(write_c3d_bytes(tb, Some(&b)).unwrap(), bytes, "{file}: second write differs");
     }
 }
+
+/// More than 255 markers and channels: labels continue in LABELS2 (a dimension is one byte),
+/// and the reader joins them back. No shared file has that many, so the trial is made here.
+#[test]
+fn labels_beyond_255_continue_in_labels2() {
+    use exodyn_mocap::{Analogs, LengthUnit, Markers, Trial};
+    let (nm, nch, nf) = (300, 260, 3);
+    let t = Trial {
+        rate_hz: 50.0,
+        first_frame: 7,
+        point_units: LengthUnit::Metre,
+        markers: Markers {
+            labels: (0..nm).map(|i| format!("M{i:03}")).collect(),
+            xyz: (0..nf * nm * 3).map(|i| i as f64 * 1e-3).collect(),
+            residuals: vec![0.0; nf * nm],
+            n_frames: nf,
+        },
+        analogs: Some(Analogs {
+            labels: (0..nch).map(|i| format!("EMG{i}")).collect(),
+            units: vec!["V".into(); nch],
+            rate_hz: 100.0,
+            values: (0..nf * 2 * nch).map(|i| i as f64).collect(),
+            n_samples: nf * 2,
+        }),
+        force_plates: vec![],
+        events: vec![],
+        subject: vec![],
+    };
+    let f = read_c3d_bytes(&write_c3d_bytes(&t, None).unwrap()).unwrap();
+    let p = &f.parameters;
+    assert_eq!(p.get("POINT", "LABELS").unwrap().dims, vec![4, 255]);
+    assert_eq!(p.get("POINT", "LABELS2").unwrap().dims, vec![4, 45]);
+    assert_eq!(p.get("ANALOG", "LABELS2").unwrap().strings().len(), 5);
+    assert_eq!(p.get("ANALOG", "SCALE2").unwrap().floats().len(), 5);
+    assert_eq!(f.trial.markers.labels, t.markers.labels);
+    assert_eq!(f.trial.analogs.as_ref().unwrap().labels, t.analogs.as_ref().unwrap().labels);
+    assert_eq!(
+        f.trial.markers.xyz,
+        t.markers.xyz.iter().map(|&v| f64::from(v as f32)).collect::<Vec<_>>()
+    );
+    assert_eq!(f.trial.first_frame, 7);
+    assert_eq!(f.trial.point_units, LengthUnit::Metre);
+}

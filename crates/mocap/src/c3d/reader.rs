@@ -123,11 +123,12 @@ fn parse_header(b: &[u8], p: Processor, parameter_block: u16) -> Header {
     let w = |at: usize| p.u16([b[at], b[at + 1]]); // ok: at + 1 < 512
     let f = |at: usize| p.f32([b[at], b[at + 1], b[at + 2], b[at + 3]]); // ok: at + 3 < 512
     let mut events = Vec::new();
-    let n_events = usize::from(w(296)).min(18);
+    // Words 151 (count), 153–188 (times), 189–197 (display flags), 199–234 (labels).
+    let n_events = usize::from(w(300)).min(18);
     for i in 0..n_events {
-        let time = f(300 + 4 * i);
-        let shown = b[372 + i] == 0; // ok: < 390; spec: 0 = on, 1 = off
-        let label = clean_string(&b[392 + 4 * i..396 + 4 * i]); // ok: < 464
+        let time = f(304 + 4 * i);
+        let shown = b[376 + i] == 0; // ok: < 394; spec: 0 = on, 1 = off
+        let label = clean_string(&b[396 + 4 * i..400 + 4 * i]); // ok: < 468
         events.push((label, time, shown));
     }
     Header {

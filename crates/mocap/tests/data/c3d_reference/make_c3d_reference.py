@@ -61,6 +61,18 @@ def from_ezc3d(path):
         "markers": [[[num(v) for v in pts[:3, m, f]] for m in range(pts.shape[1])] for f in picks(nf)],
         "residuals": [[num(res[0, m, f]) for m in range(pts.shape[1])] for f in picks(nf)],
     }
+    hev = e["header"]["events"]
+    ref["header_events"] = {"times": [num(t) for t in hev["events_time"]],
+                            "labels": [s.strip() for s in hev["events_label"]]}
+    if "EVENT" in p and "LABELS" in p["EVENT"]:
+        ev = p["EVENT"]
+        times = np.asarray(ev["TIMES"]["value"]).reshape(2, -1) if "TIMES" in ev else np.zeros((2, 0))
+        ref["event_parameters"] = {
+            "used": int(np.asarray(ev["USED"]["value"]).ravel()[0]) if "USED" in ev else None,
+            "labels": [s.strip() for s in ev["LABELS"]["value"]],
+            "contexts": [s.strip() for s in ev["CONTEXTS"]["value"]] if "CONTEXTS" in ev else [],
+            "times_s": [num(60 * times[0, i] + times[1, i]) for i in range(times.shape[1])],
+        }
     ns = an.shape[2]
     ref["analog_samples"] = picks(ns)
     ref["analogs"] = [[num(v) for v in an[0, :, s]] for s in picks(ns)]
@@ -99,6 +111,12 @@ def from_c3dpkg(path, full, residuals_at=()):
             "labels": labels,
             "analog_labels": alabels,
             "analog_rate_hz": num(r.analog_rate),
+        }
+        h = r.header
+        ref["header_events_c3dpkg"] = {
+            "count": int(h.event_count),
+            "times": [num(t) for t in list(h.event_timings)[: h.event_count]],
+            "labels": [str(s).strip() for s in list(h.event_labels)[: h.event_count]],
         }
         # Residuals from the low byte of the 4th word (the c3d package's reading).
         ref["residuals_at"] = [
