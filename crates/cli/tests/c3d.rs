@@ -33,9 +33,14 @@ fn inspect_json_has_the_documented_keys() {
     assert_eq!(fp[1]["channels"], serde_json::json!([9, 10, 11, 12, 13, 14]));
     assert_eq!(fp[0]["corners"].as_array().unwrap().len(), 4);
     assert_eq!(fp[0]["origin"].as_array().unwrap().len(), 3);
-    assert!(v["events"].as_array().unwrap().is_empty());
-    // Gaps: frames with NaN coordinates, counted independently from the fixture's view of the
-    // same file is not possible here; check consistency with the text mode instead.
+    // No EVENT group: the header's three events (c3d package: RIC, RHS, RTO).
+    let ev = v["events"].as_array().unwrap();
+    assert_eq!(
+        ev.iter().map(|e| e["label"].as_str().unwrap()).collect::<Vec<_>>(),
+        ["RIC", "RHS", "RTO"]
+    );
+    assert!((ev[0]["time_s"].as_f64().unwrap() - 2.72).abs() < 1e-6);
+    // Gaps: frames with NaN coordinates (invalid points) per marker.
     assert_eq!(v["gaps"]["PV2"], 59);
     assert_eq!(v["gaps"]["RFT1"], 0);
     assert_eq!(v["processor"], "Intel");
