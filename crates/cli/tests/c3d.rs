@@ -74,6 +74,11 @@ fn inspect_rejects_a_truncated_file_with_exit_1() {
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("truncated") && err.contains("cut.c3d"), "{err}");
+    // Another extension is a usage error.
+    let other = tmp("notes.txt");
+    std::fs::write(&other, "x").unwrap();
+    let out = exodyn().arg("inspect").arg(&other).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
 }
 
 /// The MOT columns, SI units and the reaction at the peak: vertical up, COP on the plate.

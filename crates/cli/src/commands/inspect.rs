@@ -78,6 +78,13 @@ fn parameters_json(p: &Parameters) -> Value {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let ext =
         args.file.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
+    if ext != "c3d" && ext != "trc" {
+        return Err(crate::exit::UsageError(format!(
+            "inspect reads .c3d and .trc files; {} has extension {ext:?}",
+            args.file.display()
+        ))
+        .into());
+    }
     let (trial, c3d) = if ext == "c3d" {
         let f = read_c3d(&args.file)?;
         (f.trial.clone(), Some(f))
