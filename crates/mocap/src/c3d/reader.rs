@@ -822,3 +822,39 @@ fn read_subject(params: &Parameters) -> Vec<(String, String)> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ANALOG:FORMAT UNSIGNED: raw words and offsets are 0..65535 (no shared file uses it).
+    #[test]
+    fn unsigned_analog_words() {
+        let raw: Vec<u8> =
+            [65535u16, 0, 32768, 40000].iter().flat_map(|v| v.to_le_bytes()).collect();
+        let mut out = [0.0; 4];
+        let offsets = [32768.0, 32768.0];
+        let factors = [0.5, 2.0];
+        decode_analog_i16(&raw, Processor::Intel, &mut out, &offsets, &factors, true);
+        assert_eq!(
+            out,
+            [(65535.0 - 32768.0) * 0.5, -32768.0 * 2.0, 0.0, (40000.0 - 32768.0) * 2.0]
+        );
+        // The same bytes as signed words.
+        decode_analog_i16(&raw, Processor::Intel, &mut out, &[0.0, 0.0], &[1.0, 1.0], false);
+        assert_eq!(out, [-1.0, 0.0, -32768.0, f64::from(40000u16 as i16)]);
+    }
+
+    /// Integer points: X, Y, Z × scale; fourth word: camera mask high byte, residual low byte;
+    /// a negative fourth word is a gap.
+    #[test]
+    fn integer_point_words() {
+        let words: [i16; 8] = [100, -200, 300, 0x3e10, 1, 2, 3, -1];
+        let raw: Vec<u8> = words.iter().flat_map(|v| v.to_be_bytes()).collect();
+        let (mut xyz, mut res, mut mask) = ([f64::NAN; 6], [-1.0; 2], [0u8; 2]);
+        decode_points_i16(&raw, Processor::Mips, &mut xyz, &mut res, &mut mask, 0.5);
+        assert_eq!(&xyz[..3], &[50.0, -100.0, 150.0]);
+        assert_eq!((res[0], mask[0]), (16.0 * 0.5, 0x3e));
+        assert!(xyz[3].is_nan() && res[1] < 0.0);
+    }
+}
