@@ -234,3 +234,28 @@ fn errors_carry_the_file_name() {
     assert!(e.to_string().contains("cut.c3d"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// POINT:UNITS absent (record renamed): mm guessed from coordinates up to 113, with a
+/// warning; a trial whose coordinates are all below 20 is taken as metres.
+#[test]
+fn missing_point_units_are_guessed_and_reported() {
+    let mut b = good();
+    let r = record_offset(&b, "UNITS");
+    b[r + 2..r + 7].copy_from_slice(b"UNITX");
+    let f = read_c3d_bytes(&b).unwrap();
+    assert_eq!(f.trial.point_units, LengthUnit::Millimetre);
+    assert!(
+        f.warnings.iter().any(|w| w.contains("POINT:UNITS missing; assumed mm")),
+        "{:?}",
+        f.warnings
+    );
+    let mut t = sample_trial();
+    t.markers.xyz.iter_mut().for_each(|v| *v *= 1e-3);
+    t.point_units = LengthUnit::Metre;
+    let mut b = write_c3d_bytes(&t, None).unwrap();
+    let r = record_offset(&b, "UNITS");
+    b[r + 2..r + 7].copy_from_slice(b"UNITX");
+    let f = read_c3d_bytes(&b).unwrap();
+    assert_eq!(f.trial.point_units, LengthUnit::Metre);
+    assert!(f.warnings.iter().any(|w| w.contains("assumed m ")), "{:?}", f.warnings);
+}
