@@ -86,9 +86,9 @@ pub fn read_c3d_bytes(bytes: &[u8]) -> Result<C3dFile, C3dError> {
                 .into(),
         });
     }
-    if bytes[1] != 0x50 {
-        // ok: len ≥ 512
-        warnings.push(format!("header key byte is 0x{:02x}, not 0x50; read anyway", bytes[1]));
+    let key = bytes[1]; // ok: len ≥ 512
+    if key != 0x50 {
+        warnings.push(format!("header key byte is 0x{key:02x}, not 0x50; read anyway"));
     }
     let pstart = (usize::from(parameter_block) - 1) * 512;
     let phead = bytes.get(pstart..pstart + 4).ok_or_else(|| C3dError::Header {
@@ -100,11 +100,12 @@ pub fn read_c3d_bytes(bytes: &[u8]) -> Result<C3dFile, C3dError> {
              truncated or not a C3D file"
         ),
     })?;
-    let processor = Processor::from_code(phead[3]).ok_or_else(|| C3dError::Header {
+    let code = phead[3]; // ok: phead has 4 bytes
+    let processor = Processor::from_code(code).ok_or_else(|| C3dError::Header {
         // ok: phead has 4 bytes
         field: "processor type",
         offset: pstart + 3,
-        value: phead[3].to_string(), // ok: 4 bytes
+        value: code.to_string(),
         reason: "expected 84 (Intel), 85 (DEC) or 86 (SGI/MIPS); the parameter block pointer \
                  is wrong or the file is not a C3D file"
             .into(),
