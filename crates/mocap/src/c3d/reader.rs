@@ -102,7 +102,6 @@ pub fn read_c3d_bytes(bytes: &[u8]) -> Result<C3dFile, C3dError> {
     })?;
     let code = phead[3]; // ok: phead has 4 bytes
     let processor = Processor::from_code(code).ok_or_else(|| C3dError::Header {
-        // ok: phead has 4 bytes
         field: "processor type",
         offset: pstart + 3,
         value: code.to_string(),
