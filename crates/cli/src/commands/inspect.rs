@@ -19,6 +19,16 @@ pub struct Args {
     pub parameters: bool,
 }
 
+/// A parameter value stored as f32, printed with the digits it has (520.0451, not
+/// 520.0451049804688).
+fn short(v: f64) -> f64 {
+    (v as f32).to_string().parse().unwrap_or(v)
+}
+
+fn short3(v: [f64; 3]) -> [f64; 3] {
+    v.map(short)
+}
+
 /// Frames missing per marker (NaN coordinates), in file order.
 fn gaps(t: &Trial) -> Vec<(String, usize)> {
     let m = &t.markers;
@@ -26,7 +36,7 @@ fn gaps(t: &Trial) -> Vec<(String, usize)> {
     let mut missing = vec![0usize; n];
     for f in 0..m.n_frames {
         for (k, miss) in missing.iter_mut().enumerate() {
-            if m.xyz[(f * n + k) * 3].is_nan() {
+            if m.xyz.get((f * n + k) * 3).is_none_or(|x| x.is_nan()) {
                 *miss += 1;
             }
         }
@@ -68,6 +78,13 @@ fn parameters_json(p: &Parameters) -> Value {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let ext =
         args.file.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
+    if ext != "c3d" && ext != "trc" {
+        return Err(crate::exit::UsageError(format!(
+            "inspect reads .c3d and .trc files; {} has extension {ext:?}",
+            args.file.display()
+        ))
+        .into());
+    }
     let (trial, c3d) = if ext == "c3d" {
         let f = read_c3d(&args.file)?;
         (f.trial.clone(), Some(f))
@@ -84,8 +101,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .map(|p| {
             json!({
                 "type": p.plate_type,
-                "corners": p.corners,
-                "origin": p.origin,
+                "corners": p.corners.map(short3),
+                "origin": short3(p.origin),
                 "channels": p.channels.iter().map(|c| c + 1).collect::<Vec<_>>(),
                 "zero": p.zero,
             })
@@ -156,8 +173,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             k + 1,
             p.plate_type,
             c.join(","),
-            p.corners,
-            p.origin
+            p.corners.map(short3),
+            short3(p.origin)
         );
     }
     for e in &t.events {

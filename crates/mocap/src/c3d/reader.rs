@@ -61,7 +61,7 @@ pub struct C3dFile {
 /// Reads a C3D file from disk.
 pub fn read_c3d(path: &Path) -> Result<C3dFile, C3dError> {
     let bytes =
-        std::fs::read(path).map_err(|source| C3dError::Io { path: path.to_path_buf(), source })?;
+        std::fs::read(path).map_err(|error| C3dError::Io { path: path.to_path_buf(), error })?;
     read_c3d_bytes(&bytes).map_err(|e| e.in_file(path))
 }
 
@@ -86,9 +86,9 @@ pub fn read_c3d_bytes(bytes: &[u8]) -> Result<C3dFile, C3dError> {
                 .into(),
         });
     }
-    if bytes[1] != 0x50 {
-        // ok: len ≥ 512
-        warnings.push(format!("header key byte is 0x{:02x}, not 0x50; read anyway", bytes[1]));
+    let key = bytes[1]; // ok: len ≥ 512
+    if key != 0x50 {
+        warnings.push(format!("header key byte is 0x{key:02x}, not 0x50; read anyway"));
     }
     let pstart = (usize::from(parameter_block) - 1) * 512;
     let phead = bytes.get(pstart..pstart + 4).ok_or_else(|| C3dError::Header {
@@ -100,11 +100,11 @@ pub fn read_c3d_bytes(bytes: &[u8]) -> Result<C3dFile, C3dError> {
              truncated or not a C3D file"
         ),
     })?;
-    let processor = Processor::from_code(phead[3]).ok_or_else(|| C3dError::Header {
-        // ok: phead has 4 bytes
+    let code = phead[3]; // ok: phead has 4 bytes
+    let processor = Processor::from_code(code).ok_or_else(|| C3dError::Header {
         field: "processor type",
         offset: pstart + 3,
-        value: phead[3].to_string(), // ok: 4 bytes
+        value: code.to_string(),
         reason: "expected 84 (Intel), 85 (DEC) or 86 (SGI/MIPS); the parameter block pointer \
                  is wrong or the file is not a C3D file"
             .into(),
@@ -123,11 +123,12 @@ fn parse_header(b: &[u8], p: Processor, parameter_block: u16) -> Header {
     let w = |at: usize| p.u16([b[at], b[at + 1]]); // ok: at + 1 < 512
     let f = |at: usize| p.f32([b[at], b[at + 1], b[at + 2], b[at + 3]]); // ok: at + 3 < 512
     let mut events = Vec::new();
-    let n_events = usize::from(w(296)).min(18);
+    // Words 151 (count), 153–188 (times), 189–197 (display flags), 199–234 (labels).
+    let n_events = usize::from(w(300)).min(18);
     for i in 0..n_events {
-        let time = f(300 + 4 * i);
-        let shown = b[372 + i] == 0; // ok: < 390; spec: 0 = on, 1 = off
-        let label = clean_string(&b[392 + 4 * i..396 + 4 * i]); // ok: < 464
+        let time = f(304 + 4 * i);
+        let shown = b[376 + i] == 0; // ok: < 394; spec: 0 = on, 1 = off
+        let label = clean_string(&b[396 + 4 * i..400 + 4 * i]); // ok: < 468
         events.push((label, time, shown));
     }
     Header {
@@ -820,4 +821,40 @@ fn read_subject(params: &Parameters) -> Vec<(String, String)> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ANALOG:FORMAT UNSIGNED: raw words and offsets are 0..65535 (no shared file uses it).
+    #[test]
+    fn unsigned_analog_words() {
+        let raw: Vec<u8> =
+            [65535u16, 0, 32768, 40000].iter().flat_map(|v| v.to_le_bytes()).collect();
+        let mut out = [0.0; 4];
+        let offsets = [32768.0, 32768.0];
+        let factors = [0.5, 2.0];
+        decode_analog_i16(&raw, Processor::Intel, &mut out, &offsets, &factors, true);
+        assert_eq!(
+            out,
+            [(65535.0 - 32768.0) * 0.5, -32768.0 * 2.0, 0.0, (40000.0 - 32768.0) * 2.0]
+        );
+        // The same bytes as signed words.
+        decode_analog_i16(&raw, Processor::Intel, &mut out, &[0.0, 0.0], &[1.0, 1.0], false);
+        assert_eq!(out, [-1.0, 0.0, -32768.0, f64::from(40000u16 as i16)]);
+    }
+
+    /// Integer points: X, Y, Z × scale; fourth word: camera mask high byte, residual low byte;
+    /// a negative fourth word is a gap.
+    #[test]
+    fn integer_point_words() {
+        let words: [i16; 8] = [100, -200, 300, 0x3e10, 1, 2, 3, -1];
+        let raw: Vec<u8> = words.iter().flat_map(|v| v.to_be_bytes()).collect();
+        let (mut xyz, mut res, mut mask) = ([f64::NAN; 6], [-1.0; 2], [0u8; 2]);
+        decode_points_i16(&raw, Processor::Mips, &mut xyz, &mut res, &mut mask, 0.5);
+        assert_eq!(&xyz[..3], &[50.0, -100.0, 150.0]);
+        assert_eq!((res[0], mask[0]), (16.0 * 0.5, 0x3e));
+        assert!(xyz[3].is_nan() && res[1] < 0.0);
+    }
 }
