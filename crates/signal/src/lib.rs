@@ -17,6 +17,7 @@ pub mod filtfilt;
 pub mod gap_fill;
 pub mod metrics;
 pub mod opensim_iir;
+pub mod opensim_kinematics;
 pub mod resample;
 pub mod smoothing_spline;
 
@@ -29,5 +30,6 @@ pub use filtfilt::{ZeroLag, double_pass_correction, filtfilt};
 pub use gap_fill::{DEFAULT_MAX_GAP, Gap, GapReport, fill_gaps};
 pub use metrics::{max_abs_deviation, pearson, rmse, rmse_2d};
 pub use opensim_iir::{opensim_filter_padded, opensim_lowpass_iir, opensim_storage_lowpass};
+pub use opensim_kinematics::{OpensimKinematics, opensim_id_kinematics};
 pub use resample::{Interpolation, resample, resample_uniform};
 pub use smoothing_spline::{SmoothingSpline, woltring_p_for_cutoff};

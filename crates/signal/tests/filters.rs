@@ -201,3 +201,25 @@ fn filter_columns_skips_columns_with_gaps() {
     }
     assert!(data[3 * 10 + 1].is_nan());
 }
+
+#[test]
+fn opensim_id_kinematics_match_opensim_gcvsplineset() {
+    let src = fixture("opensim_iir.json");
+    let (times, x) = (vec_of(&src["times"]), vec_of(&src["x"]));
+    let f = fixture("opensim_id_kinematics.json");
+    let k = exodyn_signal::opensim_id_kinematics(&times, &x, Some(6.0), 0.4, 1.6).unwrap();
+    let et = vec_of(&f["times"]);
+    assert_eq!(k.times.len(), et.len());
+    assert_eq!(k.times.len(), 73, "the 73 rows of OpenSim's inverse_dynamics.sto");
+    // OpenSim's own ID output starts at 0.39999976 s (its file, 8 decimals).
+    assert!((k.times[0] - 0.39999976).abs() < 5e-9, "{}", k.times[0]);
+    for (name, ours, key) in [("q", &k.q, "q"), ("qd", &k.qd, "qd"), ("qdd", &k.qdd, "qdd")] {
+        let exp = vec_of(&f[key]);
+        let scale = exp.iter().map(|v| v.abs()).fold(1.0, f64::max);
+        let err = ours.iter().zip(&exp).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        eprintln!("ID kinematics {name}: max |exodyn − OpenSim| = {err:e} (scale {scale:.1})");
+        assert!(err < 1e-7 * scale, "{name}: {err:e}");
+    }
+    assert!(exodyn_signal::opensim_id_kinematics(&times, &x, Some(6.0), 0.0, 1.6).is_ok());
+    assert!(exodyn_signal::opensim_id_kinematics(&times, &x, Some(6.0), -5.0, 1.6).is_err());
+}

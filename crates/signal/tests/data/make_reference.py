@@ -84,3 +84,30 @@ with open(os.path.join(here, "opensim_iir_uniform.json"), "w") as f:
     json.dump({"dt": dt, "x": xu, "cutoff_hz": 6.0,
                "padded_filtered": [ou.get(i) for i in range(ou.getSize())],
                "made_by": "opensim %s Storage (uniform t = i/64 s); pad(n//2); lowpassIIR(6.0)" % osim.GetVersion()}, f, indent=0)
+
+# Third case: the ID tool's coordinate kinematics. After pad + lowpassIIR (above, `st`), OpenSim
+# splines the padded storage with GCVSplineSet(5, ·) and evaluates q, q̇, q̈ at the storage's
+# own times from the last one at or before 0.4 s to the last one at or before 1.6 s (the ID
+# time range of subject01_walk1).
+st = osim.Storage(mot)
+st.pad(st.getSize() // 2)
+st.lowpassIIR(6.0)
+splines = osim.GCVSplineSet(5, st)
+sp = splines.get(col)
+tt = osim.ArrayDouble(); st.getTimeColumn(tt)
+grid = [tt.get(i) for i in range(tt.getSize())]
+# as Storage::findIndex: the last sample at or before each end of the range
+i0 = max(i for i, t in enumerate(grid) if t <= 0.4)
+i1 = max(i for i, t in enumerate(grid) if t <= 1.6)
+sel = grid[i0:i1 + 1]
+q, qd, qdd = [], [], []
+for t in sel:
+    a = osim.Vector(1, t)
+    q.append(sp.calcValue(a))
+    qd.append(sp.calcDerivative(osim.StdVectorInt([0]), a))
+    qdd.append(sp.calcDerivative(osim.StdVectorInt([0, 0]), a))
+with open(os.path.join(here, "opensim_id_kinematics.json"), "w") as f:
+    json.dump({"column": col, "source": "opensim-gait2354/subject01_walk1_ik.mot", "cutoff_hz": 6.0,
+               "t_start": 0.4, "t_end": 1.6, "times": sel, "q": q, "qd": qd, "qdd": qdd,
+               "made_by": "opensim %s Storage.pad(n//2); lowpassIIR(6); GCVSplineSet(5); calcValue/calcDerivative" % osim.GetVersion()},
+              f, indent=0)
