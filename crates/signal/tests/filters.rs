@@ -220,6 +220,23 @@ fn opensim_id_kinematics_match_opensim_gcvsplineset() {
         eprintln!("ID kinematics {name}: max |exodyn − OpenSim| = {err:e} (scale {scale:.1})");
         assert!(err < 1e-7 * scale, "{name}: {err:e}");
     }
+    // Every row time of OpenSim's own inverse_dynamics.sto for this trial (8 decimals).
+    if let Some(p) = exodyn_testdata::require(
+        "opensim-gait2354/OutputReference/ResultsInverseDynamics/inverse_dynamics.sto",
+    ) {
+        let text = std::fs::read_to_string(p).unwrap();
+        let body = text.split("endheader").nth(1).unwrap();
+        let id_times: Vec<f64> = body
+            .lines()
+            .skip(2) // the rest of the endheader line, then the labels
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| l.split_whitespace().next().unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(id_times.len(), k.times.len());
+        for (a, b) in k.times.iter().zip(&id_times) {
+            assert!((a - b).abs() < 5e-9, "{a} vs inverse_dynamics.sto {b}");
+        }
+    }
     assert!(exodyn_signal::opensim_id_kinematics(&times, &x, Some(6.0), 0.0, 1.6).is_ok());
     assert!(exodyn_signal::opensim_id_kinematics(&times, &x, Some(6.0), -5.0, 1.6).is_err());
 }
