@@ -21,6 +21,8 @@ const PARTS: &[Part] = &[
     ("anfis", super::anfis::demo),
     ("optimisation", optimisation),
     ("linkage", crate::commands::linkage::demo),
+    ("signal processing and motion files", super::demo_signal::run),
+    ("C3D and force plates", super::demo_c3d::run),
 ];
 
 /// Runs every part; stops at the first failure.

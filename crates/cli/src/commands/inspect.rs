@@ -36,7 +36,7 @@ fn gaps(t: &Trial) -> Vec<(String, usize)> {
     let mut missing = vec![0usize; n];
     for f in 0..m.n_frames {
         for (k, miss) in missing.iter_mut().enumerate() {
-            if m.xyz[(f * n + k) * 3].is_nan() {
+            if m.xyz.get((f * n + k) * 3).is_none_or(|x| x.is_nan()) {
                 *miss += 1;
             }
         }
@@ -78,6 +78,13 @@ fn parameters_json(p: &Parameters) -> Value {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let ext =
         args.file.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
+    if ext != "c3d" && ext != "trc" {
+        return Err(crate::exit::UsageError(format!(
+            "inspect reads .c3d and .trc files; {} has extension {ext:?}",
+            args.file.display()
+        ))
+        .into());
+    }
     let (trial, c3d) = if ext == "c3d" {
         let f = read_c3d(&args.file)?;
         (f.trial.clone(), Some(f))

@@ -6,6 +6,7 @@ pub mod bench;
 pub mod compare;
 pub mod convert;
 pub mod demo;
+pub mod demo_c3d;
 pub mod demo_signal;
 pub mod doe;
 pub mod r#dyn;
