@@ -5,9 +5,9 @@ use super::model::Anfis;
 
 /// Largest number of membership functions whose grades [`Anfis::eval`] keeps on the stack;
 /// larger models recompute grades per rule (still without allocating).
-pub const STACK_MFS: usize = 256;
+pub const STACK_MFS: usize = 64;
 /// Largest number of inputs handled by the stack path of [`Anfis::eval`].
-pub const STACK_INPUTS: usize = 32;
+pub const STACK_INPUTS: usize = 16;
 
 /// Buffers for forward passes over many samples, sized once for a model.
 #[derive(Debug, Clone)]
@@ -38,11 +38,14 @@ impl Anfis {
     /// Output at `x` (one value per input, in input units); output unit. Allocation-free.
     ///
     /// o = Σᵢ wᵢ fᵢ / Σᵢ wᵢ (seed 000 Eq. 10). If no rule fires at all (every wᵢ underflows
-    /// to 0, far outside the data), the plain mean of the rule outputs is returned. A missing
-    /// input (x shorter than the model's inputs) reads as NaN.
+    /// to 0, far outside the data), the plain mean of the rule outputs is returned. An `x`
+    /// shorter than the model's inputs gives NaN.
     #[inline]
     pub fn eval(&self, x: &[f64]) -> f64 {
         let inputs = self.inputs();
+        if x.len() < inputs.len() {
+            return f64::NAN;
+        }
         let xj = |j: usize| x.get(j).copied().unwrap_or(f64::NAN);
         let mut mu = [0.0f64; STACK_MFS];
         let mut off = [0usize; STACK_INPUTS];
@@ -63,18 +66,20 @@ impl Anfis {
         for rule in self.rules() {
             // layer 2: product t-norm
             let mut w = 1.0;
-            for (j, &m) in rule.antecedent.iter().enumerate() {
-                w *= if on_stack {
-                    mu[off[j] + m] // ok: antecedent indices validated by Anfis::new
-                } else {
-                    inputs[j].mfs[m].eval(xj(j)) // ok: validated by Anfis::new
-                };
+            if on_stack {
+                for (&m, &o) in rule.antecedent.iter().zip(&off) {
+                    w *= mu[o + m]; // ok: antecedent indices validated by Anfis::new
+                }
+            } else {
+                for (j, &m) in rule.antecedent.iter().enumerate() {
+                    w *= inputs[j].mfs[m].eval(xj(j)); // ok: validated by Anfis::new
+                }
             }
             // layer 4: f = p·x + s
             let (p, s) = rule.consequent.split_at(inputs.len());
             let mut f = s.first().copied().unwrap_or(0.0);
-            for (j, pj) in p.iter().enumerate() {
-                f += pj * xj(j);
+            for (pj, xv) in p.iter().zip(x) {
+                f += pj * xv;
             }
             sw += w;
             swf += w * f;
