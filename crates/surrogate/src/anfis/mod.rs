@@ -8,9 +8,9 @@
 //! - [`forward`]: the five layers, allocation-free prediction;
 //! - [`lse`]: least-squares consequents (QR, normal equations, recursive);
 //! - [`backward`]: premise gradients; [`step`]: Jang's step-size rule;
-//! - [`train`]: the hybrid training loop with checking data;
+//! - [`mod@train`]: the hybrid training loop with checking data;
 //! - [`prune`]: merging similar membership functions (Jaccard) and retraining;
-//! - [`file`]: the versioned JSON model file; [`export`]: Rust and C source;
+//! - [`mod@file`]: the versioned JSON model file; [`export`]: Rust and C source;
 //! - [`describe`]: rule tables with linguistic labels.
 //!
 //! ```
