@@ -160,7 +160,9 @@ fn train_predict_show_export() {
             p.to_str().unwrap(),
         ]);
         assert_eq!(o.status.code(), Some(0), "{:?}", text(&o));
-        assert!(std::fs::read_to_string(&p).unwrap().contains(needle));
+        let src = std::fs::read_to_string(&p).unwrap();
+        assert!(src.contains(needle));
+        assert!(src.contains("// input=") && src.contains("sha256="), "provenance in the source");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

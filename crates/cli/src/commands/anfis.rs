@@ -436,7 +436,27 @@ fn run_export(a: ExportArgs) -> anyhow::Result<()> {
         LangArg::C => Lang::C,
     };
     let name = a.name.clone().unwrap_or_else(|| mf.model.output().to_string());
-    let src = export(&mf.model, lang, &name);
+    let mut prov = Provenance::for_this_run()
+        .unit(mf.model.output(), "unit of the model's training output")
+        .convention("inputs in the order and units of the training CSV");
+    prov.add_input(&a.model)?;
+    let body = export(&mf.model, lang, &name);
+    // provenance as plain `//` comments after the generated header (valid in Rust and C; the
+    // Rust module's `//!` header and `#![allow]` must stay first)
+    let (head, rest) = match lang {
+        Lang::Rust => {
+            body.split_once("#![allow(dead_code)]\n").map_or((body.as_str(), ""), |(h, r)| (h, r))
+        }
+        Lang::C => ("", body.as_str()),
+    };
+    let mut src = String::from(head);
+    if matches!(lang, Lang::Rust) {
+        src.push_str("#![allow(dead_code)]\n");
+    }
+    for l in prov.sto_lines() {
+        src.push_str(&format!("// {l}\n"));
+    }
+    src.push_str(rest);
     write_atomic(&a.output, src.as_bytes(), a.force)?;
     println!(
         "exported '{}' ({} rules) as {} to {}",
