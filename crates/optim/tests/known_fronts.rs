@@ -15,7 +15,9 @@ fn front_hv<P: Problem>(p: &P, generations: usize, seed: u64, r: &[f64]) -> (f64
     let s = Nsga2Settings { pop_size: 100, generations, seed, ..Default::default() };
     let pop = nsga2(p, &s).unwrap();
     let front = pop.front_objectives();
-    (hypervolume(&front, r).unwrap(), front.len())
+    let hv = hypervolume(&front, r).unwrap();
+    eprintln!("seed {seed}, {generations} generations: {} front points, HV {hv:.6}", front.len());
+    (hv, front.len())
 }
 
 /// Midpoint integral of `r2 − m(a)` over `a ∈ [0, r1]`, `m` the running minimum of `front(f1)`
@@ -49,6 +51,10 @@ fn zdt1_hypervolume_within_1_percent() {
     let continuous = 0.1 + 2.0 / 3.0 + 0.11; // ∫₀¹(0.1 + √a)da + 0.1·1.1
     let reference = sampled_hv(|a| 1.0 - a.sqrt(), 1.0, R);
     let (hv, n) = front_hv(&Zdt1::new(30), 250, 1, &R);
+    eprintln!(
+        "reference HV {reference:.6}, continuous {continuous:.6}, ratio {:.4}",
+        hv / reference
+    );
     assert!(hv >= 0.99 * reference, "HV {hv} vs {reference} ({n} points)");
     assert!(hv <= continuous + 1e-12);
 }
@@ -58,6 +64,10 @@ fn zdt2_hypervolume_within_1_percent() {
     let continuous = 0.1 + 1.0 / 3.0 + 0.11;
     let reference = sampled_hv(|a| 1.0 - a * a, 1.0, R);
     let (hv, n) = front_hv(&Zdt2::new(30), 250, 2, &R);
+    eprintln!(
+        "reference HV {reference:.6}, continuous {continuous:.6}, ratio {:.4}",
+        hv / reference
+    );
     assert!(hv >= 0.99 * reference, "HV {hv} vs {reference} ({n} points)");
     assert!(hv <= continuous + 1e-12);
 }
@@ -69,6 +79,10 @@ fn zdt3_hypervolume_within_1_percent() {
     let continuous = integral_hv(h, 1.0, R);
     let reference = sampled_hv(h, 1.0, R);
     let (hv, n) = front_hv(&Zdt3::new(30), 250, 3, &R);
+    eprintln!(
+        "reference HV {reference:.6}, continuous {continuous:.6}, ratio {:.4}",
+        hv / reference
+    );
     assert!(hv >= 0.99 * reference, "HV {hv} vs {reference} ({n} points)");
     assert!(hv <= continuous * 1.0001);
 }
@@ -89,6 +103,10 @@ fn bnh_constrained_hypervolume_within_1_percent() {
     let continuous = integral_hv(front, 136.0, r);
     let reference = sampled_hv(front, 136.0, r);
     let (hv, n) = front_hv(&Bnh::default(), 200, 4, &r);
+    eprintln!(
+        "reference HV {reference:.6}, continuous {continuous:.6}, ratio {:.4}",
+        hv / reference
+    );
     assert!(hv >= 0.99 * reference, "HV {hv} vs {reference} ({n} points)");
     assert!(hv <= continuous * 1.0001);
 }
