@@ -29,10 +29,21 @@ pub fn parse_generators(k: usize, texts: &[String]) -> Result<Vec<Generator>, Do
         let i = (c.to_ascii_uppercase() as usize).checked_sub('A' as usize)?;
         (i < 26).then_some(i)
     };
-    let n_base = k.checked_sub(texts.len()).ok_or_else(|| DoeError::BadGenerator {
-        text: texts.join(" "),
-        reason: format!("{} generators for {k} factors", texts.len()),
-    })?;
+    let n_base =
+        k.checked_sub(texts.len()).filter(|&b| b >= 2 || texts.is_empty()).ok_or_else(|| {
+            DoeError::BadGenerator {
+                text: texts.join(" "),
+                reason: format!(
+                    "{} generators for {k} factors leave fewer than 2 base factors",
+                    texts.len()
+                ),
+            }
+        })?;
+    if k > 26 {
+        return Err(DoeError::BadSetting {
+            what: format!("{k} factors: at most 26 (letters A…Z name them)"),
+        });
+    }
     let mut gens = Vec::new();
     for t in texts {
         let bad = |reason: String| DoeError::BadGenerator { text: t.clone(), reason };
@@ -174,5 +185,8 @@ mod tests {
         for g in ["F", "F=AB F", "C=AB", "F=AF", "F=A", "F=AAB", "F=AB1"] {
             assert!(fractional_factorial(6, &[g.to_string()]).is_err(), "{g}");
         }
+        // too many generators for the factors: an error, not an overflow
+        assert!(fractional_factorial(1, &["A=AB".to_string()]).is_err());
+        assert!(fractional_factorial(2, &["B=A".to_string()]).is_err());
     }
 }
