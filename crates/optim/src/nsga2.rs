@@ -235,6 +235,46 @@ mod tests {
         assert_eq!(a.evaluations, 20 * 11);
     }
 
+    struct Mixed(Vec<crate::Variable>);
+    impl Problem for Mixed {
+        fn variables(&self) -> &[crate::Variable] {
+            &self.0
+        }
+        fn n_obj(&self) -> usize {
+            1
+        }
+        fn n_con(&self) -> usize {
+            1
+        }
+        // minimise (x0 − 3.3)² + (x1 − 7)² + (x2 − 0.6)² subject to x0 + x1 ≤ 9
+        fn evaluate(&self, x: &[f64], f: &mut [f64], g: &mut [f64]) {
+            f[0] = (x[0] - 3.3).powi(2) + (x[1] - 7.0).powi(2) + (x[2] - 0.6).powi(2);
+            g[0] = x[0] + x[1] - 9.0;
+        }
+    }
+
+    #[test]
+    fn integer_and_level_variables_stay_admissible_and_find_the_optimum() {
+        let p = Mixed(vec![
+            crate::Variable::integer(-5, 10),
+            crate::Variable::levels(vec![2.0, 5.0, 6.5, 8.0]),
+            crate::Variable::real(0.0, 1.0),
+        ]);
+        let s = Nsga2Settings { pop_size: 40, generations: 100, seed: 3, ..Default::default() };
+        let pop = nsga2(&p, &s).unwrap();
+        for m in &pop.members {
+            assert_eq!(m.x[0], m.x[0].round());
+            assert!((-5.0..=10.0).contains(&m.x[0]));
+            assert!([2.0, 5.0, 6.5, 8.0].contains(&m.x[1]), "{:?}", m.x);
+        }
+        // feasible (x0, x1) with x0 + x1 ≤ 9: (2, 6.5) costs 1.69 + 0.25 = 1.94, (1, 8) 5.29 + 1,
+        // (3, 5) 0.09 + 4, (4, 5) 0.49 + 4: the optimum is (2, 6.5) with x2 = 0.6
+        let best = &pop.members[0];
+        assert!(best.feasible());
+        assert_eq!(&best.x[..2], &[2.0, 6.5]);
+        assert!((best.x[2] - 0.6).abs() < 1e-2);
+    }
+
     #[test]
     fn bad_settings_are_errors() {
         let s = Nsga2Settings { pop_size: 2, ..Default::default() };
