@@ -16,6 +16,17 @@ use std::hint::black_box;
 /// Hypervolume reference point: the constraint limits for P7 and P8, 0.65 kg for P9.
 const REFERENCE: [f64; 3] = [0.2, 55.0, 0.65];
 
+/// CPU time of this process (user + system) in seconds, from /proc/self/stat (Linux; clock
+/// ticks of 10 ms); `None` elsewhere. Used to compare with pymoo on a loaded machine, where wall
+/// time depends on the other processes.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let after = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 fn bench(c: &mut Criterion) {
     let study = Study::continuous(Objectives::All);
     let mut g = c.benchmark_group("nsga2_seed003");
@@ -39,6 +50,18 @@ fn bench(c: &mut Criterion) {
         let min = hv.iter().cloned().fold(f64::INFINITY, f64::min);
         eprintln!(
             "parallel={parallel}: hypervolume over seeds 1-10: mean {mean:.6e} min {min:.6e}"
+        );
+        // wall and CPU time per run over 20 runs, outside criterion, for the pymoo comparison
+        let (t0, c0) = (std::time::Instant::now(), cpu_seconds());
+        for _ in 0..20 {
+            black_box(nsga2(&study, &s).unwrap());
+        }
+        let wall = t0.elapsed().as_secs_f64() / 20.0;
+        let cpu = cpu_seconds().zip(c0).map(|(b, a)| (b - a) / 20.0);
+        eprintln!(
+            "parallel={parallel}: per run: wall {:.1} ms, CPU {:?} ms",
+            wall * 1e3,
+            cpu.map(|c| (c * 1e4).round() / 10.0)
         );
         let name = if parallel { "pop100_gen200_rayon" } else { "pop100_gen200_serial" };
         g.bench_function(name, |b| b.iter(|| nsga2(black_box(&study), black_box(&s)).unwrap()));

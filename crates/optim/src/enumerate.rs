@@ -25,7 +25,8 @@ fn level_count(v: &Variable) -> Option<usize> {
     }
 }
 
-/// Evaluates every combination of levels (at most `limit` of them) and returns them all,
+/// Evaluates every combination of levels (at most `limit` of them; the ranking needs `limit²`
+/// bytes, so keep it to a few thousand) and returns them all,
 /// ranked by constrained non-dominated sorting and sorted by rank and crowding distance.
 /// The first index varies slowest (row-major order) before sorting.
 pub fn enumerate_levels<P: Problem + ?Sized>(

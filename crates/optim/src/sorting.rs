@@ -31,24 +31,54 @@ pub fn constrained_dominates(fa: &[f64], va: f64, fb: &[f64], vb: f64) -> bool {
     }
 }
 
+/// Constraint-domination between `a` and `b` in one pass: +1 when `a` dominates `b`, −1 when
+/// `b` dominates `a`, 0 when neither does (same relation as [`constrained_dominates`]).
+#[inline]
+fn compare(fa: &[f64], va: f64, fb: &[f64], vb: f64) -> i8 {
+    match (va <= 0.0, vb <= 0.0) {
+        (true, true) => {
+            let (mut a_better, mut b_better) = (false, false);
+            for (x, y) in fa.iter().zip(fb) {
+                if x < y {
+                    a_better = true;
+                } else if y < x {
+                    b_better = true;
+                }
+                if a_better && b_better {
+                    return 0;
+                }
+            }
+            i8::from(a_better) - i8::from(b_better)
+        }
+        (true, false) => 1,
+        (false, true) => -1,
+        (false, false) => i8::from(va < vb) - i8::from(vb < va),
+    }
+}
+
 /// Fast non-dominated sort under constraint domination: returns the fronts, each a list of
-/// indices into `f`, first front first. `violation` gives each point's total constraint
-/// violation; pass an empty slice when there are no constraints. O(M·N²) time.
+/// indices into `f` in increasing order, first front first. `violation` gives each point's total
+/// constraint violation; pass an empty slice when there are no constraints. O(M·N²) time and N²
+/// bytes of memory: callers bound N (NSGA-II sorts 2× its population; enumeration its grid).
 pub fn non_dominated_sort<F: AsRef<[f64]>>(f: &[F], violation: &[f64]) -> Vec<Vec<usize>> {
     let n = f.len();
     let v = |i: usize| violation.get(i).copied().unwrap_or(0.0);
-    // S_p (dominated sets, flattened) and n_p (domination counts)
-    let mut dominated_by: Vec<Vec<usize>> = vec![Vec::new(); n];
-    let mut count = vec![0usize; n];
+    // dominates[p·n + q] = p dominates q; count[q] = number of points dominating q
+    let mut dom = vec![false; n * n];
+    let mut count = vec![0u32; n];
     for p in 0..n {
+        let (fp, vp) = (f[p].as_ref(), v(p));
         for q in (p + 1)..n {
-            let (fp, fq) = (f[p].as_ref(), f[q].as_ref());
-            if constrained_dominates(fp, v(p), fq, v(q)) {
-                dominated_by[p].push(q);
-                count[q] += 1;
-            } else if constrained_dominates(fq, v(q), fp, v(p)) {
-                dominated_by[q].push(p);
-                count[p] += 1;
+            match compare(fp, vp, f[q].as_ref(), v(q)) {
+                1 => {
+                    dom[p * n + q] = true;
+                    count[q] += 1;
+                }
+                -1 => {
+                    dom[q * n + p] = true;
+                    count[p] += 1;
+                }
+                _ => {}
             }
         }
     }
@@ -57,7 +87,8 @@ pub fn non_dominated_sort<F: AsRef<[f64]>>(f: &[F], violation: &[f64]) -> Vec<Ve
     while !current.is_empty() {
         let mut next = Vec::new();
         for &p in &current {
-            for &q in &dominated_by[p] {
+            let row = &dom[p * n..(p + 1) * n];
+            for (q, _) in row.iter().enumerate().filter(|(_, d)| **d) {
                 count[q] -= 1;
                 if count[q] == 0 {
                     next.push(q);
@@ -130,6 +161,22 @@ mod tests {
         // an infeasible point goes behind every feasible one
         let fronts = non_dominated_sort(&f, &[0.0, 0.5, 0.0, 0.0, 0.0]);
         assert_eq!(fronts, vec![vec![3, 4], vec![0], vec![2], vec![1]]);
+    }
+
+    #[test]
+    fn one_pass_compare_agrees_with_the_definition() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for _ in 0..5000 {
+            // coarse values make ties frequent
+            let a: Vec<f64> = (0..3).map(|_| rng.random_range(0..3) as f64).collect();
+            let b: Vec<f64> = (0..3).map(|_| rng.random_range(0..3) as f64).collect();
+            let va = [0.0, 0.0, 0.5, 1.0][rng.random_range(0..4)];
+            let vb = [0.0, 0.0, 0.5, 1.0][rng.random_range(0..4)];
+            let want = i8::from(constrained_dominates(&a, va, &b, vb))
+                - i8::from(constrained_dominates(&b, vb, &a, va));
+            assert_eq!(compare(&a, va, &b, vb), want, "{a:?} {va} {b:?} {vb}");
+        }
     }
 
     #[test]

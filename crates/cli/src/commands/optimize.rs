@@ -16,7 +16,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// Largest level grid that is enumerated instead of searched.
-pub const ENUMERATION_LIMIT: usize = 100_000;
+pub const ENUMERATION_LIMIT: usize = 4096;
 
 /// Arguments of `exodyn optimize`.
 #[derive(clap::Args)]
@@ -43,7 +43,8 @@ pub struct Args {
     #[arg(long, value_name = "NAME=LOW:HIGH")]
     pub bounds: Vec<String>,
     /// Discrete levels of an input, NAME=V1,V2,... (repeatable), or `bounds`: every input at its
-    /// two bounds. All inputs discrete and at most 100000 combinations: every combination is evaluated.
+    /// two bounds. All inputs discrete and at most 4096 combinations: every combination is evaluated
+    /// (else NSGA-II searches the levels).
     #[arg(long, value_name = "NAME=V1,V2,...|bounds")]
     pub levels: Vec<String>,
     /// NSGA-II population size.

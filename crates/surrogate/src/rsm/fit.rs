@@ -373,7 +373,11 @@ impl Surrogate for ResponseSurface {
                     (Some(x), Some(c), Some(h)) => (x - c) / h,
                     _ => f64::NAN,
                 };
-                v *= z.powi(p as i32);
+                v *= match p {
+                    1 => z,
+                    2 => z * z,
+                    _ => z.powi(p as i32),
+                };
             }
             y += v;
         }
