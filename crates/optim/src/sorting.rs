@@ -62,23 +62,39 @@ fn compare(fa: &[f64], va: f64, fb: &[f64], vb: f64) -> i8 {
 /// bytes of memory: callers bound N (NSGA-II sorts 2× its population; enumeration its grid).
 pub fn non_dominated_sort<F: AsRef<[f64]>>(f: &[F], violation: &[f64]) -> Vec<Vec<usize>> {
     let n = f.len();
-    let v = |i: usize| violation.get(i).copied().unwrap_or(0.0);
+    let m = f.first().map_or(0, |r| r.as_ref().len());
+    // objectives row-major in one block (missing entries of ragged rows count as +∞)
+    let mut flat = vec![f64::INFINITY; n * m];
+    for (i, r) in f.iter().enumerate() {
+        for (k, &x) in r.as_ref().iter().take(m).enumerate() {
+            flat[i * m + k] = x;
+        }
+    }
+    let v: Vec<f64> = (0..n).map(|i| violation.get(i).copied().unwrap_or(0.0)).collect();
     // dominates[p·n + q] = p dominates q; count[q] = number of points dominating q
     let mut dom = vec![false; n * n];
     let mut count = vec![0u32; n];
     for p in 0..n {
-        let (fp, vp) = (f[p].as_ref(), v(p));
+        let fp = &flat[p * m..(p + 1) * m];
         for q in (p + 1)..n {
-            match compare(fp, vp, f[q].as_ref(), v(q)) {
-                1 => {
-                    dom[p * n + q] = true;
-                    count[q] += 1;
+            let fq = &flat[q * m..(q + 1) * m];
+            let c = if v[p] <= 0.0 && v[q] <= 0.0 {
+                // both feasible: branch-free Pareto comparison
+                let (mut less, mut more) = (false, false);
+                for (x, y) in fp.iter().zip(fq) {
+                    less |= x < y;
+                    more |= x > y;
                 }
-                -1 => {
-                    dom[q * n + p] = true;
-                    count[p] += 1;
-                }
-                _ => {}
+                i8::from(less & !more) - i8::from(more & !less)
+            } else {
+                compare(fp, v[p], fq, v[q])
+            };
+            if c > 0 {
+                dom[p * n + q] = true;
+                count[q] += 1;
+            } else if c < 0 {
+                dom[q * n + p] = true;
+                count[p] += 1;
             }
         }
     }
@@ -176,6 +192,35 @@ mod tests {
             let want = i8::from(constrained_dominates(&a, va, &b, vb))
                 - i8::from(constrained_dominates(&b, vb, &a, va));
             assert_eq!(compare(&a, va, &b, vb), want, "{a:?} {va} {b:?} {vb}");
+        }
+    }
+
+    #[test]
+    fn fronts_satisfy_their_definition_on_random_sets() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..30 {
+            let n = 60;
+            let f: Vec<Vec<f64>> =
+                (0..n).map(|_| (0..3).map(|_| rng.random_range(0..6) as f64).collect()).collect();
+            let v: Vec<f64> = (0..n)
+                .map(
+                    |_| if rng.random::<f64>() < 0.2 { rng.random_range(1..4) as f64 } else { 0.0 },
+                )
+                .collect();
+            let fronts = non_dominated_sort(&f, &v);
+            assert_eq!(fronts.iter().map(Vec::len).sum::<usize>(), n);
+            let cd = |a: usize, b: usize| constrained_dominates(&f[a], v[a], &f[b], v[b]);
+            for (r, front) in fronts.iter().enumerate() {
+                for &q in front {
+                    // nobody in this or a later front dominates q
+                    assert!(fronts[r..].iter().flatten().all(|&p| !cd(p, q)));
+                    // someone in the previous front dominates q
+                    if r > 0 {
+                        assert!(fronts[r - 1].iter().any(|&p| cd(p, q)));
+                    }
+                }
+            }
         }
     }
 

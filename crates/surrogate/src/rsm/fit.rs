@@ -363,16 +363,26 @@ impl Surrogate for ResponseSurface {
     fn output_name(&self) -> &str {
         &self.output_name
     }
-    /// ŷ = Σⱼ βⱼ Πₖ zₖ^{eⱼₖ}, zₖ = (xₖ − cₖ)/hₖ; no allocation.
+    /// ŷ = Σⱼ βⱼ Πₖ zₖ^{eⱼₖ}, zₖ = (xₖ − cₖ)/hₖ; no allocation (the coded point lives in a
+    /// stack buffer for up to 32 inputs, and is recomputed per factor beyond).
     fn predict(&self, x: &[f64]) -> f64 {
+        let coded = |k: usize| match (x.get(k), self.center.get(k), self.half_range.get(k)) {
+            (Some(x), Some(c), Some(h)) => (x - c) / h,
+            _ => f64::NAN,
+        };
+        let mut buf = [0.0f64; 32];
+        let k = self.center.len();
+        let cached = k <= buf.len();
+        if cached {
+            for (j, b) in buf.iter_mut().enumerate().take(k) {
+                *b = coded(j);
+            }
+        }
         let mut y = 0.0;
         for (t, b) in self.terms.iter().zip(&self.coefficients) {
             let mut v = *b;
-            for &(k, p) in &t.factors {
-                let z = match (x.get(k), self.center.get(k), self.half_range.get(k)) {
-                    (Some(x), Some(c), Some(h)) => (x - c) / h,
-                    _ => f64::NAN,
-                };
+            for &(j, p) in &t.factors {
+                let z = if cached { buf.get(j).copied().unwrap_or(f64::NAN) } else { coded(j) };
                 v *= match p {
                     1 => z,
                     2 => z * z,
