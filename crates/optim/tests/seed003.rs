@@ -66,6 +66,36 @@ fn discrete_two_level_mode_and_table_3() {
 }
 
 #[test]
+fn discrete_mode_with_weighted_seek_goals() {
+    // the paper's goals: seek P7 = 0 and P8 = 0, minimise P9. At default importance the score
+    // (Eq. 16) prefers stiff, heavy corners; with P9 higher and the seeks lower, Table 3's
+    // candidates come out at ranks 1, 3 and 5 (docs/validation.md)
+    let study = Study::two_level(Objectives::Mass);
+    let pop = enumerate_levels(&study, 1000, false).unwrap();
+    let outputs: Vec<[f64; 3]> = pop.members.iter().map(|m| study.outputs(&m.x)).collect();
+    let feasible: Vec<bool> = pop.members.iter().map(|m| m.feasible()).collect();
+    let goals = |p7: Importance, p9: Importance| {
+        [
+            Goal { column: 0, kind: ObjectiveKind::Seek(0.0), importance: p7 },
+            Goal { column: 1, kind: ObjectiveKind::Seek(0.0), importance: p7 },
+            Goal { column: 2, kind: ObjectiveKind::Minimize, importance: p9 },
+        ]
+    };
+    let rank = |g: &[Goal]| -> Vec<Vec<f64>> {
+        select_candidates(&outputs, &feasible, g, 5)
+            .iter()
+            .map(|r| pop.members[r.index].x.clone())
+            .collect()
+    };
+    let weighted = rank(&goals(Importance::Lower, Importance::Higher));
+    assert_eq!(weighted[0], TABLE3[0].0);
+    assert_eq!(weighted[2], TABLE3[1].0);
+    assert_eq!(weighted[4], TABLE3[2].0);
+    let default = rank(&goals(Importance::Default, Importance::Default));
+    assert!(default.iter().all(|x| x[0] == 33.0), "{default:?}");
+}
+
+#[test]
 fn continuous_search_beats_the_corners_and_the_design_points() {
     let study = Study::continuous(Objectives::Mass);
     let s = Nsga2Settings { pop_size: 100, generations: 200, seed: 1, ..Default::default() };
