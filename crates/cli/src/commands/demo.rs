@@ -50,20 +50,26 @@ fn optimisation(dir: &Path) -> anyhow::Result<String> {
     let constraints = vec![parse_constraint(&file, "P7<=0.2")?, parse_constraint(&file, "P8<=55")?];
     let goals =
         vec![Goal { column: 2, kind: ObjectiveKind::Minimize, importance: Importance::Default }];
-    for (label, levels, file_name) in [
+    let table3 = [
+        [27.0, 4.5, 3.3, 16.5, 5.5, 18.0],
+        [27.0, 5.5, 3.3, 16.5, 5.5, 18.0],
+        [33.0, 4.5, 2.7, 16.5, 4.5, 22.0],
+    ];
+    for (label, levels, file_name, n) in [
         (
             "discrete two-level mode (every input at one of its bounds)",
             vec!["bounds".to_string()],
             "seed003_candidates_discrete.csv",
+            5,
         ),
-        ("continuous NSGA-II search", vec![], "seed003_candidates_continuous.csv"),
+        ("continuous NSGA-II search", vec![], "seed003_candidates_continuous.csv", 3),
     ] {
         let study = Study {
             goals: goals.clone(),
             constraints: constraints.clone(),
             variables: variables(&file, &bounds, &levels)?,
             nsga2: Nsga2Settings { pop_size: 100, generations: 200, seed: 1, ..Default::default() },
-            n_candidates: 3,
+            n_candidates: n,
             interval: 0.95,
             separation: 0.05,
         };
@@ -73,17 +79,19 @@ fn optimisation(dir: &Path) -> anyhow::Result<String> {
         for (i, c) in outcome.candidates.iter().enumerate() {
             let x: Vec<String> =
                 file.inputs.iter().zip(&c.x).map(|(n, v)| format!("{n}={v:.3}")).collect();
+            let paper = table3.iter().position(|t| t.as_slice() == c.x.as_slice());
             out.push_str(&format!(
-                "  #{} {}  P7={:.4} mm P8={:.2} MPa P9={:.4} kg{}\n",
+                "  #{} {}  P7={:.4} mm P8={:.2} MPa P9={:.4} kg{}{}\n",
                 i + 1,
                 x.join(" "),
                 c.y[0],
                 c.y[1],
                 c.y[2],
+                paper.map_or(String::new(), |k| format!("  = paper's Candidate Point {}", k + 1)),
                 if c.inside_hull { "" } else { "  (outside the sampled region: verify by FE)" }
             ));
         }
     }
-    out.push_str("paper (Table 3): Candidate Point 1 P1=27 P5=4.5 P6=3.3 P10=16.5 P11=5.5 P12=18, P9=0.5421 kg");
+    out.push_str("paper (Table 3): Candidate Points 1-3 with P9 = 0.5421, 0.5430, 0.5536 kg (docs/validation.md explains the ranks)");
     Ok(out)
 }

@@ -263,6 +263,9 @@ impl Study {
             .map(|c| parse_constraint(file, c))
             .collect::<Result<Vec<_>, _>>()?;
         let variables = variables(file, &a.bounds, &a.levels)?;
+        if a.pop < 4 {
+            return Err(UsageError(format!("--pop {}: use a population of at least 4", a.pop)));
+        }
         if !(a.interval > 0.0 && a.interval < 1.0) {
             return Err(UsageError(format!(
                 "--interval {}: give a coverage between 0 and 1, e.g. 0.95",
