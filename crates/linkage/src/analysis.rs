@@ -4,7 +4,7 @@
 //! Order of use: [`Analysis::solve_position`] → [`Analysis::solve_velocity`] →
 //! [`Analysis::solve_acceleration`] → [`Analysis::solve_loads`] (or [`Analysis::solve_all`]).
 
-use crate::constraints::EquationBlocks;
+use crate::constraints::{EquationBlocks, Frame};
 use crate::error::LinkageError;
 use crate::mechanism::{GROUND, LinkId, Mechanism, PointId};
 use crate::structure::{GroupKind, Plan};
@@ -35,6 +35,8 @@ pub struct Analysis<'m> {
     /// and Newton groups; the smallest LU pivot ratio for Newton groups).
     pub transmission: Vec<f64>,
     pub(crate) blocks: Vec<EquationBlocks>,
+    /// Pose with sin/cos of every link at the current position (index 0: the ground).
+    pub(crate) frames: Vec<Frame>,
     pub(crate) lu: Vec<Vec<f64>>,
     pub(crate) piv: Vec<Vec<usize>>,
     pub(crate) rhs: Vec<f64>,
@@ -42,6 +44,12 @@ pub struct Analysis<'m> {
     pub(crate) touching: Vec<Vec<usize>>,
     pub(crate) generalized: Vec<f64>,
     pub(crate) vel_unit: Vec<f64>,
+    /// Per dyad group: ang(s_mid − s_outer) on its first and second link (constants).
+    pub(crate) body_angles: Vec<[f64; 2]>,
+    /// Per dyad group: the lengths outer → middle joint on its first and second link [m].
+    pub(crate) dyad_lengths: Vec<[f64; 2]>,
+    /// Per group: the eliminated RRR block, when the group uses it instead of LU.
+    pub(crate) dyad_blocks: Vec<Option<crate::dyad_block::FastBlock>>,
     pub(crate) has_newton: bool,
 }
 
@@ -71,6 +79,39 @@ impl<'m> Analysis<'m> {
             }
         }
         let has_newton = plan.groups.iter().any(|g| g.kind == GroupKind::Newton);
+        let n_groups = plan.groups.len();
+        let dyad_lengths = plan
+            .groups
+            .iter()
+            .map(|g| {
+                let len = |j: usize, jm: usize, l: LinkId| {
+                    let s = crate::structure::local_on(mech, j, l).unwrap_or_default();
+                    let m = crate::structure::local_on(mech, jm, l).unwrap_or_default();
+                    (m - s).norm()
+                };
+                match g.kind {
+                    GroupKind::Rrr { l1, l2, j1, jm, j2, .. } => [len(j1, jm, l1), len(j2, jm, l2)],
+                    GroupKind::Rrp { l1, j1, jm, .. } => [len(j1, jm, l1), 0.0],
+                    _ => [0.0; 2],
+                }
+            })
+            .collect();
+        let body_angles = plan
+            .groups
+            .iter()
+            .map(|g| {
+                let ang = |j: usize, jm: usize, l: LinkId| {
+                    let s = crate::structure::local_on(mech, j, l).unwrap_or_default();
+                    let m = crate::structure::local_on(mech, jm, l).unwrap_or_default();
+                    (m - s).angle()
+                };
+                match g.kind {
+                    GroupKind::Rrr { l1, l2, j1, jm, j2, .. } => [ang(j1, jm, l1), ang(j2, jm, l2)],
+                    GroupKind::Rrp { l1, j1, jm, .. } => [ang(j1, jm, l1), 0.0],
+                    _ => [0.0; 2],
+                }
+            })
+            .collect();
         let lu = plan.groups.iter().map(|g| vec![0.0; g.dim * g.dim]).collect();
         let piv = plan.groups.iter().map(|g| vec![0; g.dim]).collect();
         let max_dim = plan.max_dim();
@@ -78,6 +119,12 @@ impl<'m> Analysis<'m> {
             mech,
             transmission: vec![1.0; plan.groups.len()],
             blocks: vec![EquationBlocks::default(); plan.equations.len()],
+            frames: (0..mech.links.len())
+                .map(|b| {
+                    let pose = mech.pose(&mech.reference_coords(), b);
+                    Frame { pose, sin: pose.angle.sin(), cos: pose.angle.cos() }
+                })
+                .collect(),
             plan,
             q: mech.reference_coords(),
             qd: vec![0.0; n],
@@ -93,6 +140,9 @@ impl<'m> Analysis<'m> {
             touching,
             generalized: vec![0.0; n],
             vel_unit: vec![0.0; n],
+            dyad_blocks: vec![None; n_groups],
+            body_angles,
+            dyad_lengths,
             has_newton,
         })
     }

@@ -78,6 +78,36 @@ pub struct EquationBlocks {
     pub phi_t: [f64; 2],
     /// γ = −(Φ_q q̇)_q q̇ − 2Φ_qt q̇ − Φ_tt, so that Φ_q q̈ = γ.
     pub gamma: [f64; 2],
+    /// `R_a s_a`, `R_b s_b` in world axes [m] (kept for γ).
+    pub arms: [Vec2; 2],
+    /// Prismatic joints: the normal n and the separation d = P_b − P_a (kept for γ).
+    pub slide: [Vec2; 2],
+}
+
+/// γ of equation `eq` from its evaluated blocks and the two links' velocities (Eq. 19).
+pub fn gamma(eq: &Equation, blk: &EquationBlocks, va: [f64; 3], vb: [f64; 3]) -> [f64; 2] {
+    let [ra_s, rb_s] = blk.arms;
+    match eq.kind {
+        // γ = R_a s_a θ̇_a² − R_b s_b θ̇_b²
+        EquationKind::Revolute => {
+            let g = ra_s * (va[2] * va[2]) - rb_s * (vb[2] * vb[2]);
+            [g.x, g.y]
+        }
+        // the crank's φ̈ is supplied by the caller
+        EquationKind::Driver => [0.0; 2],
+        EquationKind::Prismatic => {
+            let [n, d] = blk.slide;
+            let (wa, wb) = (va[2], vb[2]);
+            let d_dot = Vec2::new(vb[0], vb[1]) + rb_s.perp() * wb
+                - Vec2::new(va[0], va[1])
+                - ra_s.perp() * wa;
+            // d²(nᵀd)/dt² minus its q̈ terms: −nᵀd θ̇a² + 2θ̇a ⊥nᵀḋ + nᵀ(R_a s_a θ̇a² − R_b s_b θ̇b²)
+            let rest = -n.dot(d) * wa * wa
+                + 2.0 * wa * n.perp().dot(d_dot)
+                + n.dot(ra_s * (wa * wa) - rb_s * (wb * wb));
+            [0.0, -rest]
+        }
+    }
 }
 
 /// Link velocity (ẋ, ẏ, θ̇) of link `b` from `qd` (zero for the ground).
@@ -98,16 +128,51 @@ pub fn evaluate(
     phi: f64,
     out: &mut EquationBlocks,
 ) {
+    let frame = |b| {
+        let p = mech.pose(q, b);
+        let (s, c) = p.angle.sin_cos();
+        Frame { pose: p, sin: s, cos: c }
+    };
+    let vel = qd.map(|v| (link_velocity(mech, v, eq.a), link_velocity(mech, v, eq.b)));
+    evaluate_frames(mech, eq, frame(eq.a), frame(eq.b), vel, phi, out);
+}
+
+/// A link's pose with the sine and cosine of its angle (computed once per position).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// The pose.
+    pub pose: Pose2,
+    /// sin θ.
+    pub sin: f64,
+    /// cos θ.
+    pub cos: f64,
+}
+
+impl Frame {
+    /// `R(θ) s`.
+    pub fn rotate(&self, s: Vec2) -> Vec2 {
+        s.rotated_sc(self.sin, self.cos)
+    }
+}
+
+/// [`evaluate`] from the two links' frames and, for γ, their velocities (x, y, θ rates).
+pub fn evaluate_frames(
+    mech: &Mechanism,
+    eq: &Equation,
+    fa: Frame,
+    fb: Frame,
+    vel: Option<([f64; 3], [f64; 3])>,
+    phi: f64,
+    out: &mut EquationBlocks,
+) {
     *out = EquationBlocks::default();
     let Some(j) = mech.joints.get(eq.joint) else { return };
-    let (pa, pb): (Pose2, Pose2) = (mech.pose(q, eq.a), mech.pose(q, eq.b));
-    let with_gamma = qd.is_some();
-    let (va, vb) = match qd {
-        Some(v) => (link_velocity(mech, v, eq.a), link_velocity(mech, v, eq.b)),
-        None => ([0.0; 3], [0.0; 3]),
-    };
-    let ra_s = pa.rotate(j.s_a);
-    let rb_s = pb.rotate(j.s_b);
+    let (pa, pb) = (fa.pose, fb.pose);
+    let with_gamma = vel.is_some();
+    let (va, vb) = vel.unwrap_or(([0.0; 3], [0.0; 3]));
+    let ra_s = fa.rotate(j.s_a);
+    let rb_s = fb.rotate(j.s_b);
+    out.arms = [ra_s, rb_s];
     match eq.kind {
         EquationKind::Revolute => {
             // Φ = r_a + R_a s_a − r_b − R_b s_b
@@ -117,11 +182,6 @@ pub fn evaluate(
             let pb_p = rb_s.perp();
             out.jac_a = [[1.0, 0.0, pa_p.x], [0.0, 1.0, pa_p.y]];
             out.jac_b = [[-1.0, 0.0, -pb_p.x], [0.0, -1.0, -pb_p.y]];
-            if with_gamma {
-                // γ = R_a s_a θ̇_a² − R_b s_b θ̇_b²
-                let g = ra_s * (va[2] * va[2]) - rb_s * (vb[2] * vb[2]);
-                out.gamma = [g.x, g.y];
-            }
         }
         EquationKind::Driver => {
             // Φ = θ_b − θ_a − (φ − φ_ref); Φ_t = −ω; γ = 0 for a constant ω
@@ -135,7 +195,7 @@ pub fn evaluate(
                 JointKind::Prismatic { axis } => axis,
                 JointKind::Revolute => Vec2::new(1.0, 0.0),
             };
-            let n = pa.rotate(axis.perp());
+            let n = fa.rotate(axis.perp());
             let d = pb.pos + rb_s - pa.pos - ra_s;
             // row 0: θ_b − θ_a (zero at the reference pose)
             out.residual[0] = pb.angle - pa.angle;
@@ -145,18 +205,11 @@ pub fn evaluate(
             out.residual[1] = n.dot(d);
             out.jac_a[1] = [-n.x, -n.y, n.perp().dot(d) - n.dot(ra_s.perp())];
             out.jac_b[1] = [n.x, n.y, n.dot(rb_s.perp())];
-            if with_gamma {
-                let (wa, wb) = (va[2], vb[2]);
-                let d_dot = Vec2::new(vb[0], vb[1]) + rb_s.perp() * wb
-                    - Vec2::new(va[0], va[1])
-                    - ra_s.perp() * wa;
-                // d²(nᵀd)/dt² minus its q̈ terms: −nᵀd θ̇a² + 2θ̇a ⊥nᵀḋ + nᵀ(R_a s_a θ̇a² − R_b s_b θ̇b²)
-                let rest = -n.dot(d) * wa * wa
-                    + 2.0 * wa * n.perp().dot(d_dot)
-                    + n.dot(ra_s * (wa * wa) - rb_s * (wb * wb));
-                out.gamma[1] = -rest;
-            }
+            out.slide = [n, d];
         }
+    }
+    if with_gamma {
+        out.gamma = gamma(eq, out, va, vb);
     }
 }
 

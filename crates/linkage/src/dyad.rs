@@ -60,39 +60,59 @@ pub fn half_angle_roots(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
 }
 
 /// The RRR dyad: middle joint at distance `l1` from `p1` and `l2` from `p2`, on the `branch`
-/// side of the directed line `p1 → p2`.
+/// side of the directed line `p1 → p2`. Evaluated in the vector form of the same root as
+/// Eq. 6 (no trigonometric call): with d = |p2 − p1|, the foot of M on the line is at
+/// `a = (l1² − l2² + d²)/(2d)` from p1 and M is `h = √(l1² − a²)` off it, to the left for
+/// `Left` (φ1 = ang(p2 − p1) + acos(a/l1), the "+" root of Eq. 6); [`rrr_half_angle`] is the
+/// literal tangent half-angle evaluation.
 pub fn rrr(p1: Vec2, p2: Vec2, l1: f64, l2: f64, branch: Branch) -> DyadSolution {
+    let d = p2 - p1;
+    let dist = d.norm();
+    if !(dist > 0.0) {
+        return DyadSolution::Open {
+            distance: dist,
+            min_reach: (l1 - l2).abs(),
+            max_reach: l1 + l2,
+        };
+    }
+    let a = (l1 * l1 - l2 * l2 + dist * dist) / (2.0 * dist);
+    let h2 = l1 * l1 - a * a;
+    // tolerate round-off at an exact dead centre
+    if h2 < -1e-12 * l1 * l1 {
+        return DyadSolution::Open {
+            distance: dist,
+            min_reach: (l1 - l2).abs(),
+            max_reach: l1 + l2,
+        };
+    }
+    let h = h2.max(0.0).sqrt();
+    let u = d * (1.0 / dist);
+    let off = match branch {
+        Branch::Left => h,
+        Branch::Right => -h,
+    };
+    let mid = p1 + u * a + u.perp() * off;
+    // |sin| of the angle at M: twice the triangle's area over l1 l2
+    let sine = (dist * h / (l1 * l2)).abs();
+    DyadSolution::Assembled { mid, sine }
+}
+
+/// The RRR dyad by the tangent half-angle formula of seed 003 (Eqs. 6–7):
+/// `A sin φ1 + B cos φ1 + C = 0`, `A = 2 a_y l1`, `B = 2 a_x l1`, `C = l2² − |a|² − l1²`,
+/// `a = p2 − p1`; `Left` takes the "+" root. Same result as [`rrr`].
+pub fn rrr_half_angle(p1: Vec2, p2: Vec2, l1: f64, l2: f64, branch: Branch) -> DyadSolution {
     let a = p2 - p1;
     let dist = a.norm();
     let open =
         DyadSolution::Open { distance: dist, min_reach: (l1 - l2).abs(), max_reach: l1 + l2 };
-    if !(dist > 0.0) {
-        return open;
-    }
-    // Eq. 7 coefficients for φ1, the direction of link 1 from p1
     let (ca, cb, cc) = (2.0 * a.y * l1, 2.0 * a.x * l1, l2 * l2 - a.norm_sq() - l1 * l1);
-    // the two roots sit symmetrically about the direction of a: φ = ang(a) ± δ
-    let cos_delta = -cc / (2.0 * dist * l1);
-    if cos_delta.abs() > 1.0 {
-        // tolerate round-off at an exact dead centre
-        if cos_delta.abs() > 1.0 + 1e-12 {
-            return open;
-        }
-    }
-    let (phi_plus, phi_minus) = match half_angle_roots(ca, cb, cc) {
-        Some(r) => r,
-        None => {
-            let base = a.angle();
-            (base, base)
-        }
-    };
+    let Some((phi_plus, phi_minus)) = half_angle_roots(ca, cb, cc) else { return open };
     let phi1 = match branch {
         Branch::Left => phi_plus,
         Branch::Right => phi_minus,
     };
     let mid = p1 + Vec2::from_angle(phi1) * l1;
-    let (u1, u2) = (p1 - mid, p2 - mid);
-    let sine = (u1.cross(u2) / (l1 * l2)).abs();
+    let sine = ((p1 - mid).cross(p2 - mid) / (l1 * l2)).abs();
     DyadSolution::Assembled { mid, sine }
 }
 
@@ -157,6 +177,25 @@ mod tests {
             assert_eq!(side(p1, p2, mid), br);
         }
         assert!(matches!(rrr(p1, p2, 0.1, 0.1, Branch::Left), DyadSolution::Open { .. }));
+    }
+
+    #[test]
+    fn vector_form_equals_the_tangent_half_angle_form() {
+        for k in 0..360 {
+            let t = k as f64 * 0.0174;
+            let (p1, p2) = (Vec2::new(0.02 * t.cos(), 0.02 * t.sin()), Vec2::new(-0.07, -0.04));
+            for br in [Branch::Left, Branch::Right] {
+                match (rrr(p1, p2, 0.08, 0.1, br), rrr_half_angle(p1, p2, 0.08, 0.1, br)) {
+                    (
+                        DyadSolution::Assembled { mid: m1, sine: s1 },
+                        DyadSolution::Assembled { mid: m2, sine: s2 },
+                    ) => {
+                        assert!((m1 - m2).norm() < 1e-14 && (s1 - s2).abs() < 1e-12, "{k} {br:?}");
+                    }
+                    other => panic!("{k}: {other:?}"),
+                }
+            }
+        }
     }
 
     #[test]

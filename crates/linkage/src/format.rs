@@ -360,7 +360,7 @@ impl MechanismSpec {
         for (b, l) in links.iter().enumerate().skip(1) {
             for &(pid, _) in &l.points {
                 let owner = points[pid].link; // ok: pid < points.len()
-                if owner != b && !joined_at(&joints, owner, b, pid, &links) {
+                if owner != b && !joined_at(&joints, owner, b, pid) {
                     return Err(bad(
                         format!("link \"{}\" points", l.name),
                         format!(
@@ -496,6 +496,6 @@ impl MechanismSpec {
     }
 }
 
-fn joined_at(joints: &[Joint], a: usize, b: usize, p: usize, _links: &[Link]) -> bool {
+fn joined_at(joints: &[Joint], a: usize, b: usize, p: usize) -> bool {
     joints.iter().any(|j| j.point == p && ((j.a == a && j.b == b) || (j.a == b && j.b == a)))
 }

@@ -7,8 +7,11 @@
 //! velocity, acceleration and load solves of the position).
 
 use crate::analysis::Analysis;
-use crate::constraints::{EquationKind, evaluate};
+use crate::constraints::{EquationKind, Frame, evaluate_frames, gamma, link_velocity};
+
+const IDENTITY_FRAME: Frame = Frame { pose: Pose2::IDENTITY, sin: 0.0, cos: 1.0 };
 use crate::dyad::{DyadSolution, rrp, rrr};
+use crate::dyad_block::{CrankBlock, DyadBlock, FastBlock};
 use crate::error::LinkageError;
 use crate::lu;
 use crate::mechanism::{JointKind, LinkId};
@@ -38,25 +41,48 @@ impl Analysis<'_> {
         self.factor_blocks()
     }
 
-    fn set_pose(&mut self, l: LinkId, pose: Pose2) {
+    /// Sets link `l`'s pose from its angle θ and the body point `s` that is at world `p`.
+    fn set_pose(&mut self, l: LinkId, theta: f64, s: Vec2, p: Vec2) {
+        let (sn, cs) = theta.sin_cos();
+        let pos = p - s.rotated_sc(sn, cs);
         if let Some(i) = self.mech.coord(l) {
-            self.q[i] = pose.pos.x;
-            self.q[i + 1] = pose.pos.y;
-            self.q[i + 2] = pose.angle;
+            self.q[i] = pos.x;
+            self.q[i + 1] = pos.y;
+            self.q[i + 2] = theta;
+        }
+        if let Some(f) = self.frames.get_mut(l) {
+            *f = Frame { pose: Pose2 { pos, angle: theta }, sin: sn, cos: cs };
+        }
+    }
+
+    /// Refreshes the frames of links whose coordinates were changed in `q` directly.
+    fn refresh_frames(&mut self, g: usize) {
+        for &l in &self.plan.groups[g].links {
+            // ok: g < len (callers iterate over the groups)
+            let pose = self.mech.pose(&self.q, l);
+            let (sn, cs) = pose.angle.sin_cos();
+            if let Some(f) = self.frames.get_mut(l) {
+                *f = Frame { pose, sin: sn, cos: cs };
+            }
         }
     }
 
     /// Pose of link `l` through two of its points: `s1` at world `p1`, `s2` at world `p2`.
-    fn place(&mut self, l: LinkId, s1: Vec2, p1: Vec2, s2: Vec2, p2: Vec2) {
-        let prev = self.mech.pose(&self.q, l).angle;
-        let theta = nearest_angle((p2 - p1).angle() - (s2 - s1).angle(), prev);
-        let pos = p1 - s1.rotated(theta);
-        self.set_pose(l, Pose2 { pos, angle: theta });
+    /// `body_angle` is the constant ang(s2 − s1) in the link frame.
+    fn place(&mut self, l: LinkId, s1: Vec2, p1: Vec2, body_angle: f64, p2: Vec2) {
+        let prev = self.frames.get(l).map(|f| f.pose.angle).unwrap_or(0.0);
+        let theta = nearest_angle((p2 - p1).angle() - body_angle, prev);
+        self.set_pose(l, theta, s1, p1);
+    }
+
+    fn frame(&self, l: LinkId) -> Frame {
+        self.frames.get(l).copied().unwrap_or(Frame { pose: Pose2::IDENTITY, sin: 0.0, cos: 1.0 })
     }
 
     fn joint_world(&self, j: usize, on: LinkId) -> Vec2 {
         let s = local_on(self.mech, j, on).unwrap_or_default();
-        self.mech.pose(&self.q, on).transform(s)
+        let f = self.frame(on);
+        f.pose.pos + f.rotate(s)
     }
 
     fn position_once(&mut self, phi: f64) -> Result<(), LinkageError> {
@@ -68,21 +94,20 @@ impl Analysis<'_> {
                     let dj = mech.driver.joint;
                     let Some(jt) = mech.joints.get(dj) else { continue };
                     let rel = phi - mech.driver.phi_ref;
-                    let base = self.mech.pose(&self.q, known).angle;
+                    let base = self.frame(known).pose.angle;
                     let theta = if jt.b == link { base + rel } else { base - rel };
                     let p = self.joint_world(dj, known);
                     let s = local_on(mech, dj, link).unwrap_or_default();
-                    self.set_pose(link, Pose2 { pos: p - s.rotated(theta), angle: theta });
+                    self.set_pose(link, theta, s, p);
                 }
-                GroupKind::Rrr { l1, l2, j1, jm, j2, branch } => {
+                GroupKind::Rrr { l1, l2, j1, j2, branch, .. } => {
                     let (k1, k2) =
                         (other(mech, j1, l1).unwrap_or(0), other(mech, j2, l2).unwrap_or(0));
                     let (p1, p2) = (self.joint_world(j1, k1), self.joint_world(j2, k2));
                     let s1 = local_on(mech, j1, l1).unwrap_or_default();
-                    let m1 = local_on(mech, jm, l1).unwrap_or_default();
                     let s2 = local_on(mech, j2, l2).unwrap_or_default();
-                    let m2 = local_on(mech, jm, l2).unwrap_or_default();
-                    match rrr(p1, p2, (m1 - s1).norm(), (m2 - s2).norm(), branch) {
+                    let [len1, len2] = self.dyad_lengths[g]; // ok: g < len
+                    match rrr(p1, p2, len1, len2, branch) {
                         DyadSolution::Open { distance, min_reach, max_reach } => {
                             return Err(self.open_error(g, phi, distance, min_reach, max_reach));
                         }
@@ -91,8 +116,9 @@ impl Analysis<'_> {
                                 return Err(self.dead_error(g, phi, sine));
                             }
                             self.transmission[g] = sine;
-                            self.place(l1, s1, p1, m1, mid);
-                            self.place(l2, s2, p2, m2, mid);
+                            let [b1, b2] = self.body_angles[g]; // ok: g < len
+                            self.place(l1, s1, p1, b1, mid);
+                            self.place(l2, s2, p2, b2, mid);
                         }
                     }
                 }
@@ -101,14 +127,15 @@ impl Analysis<'_> {
                     let JointKind::Prismatic { axis } = jt.kind else { continue };
                     let k1 = other(mech, j1, l1).unwrap_or(0);
                     let p1 = self.joint_world(j1, k1);
-                    let guide = self.mech.pose(&self.q, jt.a);
+                    let gf = self.frame(jt.a);
+                    let guide = gf.pose;
                     let s1 = local_on(mech, j1, l1).unwrap_or_default();
-                    let m1 = local_on(mech, jm, l1).unwrap_or_default();
                     let m2 = local_on(mech, jm, l2).unwrap_or_default();
                     let theta2 = guide.angle; // relative rotation zero, as at the reference pose
-                    let line0 = guide.transform(jt.s_a) + (m2 - jt.s_b).rotated(theta2);
-                    let u = guide.rotate(axis);
-                    match rrp(p1, line0, u, (m1 - s1).norm(), branch) {
+                    let line0 = guide.pos + gf.rotate(jt.s_a) + gf.rotate(m2 - jt.s_b);
+                    let u = gf.rotate(axis);
+                    let [len1, _] = self.dyad_lengths[g]; // ok: g < len
+                    match rrp(p1, line0, u, len1, branch) {
                         DyadSolution::Open { distance, min_reach, max_reach } => {
                             return Err(self.open_error(g, phi, distance, min_reach, max_reach));
                         }
@@ -117,11 +144,9 @@ impl Analysis<'_> {
                                 return Err(self.dead_error(g, phi, sine));
                             }
                             self.transmission[g] = sine;
-                            self.place(l1, s1, p1, m1, mid);
-                            self.set_pose(
-                                l2,
-                                Pose2 { pos: mid - m2.rotated(theta2), angle: theta2 },
-                            );
+                            let [b1, _] = self.body_angles[g]; // ok: g < len
+                            self.place(l1, s1, p1, b1, mid);
+                            self.set_pose(l2, theta2, m2, mid);
                         }
                     }
                 }
@@ -181,6 +206,7 @@ impl Analysis<'_> {
                     }
                 }
             }
+            self.refresh_frames(g);
             if it + 1 == NEWTON_ITERATIONS {
                 break;
             }
@@ -207,7 +233,11 @@ impl Analysis<'_> {
         for &e in &group.equations {
             let eq = &self.plan.equations[e]; // ok: e from the plan
             let blk = &mut self.blocks[e]; // ok: same length as equations
-            evaluate(mech, eq, &self.q, None, phi, blk);
+            let (fa, fb) = (
+                self.frames.get(eq.a).copied().unwrap_or(IDENTITY_FRAME),
+                self.frames.get(eq.b).copied().unwrap_or(IDENTITY_FRAME),
+            );
+            evaluate_frames(mech, eq, fa, fb, None, phi, blk);
             for r in 0..eq.rows {
                 self.rhs[row + r] = blk.residual[r];
                 worst = worst.max(blk.residual[r].abs());
@@ -235,6 +265,29 @@ impl Analysis<'_> {
         for g in 0..self.plan.groups.len() {
             self.assemble_group(g, self.phi);
             let dim = self.plan.groups[g].dim; // ok: g < len
+            // RRR dyads: eliminate the translations (dyad_block); others: LU
+            self.dyad_blocks[g] = match self.plan.groups[g].kind {
+                GroupKind::Rrr { .. } => DyadBlock::from_matrix(&self.lu[g]).map(FastBlock::Dyad),
+                GroupKind::Crank { .. } => {
+                    CrankBlock::from_matrix(&self.lu[g]).map(FastBlock::Crank)
+                }
+                _ => None,
+            };
+            if let Some(fb) = self.dyad_blocks[g] {
+                let c = match fb {
+                    FastBlock::Dyad(db) => db.conditioning(),
+                    FastBlock::Crank(_) => 1.0,
+                };
+                if !(c > SINGULAR_PIVOT) {
+                    return Err(LinkageError::DeadCentre {
+                        mechanism: self.mech.name.clone(),
+                        dyad: self.plan.groups[g].name.clone(), // ok: g < len
+                        angle: self.phi,
+                        sine: c,
+                    });
+                }
+                continue;
+            }
             match lu::factor(&mut self.lu[g], dim, &mut self.piv[g], SINGULAR_PIVOT) {
                 Ok(ratio) => {
                     if self.plan.groups[g].kind == GroupKind::Newton {
@@ -289,7 +342,10 @@ impl Analysis<'_> {
                 row += eq.rows;
             }
             let rhs = &mut self.rhs[..dim];
-            lu::solve(&self.lu[g], dim, &self.piv[g], rhs); // ok: g < len
+            match &self.dyad_blocks[g] {
+                Some(db) => db.solve(rhs),
+                None => lu::solve(&self.lu[g], dim, &self.piv[g], rhs), // ok: g < len
+            }
             let x = if accel { &mut self.qdd } else { &mut self.qd };
             for (li, &l) in group.links.iter().enumerate() {
                 if let Some(c) = mech.coord(l) {
@@ -316,10 +372,10 @@ impl Analysis<'_> {
     pub fn solve_acceleration(&mut self) -> Result<(), LinkageError> {
         let mech = self.mech;
         for (e, eq) in self.plan.equations.iter().enumerate() {
-            let mut tmp = crate::constraints::EquationBlocks::default();
-            evaluate(mech, eq, &self.q, Some(&self.qd), self.phi, &mut tmp);
+            let (va, vb) =
+                (link_velocity(mech, &self.qd, eq.a), link_velocity(mech, &self.qd, eq.b));
             if let Some(b) = self.blocks.get_mut(e) {
-                b.gamma = tmp.gamma;
+                b.gamma = gamma(eq, b, va, vb);
             }
         }
         self.forward_substitute(true);

@@ -117,7 +117,10 @@ impl Analysis<'_> {
                 }
             }
             let rhs = &mut self.rhs[..dim];
-            lu::solve_transposed(&self.lu[g], dim, &self.piv[g], rhs); // ok: g < len
+            match &self.dyad_blocks[g] {
+                Some(db) => db.solve_transposed(rhs),
+                None => lu::solve_transposed(&self.lu[g], dim, &self.piv[g], rhs), // ok: g < len
+            }
             let mut row = 0;
             for &e in &group.equations {
                 let r0 = self.plan.row_of[e]; // ok: same length

@@ -6,12 +6,14 @@
 
 // `!(x > 0.0)` is used on purpose: it also rejects NaN. Index loops mirror the equations' rows.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 pub mod analysis;
 pub mod closed_forms;
 pub mod compass;
 pub mod constraints;
 pub mod dyad;
+pub mod dyad_block;
 pub mod dynamics;
 pub mod error;
 pub mod format;

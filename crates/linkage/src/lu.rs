@@ -7,6 +7,9 @@
 /// `tol · max|a|` (the matrix is singular to working precision), with `Ok(min_pivot_ratio)`
 /// otherwise (smallest |pivot| / max|a|, a conditioning indicator).
 pub fn factor(a: &mut [f64], n: usize, piv: &mut [usize], tol: f64) -> Result<f64, (usize, f64)> {
+    if n <= SMALL && a.len() >= n * n && piv.len() >= n {
+        return factor_small(a, n, piv, tol);
+    }
     let scale = a.iter().take(n * n).fold(0.0_f64, |m, v| m.max(v.abs()));
     if !(scale > 0.0) || a.len() < n * n || piv.len() < n {
         return Err((0, 0.0));
@@ -50,6 +53,9 @@ pub fn factor(a: &mut [f64], n: usize, piv: &mut [usize], tol: f64) -> Result<f6
 
 /// Solves `A x = b` in place with the factors of [`factor`].
 pub fn solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
+    if n <= SMALL && lu.len() >= n * n && piv.len() >= n && b.len() >= n {
+        return solve_small(lu, n, piv, b, false);
+    }
     for k in 0..n {
         b.swap(k, piv[k]);
     }
@@ -73,6 +79,9 @@ pub fn solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
 
 /// Solves `Aᵀ x = b` in place with the factors of [`factor`]: `Uᵀ z = b`, `Lᵀ w = z`, `x = Pᵀ w`.
 pub fn solve_transposed(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
+    if n <= SMALL && lu.len() >= n * n && piv.len() >= n && b.len() >= n {
+        return solve_small(lu, n, piv, b, true);
+    }
     // Uᵀ z = b (forward)
     for i in 0..n {
         let mut s = b[i];
@@ -92,6 +101,104 @@ pub fn solve_transposed(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
     for k in (0..n).rev() {
         b.swap(k, piv[k]);
     }
+}
+
+/// Largest order handled by the fixed-size path (the dyad blocks are 6 × 6).
+const SMALL: usize = 6;
+
+/// [`factor`] for n ≤ 6 on a stack copy with fixed strides (the loops then carry no bounds
+/// checks); same algorithm, same results.
+fn factor_small(a: &mut [f64], n: usize, piv: &mut [usize], tol: f64) -> Result<f64, (usize, f64)> {
+    let mut m = [[0.0_f64; SMALL]; SMALL];
+    for i in 0..n {
+        m[i][..n].copy_from_slice(&a[i * n..i * n + n]);
+    }
+    let scale = m.iter().flatten().fold(0.0_f64, |s, v| s.max(v.abs()));
+    if !(scale > 0.0) {
+        return Err((0, 0.0));
+    }
+    let mut min_ratio = f64::INFINITY;
+    let mut result = Ok(0.0);
+    for k in 0..n {
+        let mut p = k;
+        let mut best = m[k][k].abs();
+        for (i, row) in m.iter().enumerate().take(n).skip(k + 1) {
+            if row[k].abs() > best {
+                best = row[k].abs();
+                p = i;
+            }
+        }
+        piv[k] = p;
+        let ratio = best / scale;
+        min_ratio = min_ratio.min(ratio);
+        if !(ratio > tol) {
+            result = Err((k, ratio));
+            break;
+        }
+        m.swap(k, p);
+        let pivot_row = m[k];
+        let d = pivot_row[k];
+        for row in m.iter_mut().take(n).skip(k + 1) {
+            let f = row[k] / d;
+            row[k] = f;
+            if f != 0.0 {
+                for c in k + 1..SMALL {
+                    row[c] -= f * pivot_row[c];
+                }
+            }
+        }
+    }
+    for i in 0..n {
+        a[i * n..i * n + n].copy_from_slice(&m[i][..n]);
+    }
+    result.map(|_| min_ratio)
+}
+
+fn solve_small(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], transposed: bool) {
+    let mut m = [[0.0_f64; SMALL]; SMALL];
+    for i in 0..n {
+        m[i][..n].copy_from_slice(&lu[i * n..i * n + n]);
+    }
+    let mut x = [0.0_f64; SMALL];
+    x[..n].copy_from_slice(&b[..n]);
+    if !transposed {
+        for k in 0..n {
+            x.swap(k, piv[k].min(SMALL - 1));
+        }
+        for i in 1..n {
+            let mut s = x[i];
+            for c in 0..i {
+                s -= m[i][c] * x[c];
+            }
+            x[i] = s;
+        }
+        for i in (0..n).rev() {
+            let mut s = x[i];
+            for c in i + 1..n {
+                s -= m[i][c] * x[c];
+            }
+            x[i] = s / m[i][i];
+        }
+    } else {
+        for i in 0..n {
+            let mut s = x[i];
+            for r in 0..i {
+                s -= m[r][i] * x[r];
+            }
+            x[i] = s / m[i][i];
+        }
+        for i in (0..n).rev() {
+            let mut s = x[i];
+            for r in i + 1..n {
+                s -= m[r][i] * x[r];
+            }
+            x[i] = s;
+        }
+        for k in (0..n).rev() {
+            x.swap(k, piv[k].min(SMALL - 1));
+        }
+    }
+    b[..n].copy_from_slice(&x[..n]);
 }
 
 #[cfg(test)]
@@ -118,6 +225,29 @@ mod tests {
         let r = m.transpose() * nalgebra::DVector::from_column_slice(&y)
             - nalgebra::DVector::from_column_slice(&b);
         assert!(r.norm() < 1e-12, "{r}");
+    }
+
+    #[test]
+    fn general_path_for_larger_orders() {
+        let n = 9;
+        let a: Vec<f64> = (0..n * n)
+            .map(|i| ((i * 5 + 1) % 13) as f64 - 6.0 + if i % (n + 1) == 0 { 9.0 } else { 0.0 })
+            .collect();
+        let m = nalgebra::DMatrix::from_row_slice(n, n, &a);
+        let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+        let mut lu = a.clone();
+        let mut piv = vec![0; n];
+        factor(&mut lu, n, &mut piv, 1e-14).unwrap();
+        let mut x = b.clone();
+        solve(&lu, n, &piv, &mut x);
+        let r = &m * nalgebra::DVector::from_column_slice(&x)
+            - nalgebra::DVector::from_column_slice(&b);
+        assert!(r.norm() < 1e-11, "{r}");
+        let mut y = b.clone();
+        solve_transposed(&lu, n, &piv, &mut y);
+        let r = m.transpose() * nalgebra::DVector::from_column_slice(&y)
+            - nalgebra::DVector::from_column_slice(&b);
+        assert!(r.norm() < 1e-11, "{r}");
     }
 
     #[test]

@@ -141,16 +141,20 @@ impl Pose2 {
     }
 }
 
-/// `a − b` wrapped into (−π, π].
+/// `a` wrapped into (−π, π].
 pub fn wrap_angle(a: f64) -> f64 {
-    let two_pi = std::f64::consts::TAU;
-    let mut d = a % two_pi;
-    if d > std::f64::consts::PI {
-        d -= two_pi;
-    } else if d <= -std::f64::consts::PI {
-        d += two_pi;
+    use std::f64::consts::{PI, TAU};
+    if a > -PI && a <= PI {
+        return a;
     }
-    d
+    let d = a - TAU * (a / TAU).round();
+    if d <= -PI {
+        d + TAU
+    } else if d > PI {
+        d - TAU
+    } else {
+        d
+    }
 }
 
 /// The representative of angle `a` [rad] nearest to `reference` (keeps angle histories continuous).
