@@ -44,8 +44,8 @@ pub struct Analysis<'m> {
     pub(crate) touching: Vec<Vec<usize>>,
     pub(crate) generalized: Vec<f64>,
     pub(crate) vel_unit: Vec<f64>,
-    /// Per dyad group: ang(s_mid − s_outer) on its first and second link (constants).
-    pub(crate) body_angles: Vec<[f64; 2]>,
+    /// Per dyad group: (sin, cos) of ang(s_mid − s_outer) on its first and second link.
+    pub(crate) body_angles: Vec<[(f64, f64); 2]>,
     /// Per dyad group: the lengths outer → middle joint on its first and second link [m].
     pub(crate) dyad_lengths: Vec<[f64; 2]>,
     /// Per group: the eliminated RRR block, when the group uses it instead of LU.
@@ -103,12 +103,12 @@ impl<'m> Analysis<'m> {
                 let ang = |j: usize, jm: usize, l: LinkId| {
                     let s = crate::structure::local_on(mech, j, l).unwrap_or_default();
                     let m = crate::structure::local_on(mech, jm, l).unwrap_or_default();
-                    (m - s).angle()
+                    (m - s).angle().sin_cos()
                 };
                 match g.kind {
                     GroupKind::Rrr { l1, l2, j1, jm, j2, .. } => [ang(j1, jm, l1), ang(j2, jm, l2)],
-                    GroupKind::Rrp { l1, j1, jm, .. } => [ang(j1, jm, l1), 0.0],
-                    _ => [0.0; 2],
+                    GroupKind::Rrp { l1, j1, jm, .. } => [ang(j1, jm, l1), (0.0, 1.0)],
+                    _ => [(0.0, 1.0); 2],
                 }
             })
             .collect();

@@ -44,6 +44,11 @@ impl Analysis<'_> {
     /// Sets link `l`'s pose from its angle θ and the body point `s` that is at world `p`.
     fn set_pose(&mut self, l: LinkId, theta: f64, s: Vec2, p: Vec2) {
         let (sn, cs) = theta.sin_cos();
+        self.set_pose_sc(l, theta, sn, cs, s, p);
+    }
+
+    /// [`Self::set_pose`] with sin θ and cos θ already known.
+    fn set_pose_sc(&mut self, l: LinkId, theta: f64, sn: f64, cs: f64, s: Vec2, p: Vec2) {
         let pos = p - s.rotated_sc(sn, cs);
         if let Some(i) = self.mech.coord(l) {
             self.q[i] = pos.x;
@@ -68,11 +73,16 @@ impl Analysis<'_> {
     }
 
     /// Pose of link `l` through two of its points: `s1` at world `p1`, `s2` at world `p2`.
-    /// `body_angle` is the constant ang(s2 − s1) in the link frame.
-    fn place(&mut self, l: LinkId, s1: Vec2, p1: Vec2, body_angle: f64, p2: Vec2) {
+    /// `body` holds (sin β, cos β) of the constant β = ang(s2 − s1) in the link frame and
+    /// `len` = |s2 − s1|: θ = ang(p2 − p1) − β, its sine and cosine from the unit vector
+    /// (p2 − p1)/len without trigonometric calls.
+    fn place(&mut self, l: LinkId, s1: Vec2, p1: Vec2, body: (f64, f64), len: f64, p2: Vec2) {
         let prev = self.frames.get(l).map(|f| f.pose.angle).unwrap_or(0.0);
-        let theta = nearest_angle((p2 - p1).angle() - body_angle, prev);
-        self.set_pose(l, theta, s1, p1);
+        let u = (p2 - p1) * (1.0 / len);
+        let (sb, cb) = body;
+        let (sn, cs) = (u.y * cb - u.x * sb, u.x * cb + u.y * sb);
+        let theta = nearest_angle(sn.atan2(cs), prev);
+        self.set_pose_sc(l, theta, sn, cs, s1, p1);
     }
 
     fn frame(&self, l: LinkId) -> Frame {
@@ -117,8 +127,8 @@ impl Analysis<'_> {
                             }
                             self.transmission[g] = sine;
                             let [b1, b2] = self.body_angles[g]; // ok: g < len
-                            self.place(l1, s1, p1, b1, mid);
-                            self.place(l2, s2, p2, b2, mid);
+                            self.place(l1, s1, p1, b1, len1, mid);
+                            self.place(l2, s2, p2, b2, len2, mid);
                         }
                     }
                 }
@@ -145,7 +155,7 @@ impl Analysis<'_> {
                             }
                             self.transmission[g] = sine;
                             let [b1, _] = self.body_angles[g]; // ok: g < len
-                            self.place(l1, s1, p1, b1, mid);
+                            self.place(l1, s1, p1, b1, len1, mid);
                             self.set_pose(l2, theta2, m2, mid);
                         }
                     }

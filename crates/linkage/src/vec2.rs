@@ -41,9 +41,9 @@ impl Vec2 {
         Vec2 { x: -self.y, y: self.x }
     }
 
-    /// Euclidean length.
+    /// Euclidean length (√(x² + y²); no overflow guard, lengths here are metres).
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        (self.x * self.x + self.y * self.y).sqrt()
     }
 
     /// Squared length.
