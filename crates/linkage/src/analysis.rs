@@ -80,7 +80,7 @@ impl<'m> Analysis<'m> {
         }
         let has_newton = plan.groups.iter().any(|g| g.kind == GroupKind::Newton);
         let n_groups = plan.groups.len();
-        let dyad_lengths = plan
+        let dyad_lengths: Vec<[f64; 2]> = plan
             .groups
             .iter()
             .map(|g| {
@@ -96,6 +96,23 @@ impl<'m> Analysis<'m> {
                 }
             })
             .collect();
+        for (g, lens) in plan.groups.iter().zip(dyad_lengths.iter()) {
+            let lens: &[f64; 2] = lens;
+            let needs = match g.kind {
+                GroupKind::Rrr { .. } => 2,
+                GroupKind::Rrp { .. } => 1,
+                _ => 0,
+            };
+            if lens.iter().take(needs).any(|l: &f64| !(*l > 1e-12)) {
+                return Err(LinkageError::Invalid {
+                    file: mech.name.clone(),
+                    field: format!("dyad {}", g.name),
+                    message: "two joints of one of its links coincide (zero link length); \
+                              move the points apart"
+                        .into(),
+                });
+            }
+        }
         let body_angles = plan
             .groups
             .iter()

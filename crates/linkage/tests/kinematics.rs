@@ -203,3 +203,46 @@ fn dead_centre_is_reported_with_the_dyad_and_angle() {
         "{msg}"
     );
 }
+
+#[test]
+fn zero_length_dyad_link_is_an_error() {
+    let mut spec = four_bar(0.04, 0.12, 0.09, 0.10, 0.0, Branch::Left, 0.0).unwrap();
+    // put C on top of D: the rocker has zero length
+    spec.points[2].at = spec.points[3].at;
+    let mech = spec.build().unwrap();
+    let msg = Analysis::new(&mech).unwrap_err().to_string();
+    assert!(msg.contains("zero link length") && msg.contains("B-C-D"), "{msg}");
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
+    /// Random Grashof crank-rockers: the solver follows Freudenstein over a full turn and the
+    /// Newton solver agrees with the dyads.
+    #[test]
+    fn random_crank_rockers_follow_freudenstein(a in 0.01f64..0.03, b in 0.08f64..0.14, c in 0.06f64..0.12, d in 0.08f64..0.14, open in proptest::bool::ANY) {
+        proptest::prop_assume!(grashof(a, b, c, d) == GrashofClass::CrankRocker);
+        // keep away from the change point
+        let mut v = [a, b, c, d];
+        v.sort_by(f64::total_cmp);
+        proptest::prop_assume!(v[1] + v[2] - v[0] - v[3] > 0.01);
+        let branch = if open { Branch::Left } else { Branch::Right };
+        let spec = four_bar(a, b, c, d, 0.0, branch, 1.0).unwrap();
+        let mech = spec.build().unwrap();
+        let mut newton = spec.clone();
+        newton.solver = SolverChoice::Newton;
+        let mn = newton.build().unwrap();
+        let (mut ad, mut an) = (Analysis::new(&mech).unwrap(), Analysis::new(&mn).unwrap());
+        let cp = mech.point_id("C").unwrap();
+        for k in 0..72 {
+            let th2 = TAU * k as f64 / 72.0;
+            ad.solve_all(th2).unwrap();
+            an.solve_all(th2).unwrap();
+            let pc = ad.point_position(cp);
+            let th4 = pc.y.atan2(pc.x - d);
+            let f = freudenstein_theta4(a, b, c, d, th2, open).unwrap();
+            proptest::prop_assert!(exodyn_linkage::vec2::wrap_angle(th4 - f).abs() < 1e-10);
+            proptest::prop_assert!((ad.point_position(cp) - an.point_position(cp)).norm() < 1e-10);
+            proptest::prop_assert!((ad.drive_torque() - an.drive_torque()).abs() < 1e-8 * (1.0 + ad.drive_torque().abs()));
+        }
+    }
+}
