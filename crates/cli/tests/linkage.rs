@@ -312,3 +312,44 @@ fn simulate_torque_driven_crank_and_solve_refuses_it() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("linkage simulate"));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn solve_derivatives_match_differences_of_positions() {
+    let d = tmp("derivatives");
+    let out = d.join("leg.csv");
+    let o = exodyn()
+        .args([
+            "linkage",
+            "solve",
+            "--preset",
+            "seed003-leg",
+            "--steps",
+            "3600",
+            "--derivatives",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (h, rows) = read_csv(&out);
+    let c = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let (t, x, vx, ay, y, kr, kn) = (
+        c("time"),
+        c("M_x"),
+        c("M_vx"),
+        c("M_ay"),
+        c("M_y"),
+        c("knee_angle_rate"),
+        c("knee_angle"),
+    );
+    for k in 1..3599 {
+        let dt = rows[k + 1][t] - rows[k - 1][t];
+        let h2 = (rows[k + 1][t] - rows[k][t]).powi(2);
+        assert!((rows[k][vx] - (rows[k + 1][x] - rows[k - 1][x]) / dt).abs() < 1e-4);
+        assert!((rows[k][kr] - (rows[k + 1][kn] - rows[k - 1][kn]) / dt).abs() < 1e-4);
+        let ay_fd = (rows[k + 1][y] - 2.0 * rows[k][y] + rows[k - 1][y]) / h2;
+        assert!((rows[k][ay] - ay_fd).abs() < 1e-3 * (1.0 + ay_fd.abs()), "{k}");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}

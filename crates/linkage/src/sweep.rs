@@ -17,8 +17,12 @@ pub struct Sweep {
     pub points: Vec<Vec<Vec2>>,
     /// Named point velocities `[step][point]` [m/s].
     pub point_velocities: Vec<Vec<Vec2>>,
+    /// Named point accelerations `[step][point]` [m/s²].
+    pub point_accelerations: Vec<Vec<Vec2>>,
     /// Named angles `[step][angle]` [rad].
     pub angles: Vec<Vec<f64>>,
+    /// Rates of the named angles `[step][angle]` [rad/s].
+    pub angle_rates: Vec<Vec<f64>>,
     /// Drive torque on the crank [N m] (NaN without loads).
     pub drive_torque: Vec<f64>,
     /// Joint reactions `[step][joint]`: force of the first link on the second [N].
@@ -52,7 +56,9 @@ pub fn sweep(mech: &Mechanism, steps: usize, loads: bool) -> Result<Sweep, Linka
         s.time.push((phi - mech.driver.phi0) / mech.driver.omega);
         s.points.push((0..np).map(|p| an.point_position(p)).collect());
         s.point_velocities.push((0..np).map(|p| an.point_velocity(p)).collect());
+        s.point_accelerations.push((0..np).map(|p| an.point_acceleration(p)).collect());
         s.angles.push((0..mech.angles.len()).map(|a| an.angle(a)).collect());
+        s.angle_rates.push((0..mech.angles.len()).map(|a| an.angle_rate(a)).collect());
         s.closure_residual.push(an.closure_residual());
         for (m, t) in s.min_transmission.iter_mut().zip(&an.transmission) {
             *m = m.min(*t);

@@ -80,6 +80,10 @@ pub struct Input {
 pub struct SolveArgs {
     #[command(flatten)]
     pub input: Input,
+    /// Also write point velocities and accelerations (`<point>_vx`, `_vy` [m/s], `_ax`, `_ay`
+    /// [m/s²]) and angle rates (`<angle>_rate` [rad/s]).
+    #[arg(long)]
+    pub derivatives: bool,
     /// Output CSV (a JSON provenance sidecar `<file>.json` is written beside it).
     #[arg(short, long)]
     pub output: PathBuf,
@@ -284,6 +288,14 @@ fn run_solve(a: SolveArgs) -> anyhow::Result<()> {
     for ang in &mech.angles {
         text.push_str(&format!(",{}", ang.name));
     }
+    if a.derivatives {
+        for p in &mech.points {
+            text.push_str(&format!(",{0}_vx,{0}_vy,{0}_ax,{0}_ay", p.name));
+        }
+        for ang in &mech.angles {
+            text.push_str(&format!(",{}_rate", ang.name));
+        }
+    }
     text.push('\n');
     for k in 0..s.crank_angle.len() {
         text.push_str(&format!("{},{}", s.crank_angle[k], s.time[k]));
@@ -293,9 +305,23 @@ fn run_solve(a: SolveArgs) -> anyhow::Result<()> {
         for v in &s.angles[k] {
             text.push_str(&format!(",{v}"));
         }
+        if a.derivatives {
+            for (v, acc) in s.point_velocities[k].iter().zip(&s.point_accelerations[k]) {
+                text.push_str(&format!(",{},{},{},{}", v.x, v.y, acc.x, acc.y));
+            }
+            for r in &s.angle_rates[k] {
+                text.push_str(&format!(",{r}"));
+            }
+        }
         text.push('\n');
     }
-    let p = base_provenance(&mech, a.input.steps);
+    let mut p = base_provenance(&mech, a.input.steps);
+    if a.derivatives {
+        p = p
+            .unit("<point>_vx, <point>_vy", "m/s")
+            .unit("<point>_ax, <point>_ay", "m/s^2")
+            .unit("<angle>_rate", "rad/s");
+    }
     let p = Provenance { inputs: prov.inputs, ..p };
     write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
     save_mechanism(&a.input, &spec, a.force)?;
@@ -484,6 +510,7 @@ pub fn demo(dir: &Path) -> anyhow::Result<String> {
     };
     run_solve(SolveArgs {
         input: input.clone(),
+        derivatives: true,
         output: dir.join("linkage_leg.csv"),
         force: true,
     })?;
