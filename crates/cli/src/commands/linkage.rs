@@ -14,6 +14,22 @@ use exodyn_report::{Provenance, write_atomic};
 
 use crate::exit::UsageError;
 
+/// `println!` that returns an error instead of panicking when stdout is closed (e.g. `| head`).
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($t)*)?;
+    }};
+}
+
+/// `print!` with the same error handling as `say!`.
+macro_rules! say_raw {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout(), $($t)*)?;
+    }};
+}
+
 /// Arguments of `exodyn linkage`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -266,12 +282,17 @@ fn run_simulate(a: SimulateArgs) -> anyhow::Result<()> {
     write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
     let last = states.last().copied();
     if let Some(l) = last {
-        println!(
+        say!(
             "{}: drive torque {torque} N m, {} RK4 steps of {} s: crank angle {:.4} rad, rate {:.4} rad/s at t = {:.3} s",
-            mech.name, steps, a.dt, l.phi, l.rate, l.t
+            mech.name,
+            steps,
+            a.dt,
+            l.phi,
+            l.rate,
+            l.t
         );
     }
-    println!("wrote {} ({} rows)", a.output.display(), states.len());
+    say!("wrote {} ({} rows)", a.output.display(), states.len());
     Ok(())
 }
 
@@ -325,8 +346,8 @@ fn run_solve(a: SolveArgs) -> anyhow::Result<()> {
     let p = Provenance { inputs: prov.inputs, ..p };
     write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
     save_mechanism(&a.input, &spec, a.force)?;
-    print!("{}", kinematic_summary(&mech, &s));
-    println!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
+    say_raw!("{}", kinematic_summary(&mech, &s));
+    say!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
     Ok(())
 }
 
@@ -476,8 +497,8 @@ fn run_loads(a: LoadsArgs) -> anyhow::Result<()> {
     write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
     save_mechanism(&a.input, &spec, a.force)?;
     let total: f64 = mech.links.iter().map(|l| l.mass).sum();
-    print!("{}", notes);
-    println!("{}: total moving mass {:.3} kg", mech.name, total);
+    say_raw!("{}", notes);
+    say!("{}: total moving mass {:.3} kg", mech.name, total);
     let (tmin, tmax) = s
         .drive_torque
         .iter()
@@ -485,16 +506,16 @@ fn run_loads(a: LoadsArgs) -> anyhow::Result<()> {
     let rms =
         (s.drive_torque.iter().map(|v| v * v).sum::<f64>() / s.drive_torque.len() as f64).sqrt();
     let pmax = s.drive_torque.iter().fold(0.0_f64, |m, v| m.max((v * mech.driver.omega).abs()));
-    println!("  drive torque {tmin:.3} … {tmax:.3} N m (RMS {rms:.3}); peak |power| {pmax:.3} W");
-    println!("  peak joint reaction [N]:");
+    say!("  drive torque {tmin:.3} … {tmax:.3} N m (RMS {rms:.3}); peak |power| {pmax:.3} W");
+    say!("  peak joint reaction [N]:");
     for (j, jt) in mech.joints.iter().enumerate() {
         let peak =
             s.reactions.iter().filter_map(|r| r.get(j)).fold(0.0_f64, |m, f| m.max(f.norm()));
-        println!("    {:<6} {peak:9.2}", jt.name);
+        say!("    {:<6} {peak:9.2}", jt.name);
     }
     let worst = s.power_residual.iter().fold(0.0_f64, |m, v| m.max(*v));
-    println!("  power balance: largest relative residual {worst:.2e}");
-    println!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
+    say!("  power balance: largest relative residual {worst:.2e}");
+    say!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
     Ok(())
 }
 

@@ -13,6 +13,14 @@ use exodyn_report::{Provenance, write_atomic};
 
 use crate::exit::UsageError;
 
+/// `println!` that returns an error instead of panicking when stdout is closed (e.g. `| head`).
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($t)*)?;
+    }};
+}
+
 /// Arguments of `exodyn linkage synth`.
 #[derive(clap::Args)]
 pub struct SynthArgs {
@@ -213,20 +221,20 @@ pub fn run(a: SynthArgs) -> anyhow::Result<()> {
         write_atomic(p, spec.to_toml().as_bytes(), a.force)?;
     }
     let deg = f64::to_degrees;
-    println!(
+    say!(
         "target: {} points, scale {scale:.4} (stroke {:.1} × {:.1} mm)",
         raw.len(),
         stroke(&target.path).0 * 1e3,
         stroke(&target.path).1 * 1e3
     );
     if let Some(n) = r.nominal {
-        println!(
+        say!(
             "nominal seed 003 leg: path error {:.2} mm, range error {:.2}°",
             n.path_rmse * 1e3,
             deg(n.range_error)
         );
     }
-    println!(
+    say!(
         "fitted: path error {:.2} mm, range error {:.2}°; hip {:.1}…{:.1}°, knee {:.1}…{:.1}°; smallest transmission |sin| {:.3}; {} evaluations",
         r.fitted.path_rmse * 1e3,
         deg(r.fitted.range_error),
@@ -237,11 +245,11 @@ pub fn run(a: SynthArgs) -> anyhow::Result<()> {
         r.fitted.min_sine,
         r.evaluations
     );
-    println!("  parameter   nominal [mm]  fitted [mm]");
+    say!("  parameter   nominal [mm]  fitted [mm]");
     for (i, name) in LegGeometry::LENGTH_NAMES.iter().enumerate() {
-        println!("  {name:<10} {:>12.1} {:>12.1}", nom[i] * 1e3, fit[i] * 1e3);
+        say!("  {name:<10} {:>12.1} {:>12.1}", nom[i] * 1e3, fit[i] * 1e3);
     }
-    println!("wrote {}", a.output.display());
+    say!("wrote {}", a.output.display());
     Ok(())
 }
 
