@@ -14,6 +14,22 @@ use exodyn_report::{Provenance, write_atomic};
 
 use crate::exit::UsageError;
 
+/// `println!` that returns an error instead of panicking when stdout is closed (e.g. `| head`).
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($t)*)?;
+    }};
+}
+
+/// `print!` with the same error handling as `say!`.
+macro_rules! say_raw {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout(), $($t)*)?;
+    }};
+}
+
 /// Arguments of `exodyn linkage`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -80,6 +96,10 @@ pub struct Input {
 pub struct SolveArgs {
     #[command(flatten)]
     pub input: Input,
+    /// Also write point velocities and accelerations (`<point>_vx`, `_vy` [m/s], `_ax`, `_ay`
+    /// [m/s²]) and angle rates (`<angle>_rate` [rad/s]).
+    #[arg(long)]
+    pub derivatives: bool,
     /// Output CSV (a JSON provenance sidecar `<file>.json` is written beside it).
     #[arg(short, long)]
     pub output: PathBuf,
@@ -262,12 +282,17 @@ fn run_simulate(a: SimulateArgs) -> anyhow::Result<()> {
     write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
     let last = states.last().copied();
     if let Some(l) = last {
-        println!(
+        say!(
             "{}: drive torque {torque} N m, {} RK4 steps of {} s: crank angle {:.4} rad, rate {:.4} rad/s at t = {:.3} s",
-            mech.name, steps, a.dt, l.phi, l.rate, l.t
+            mech.name,
+            steps,
+            a.dt,
+            l.phi,
+            l.rate,
+            l.t
         );
     }
-    println!("wrote {} ({} rows)", a.output.display(), states.len());
+    say!("wrote {} ({} rows)", a.output.display(), states.len());
     Ok(())
 }
 
@@ -284,6 +309,14 @@ fn run_solve(a: SolveArgs) -> anyhow::Result<()> {
     for ang in &mech.angles {
         text.push_str(&format!(",{}", ang.name));
     }
+    if a.derivatives {
+        for p in &mech.points {
+            text.push_str(&format!(",{0}_vx,{0}_vy,{0}_ax,{0}_ay", p.name));
+        }
+        for ang in &mech.angles {
+            text.push_str(&format!(",{}_rate", ang.name));
+        }
+    }
     text.push('\n');
     for k in 0..s.crank_angle.len() {
         text.push_str(&format!("{},{}", s.crank_angle[k], s.time[k]));
@@ -293,14 +326,28 @@ fn run_solve(a: SolveArgs) -> anyhow::Result<()> {
         for v in &s.angles[k] {
             text.push_str(&format!(",{v}"));
         }
+        if a.derivatives {
+            for (v, acc) in s.point_velocities[k].iter().zip(&s.point_accelerations[k]) {
+                text.push_str(&format!(",{},{},{},{}", v.x, v.y, acc.x, acc.y));
+            }
+            for r in &s.angle_rates[k] {
+                text.push_str(&format!(",{r}"));
+            }
+        }
         text.push('\n');
     }
-    let p = base_provenance(&mech, a.input.steps);
+    let mut p = base_provenance(&mech, a.input.steps);
+    if a.derivatives {
+        p = p
+            .unit("<point>_vx, <point>_vy", "m/s")
+            .unit("<point>_ax, <point>_ay", "m/s^2")
+            .unit("<angle>_rate", "rad/s");
+    }
     let p = Provenance { inputs: prov.inputs, ..p };
     write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
     save_mechanism(&a.input, &spec, a.force)?;
-    print!("{}", kinematic_summary(&mech, &s));
-    println!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
+    say_raw!("{}", kinematic_summary(&mech, &s));
+    say!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
     Ok(())
 }
 
@@ -450,8 +497,8 @@ fn run_loads(a: LoadsArgs) -> anyhow::Result<()> {
     write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
     save_mechanism(&a.input, &spec, a.force)?;
     let total: f64 = mech.links.iter().map(|l| l.mass).sum();
-    print!("{}", notes);
-    println!("{}: total moving mass {:.3} kg", mech.name, total);
+    say_raw!("{}", notes);
+    say!("{}: total moving mass {:.3} kg", mech.name, total);
     let (tmin, tmax) = s
         .drive_torque
         .iter()
@@ -459,16 +506,16 @@ fn run_loads(a: LoadsArgs) -> anyhow::Result<()> {
     let rms =
         (s.drive_torque.iter().map(|v| v * v).sum::<f64>() / s.drive_torque.len() as f64).sqrt();
     let pmax = s.drive_torque.iter().fold(0.0_f64, |m, v| m.max((v * mech.driver.omega).abs()));
-    println!("  drive torque {tmin:.3} … {tmax:.3} N m (RMS {rms:.3}); peak |power| {pmax:.3} W");
-    println!("  peak joint reaction [N]:");
+    say!("  drive torque {tmin:.3} … {tmax:.3} N m (RMS {rms:.3}); peak |power| {pmax:.3} W");
+    say!("  peak joint reaction [N]:");
     for (j, jt) in mech.joints.iter().enumerate() {
         let peak =
             s.reactions.iter().filter_map(|r| r.get(j)).fold(0.0_f64, |m, f| m.max(f.norm()));
-        println!("    {:<6} {peak:9.2}", jt.name);
+        say!("    {:<6} {peak:9.2}", jt.name);
     }
     let worst = s.power_residual.iter().fold(0.0_f64, |m, v| m.max(*v));
-    println!("  power balance: largest relative residual {worst:.2e}");
-    println!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
+    say!("  power balance: largest relative residual {worst:.2e}");
+    say!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
     Ok(())
 }
 
@@ -484,6 +531,7 @@ pub fn demo(dir: &Path) -> anyhow::Result<String> {
     };
     run_solve(SolveArgs {
         input: input.clone(),
+        derivatives: true,
         output: dir.join("linkage_leg.csv"),
         force: true,
     })?;
