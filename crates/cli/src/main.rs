@@ -24,6 +24,10 @@ enum Command {
     Gait(commands::gait::Args),
     /// End-to-end gait analysis: events, spatio-temporal, sagittal angles, moments, powers, cycles.
     Analyze(commands::analyze::Args),
+    /// Rigid-body dynamics on a CSV of states: rnea, crba, aba, bias, fk, energy.
+    Dyn(commands::r#dyn::Args),
+    /// Time RNEA, CRBA and ABA on the sample models (median ns per call).
+    Bench(commands::bench::Args),
 }
 
 fn main() {
@@ -32,6 +36,8 @@ fn main() {
         Command::Demo(a) => commands::demo::run(a),
         Command::Gait(a) => commands::gait::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
+        Command::Dyn(a) => commands::r#dyn::run(a),
+        Command::Bench(a) => commands::bench::run(a),
     };
     std::process::exit(exit::code(result));
 }
