@@ -8,9 +8,11 @@
 
 pub mod cardan;
 pub mod error;
+pub mod ik;
 pub mod joint_centres;
 pub mod load_matching;
 pub mod newton_euler;
+pub mod presets;
 pub mod sagittal;
 pub mod segment_frame;
 pub mod segment_kinematics;
