@@ -7,10 +7,12 @@
 //! [`newton_euler::JointLoad::moment_in`].
 
 pub mod cardan;
+pub mod configuration_rates;
 pub mod error;
 pub mod ik;
 pub mod joint_centres;
 pub mod load_matching;
+pub mod model_dynamics;
 pub mod newton_euler;
 pub mod presets;
 pub mod sagittal;

@@ -4,15 +4,12 @@
 //! frame from a neutral pose, must give the motion back: every joint rotation within 0.1°,
 //! the pelvis position within 0.1 mm, marker RMS below 1 µm.
 
-use exodyn_kinetics::cardan::{Sequence, compose};
+mod common;
+
 use exodyn_kinetics::ik::{IkOptions, MarkerIk};
 use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
 use exodyn_model::{JointModel, Rot3};
 use nalgebra::Vector3;
-
-fn quat(m: nalgebra::Matrix3<f64>) -> [f64; 4] {
-    Rot3::from_matrix_unchecked(m).to_quaternion()
-}
 
 #[test]
 fn ik_recovers_a_known_motion_within_a_tenth_of_a_degree() {
@@ -22,43 +19,11 @@ fn ik_recovers_a_known_motion_within_a_tenth_of_a_degree() {
     let mut ik = MarkerIk::new(&model, &names, &weights).unwrap();
     let rate = 100.0;
     let n = 60;
-    let w = std::f64::consts::TAU / 1.1;
     let joint = |name: &str| {
         let id = model.joint_id(name).unwrap();
         model.joints()[id.0].clone()
     };
-    // The known motion.
-    let motion: Vec<Vec<f64>> = (0..n)
-        .map(|k| {
-            let t = k as f64 / rate;
-            let mut q = model.neutral_q();
-            let pelvis = joint("pelvis");
-            let o = pelvis.q_offset;
-            q[o..o + 3].copy_from_slice(&[
-                1.2 * t,
-                0.95 + 0.02 * (2.0 * w * t).sin(),
-                0.01 * (w * t).sin(),
-            ]);
-            q[o + 3..o + 7].copy_from_slice(&quat(compose(
-                Sequence::ZXY,
-                [0.1 + 0.05 * (w * t).sin(), 0.05 * (w * t).cos(), 0.08 * (w * t).sin()],
-            )));
-            for (side, phase) in [("r", 0.0), ("l", std::f64::consts::PI)] {
-                let s = (w * t + phase).sin();
-                let c = (w * t + phase).cos();
-                let hip = joint(&format!("hip_{side}"));
-                q[hip.q_offset..hip.q_offset + 4].copy_from_slice(&quat(compose(
-                    Sequence::ZXY,
-                    [0.3 * s + 0.1, 0.08 * c, 0.1 * s],
-                )));
-                q[joint(&format!("knee_{side}")).q_offset] = 0.6 + 0.5 * c;
-                let ankle = joint(&format!("ankle_{side}"));
-                q[ankle.q_offset] = 0.2 * s;
-                q[ankle.q_offset + 1] = 0.1 * c;
-            }
-            q
-        })
-        .collect();
+    let motion: Vec<Vec<f64>> = (0..n).map(|k| common::known_q(&model, k as f64 / rate)).collect();
     // Its markers.
     let mut targets = vec![Vector3::zeros(); names.len()];
     let mut q = model.neutral_q();
