@@ -18,5 +18,6 @@ pub mod presets;
 pub mod sagittal;
 pub mod segment_frame;
 pub mod segment_kinematics;
+pub mod synthetic;
 
 pub use error::KineticsError;

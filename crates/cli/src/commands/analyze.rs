@@ -370,7 +370,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         output: args.output.join("gait.json"),
         force: args.force,
     };
-    let (report, opts, prov) = gait::analyze(&gargs)?;
+    let (report, opts, prov, trial) = gait::analyze(&gargs)?;
     let prov = prov
         .setting("model", "sagittal leg model (Winter-like): pelvis, thigh, shank, foot")
         .setting("segment_parameters", "Dempster via Winter (2009) Table 4.1, lengths measured on the trial")
@@ -392,7 +392,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut messages: Vec<String> = report.warnings.clone();
 
     // 2. Kinematics (and kinetics) of each leg.
-    let trial = gait::read_any_trial(&args.trial)?;
     let n = trial.markers.n_frames;
     let rate = trial.rate_hz;
     let t0 = exodyn_mocap::io::frame_time(&trial, 0);
@@ -635,4 +634,88 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     println!("wrote {} in {}", written.join(", "), args.output.display());
     Ok(())
+}
+
+/// `exodyn demo` part: the project's synthetic trial (closed-form walk of the 3-D lower body)
+/// analysed back: markers by forward kinematics at 100 Hz, IK, manifold differences, inverse
+/// dynamics with an engine-consistent ground reaction on the right foot. Writes
+/// `gait_synthetic_id.sto` (OpenSim column names `<dof>_moment` / `<dof>_force`).
+pub fn demo_part(dir: &Path) -> anyhow::Result<String> {
+    use exodyn_kinetics::configuration_rates::configuration_rates;
+    use exodyn_kinetics::ik::{IkOptions, MarkerIk};
+    use exodyn_kinetics::model_dynamics::{ModelInverseDynamics, consistent_load};
+    use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
+    use exodyn_kinetics::synthetic::walk_configuration;
+    let model = lower_body_3d().compile()?;
+    let names = lower_body_3d_markers();
+    let mut ik = MarkerIk::new(&model, &names, &vec![1.0; names.len()])?;
+    let mut id = ModelInverseDynamics::new(&model);
+    let foot = model.segment_id("foot_r").context("preset has foot_r")?;
+    let (rate, n) = (100.0, 110);
+    let dt = 1.0 / rate;
+    let mut q = model.neutral_q();
+    let mut targets = vec![Vector3::zeros(); names.len()];
+    let mut q_ik = Vec::with_capacity(n + 2);
+    let mut worst_rms = 0.0f64;
+    for k in 0..n + 2 {
+        ik.marker_positions(&model, &walk_configuration(&model, k as f64 * dt)?, &mut targets)?;
+        worst_rms = worst_rms.max(ik.solve(&model, &mut q, &targets, &IkOptions::default())?.rms);
+        q_ik.push(q.clone());
+    }
+    let nv = model.nv();
+    let (mut v, mut a, mut vr, mut ar) =
+        (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+    let cols: Vec<String> = model
+        .dof_names()
+        .iter()
+        .enumerate()
+        .map(|(i, d)| if i < 3 { format!("{d}_force") } else { format!("{d}_moment") })
+        .collect();
+    let mut table = exodyn_mocap::Table::new("Inverse Dynamics", cols, false);
+    let (mut se, mut sr) = (vec![0.0; nv], vec![0.0; nv]);
+    for k in 1..=n {
+        let t = k as f64 * dt;
+        let h = 1e-4;
+        configuration_rates(
+            &model,
+            &walk_configuration(&model, t - h)?,
+            &walk_configuration(&model, t)?,
+            &walk_configuration(&model, t + h)?,
+            h,
+            &mut vr,
+            &mut ar,
+        )?;
+        let q0 = walk_configuration(&model, t)?;
+        let grf = consistent_load(
+            &model,
+            &mut id,
+            &q0,
+            &vr,
+            &ar,
+            foot,
+            Vector3::new(1.2 * t + 0.05, 0.0, 0.09),
+        )?;
+        let tau_ref = id.solve(&model, &q0, &vr, &ar, &[grf])?.to_vec();
+        configuration_rates(&model, &q_ik[k - 1], &q_ik[k], &q_ik[k + 1], dt, &mut v, &mut a)?;
+        let tau = id.solve(&model, &q_ik[k], &v, &a, &[grf])?.to_vec();
+        for d in 6..nv {
+            se[d] += (tau[d] - tau_ref[d]).powi(2);
+            sr[d] += tau_ref[d].powi(2);
+        }
+        table.push_row(t, &tau)?;
+    }
+    let worst = (6..nv).map(|d| (se[d] / sr[d]).sqrt()).fold(0.0f64, f64::max);
+    let prov = Provenance::for_this_run()
+        .unit("moments", "N m")
+        .unit("forces", "N")
+        .setting("model", "lower_body_3d preset (engine sample + Plug-in-Gait-like markers)")
+        .setting("trial", "synthetic closed-form walk, 100 Hz, ground reaction made consistent on the right foot")
+        .convention("generalized forces along each DOF (engine convention); the first six are the floating-base residuals");
+    let path = dir.join("gait_synthetic_id.sto");
+    write_atomic(&path, exodyn_mocap::write_sto(&table, &prov.sto_lines())?.as_bytes(), true)?;
+    Ok(format!(
+        "synthetic 3-D lower-body walk, {n} frames at 100 Hz: IK marker RMS <= {worst_rms:.1e} m; joint moments vs the exact ones: worst RMS error {:.3} % (target 0.5 %); wrote {}",
+        100.0 * worst,
+        path.display()
+    ))
 }

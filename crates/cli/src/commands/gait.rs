@@ -110,7 +110,9 @@ fn axis_index(text: &str) -> anyhow::Result<usize> {
 }
 
 /// Runs the analysis; shared with `exodyn analyze`.
-pub fn analyze(args: &Args) -> anyhow::Result<(GaitReport, GaitOptions, Provenance)> {
+pub fn analyze(
+    args: &Args,
+) -> anyhow::Result<(GaitReport, GaitOptions, Provenance, exodyn_mocap::Trial)> {
     for (name, v) in [("--heel", &args.heel), ("--toe", &args.toe)] {
         if let Some(v) = v
             && v.len() != 2
@@ -180,7 +182,7 @@ pub fn analyze(args: &Args) -> anyhow::Result<(GaitReport, GaitOptions, Provenan
     if let Some(g) = &args.grf {
         prov.add_input(g)?;
     }
-    Ok((report, opts, prov))
+    Ok((report, opts, prov, trial))
 }
 
 fn csv_rows(report: &GaitReport) -> String {
@@ -243,7 +245,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             UsageError(format!("-o {}: give a .json or .csv file", args.output.display())).into()
         );
     }
-    let (report, _opts, prov) = analyze(&args)?;
+    let (report, _opts, prov, _trial) = analyze(&args)?;
     if ext == "json" {
         let doc = serde_json::json!({ "provenance": prov, "gait": report });
         write_atomic(&args.output, serde_json::to_string_pretty(&doc)?.as_bytes(), args.force)?;
