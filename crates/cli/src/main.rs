@@ -24,6 +24,8 @@ enum Command {
     Gait(commands::gait::Args),
     /// End-to-end gait analysis: events, spatio-temporal, sagittal angles, moments, powers, cycles.
     Analyze(commands::analyze::Args),
+    /// Least-squares inverse kinematics of a marker trial over a model preset.
+    Ik(commands::ik::Args),
     /// Rigid-body dynamics on a CSV of states: rnea, crba, aba, bias, fk, energy.
     Dyn(commands::r#dyn::Args),
     /// Time RNEA, CRBA and ABA on the sample models (median ns per call).
@@ -36,6 +38,7 @@ fn main() {
         Command::Demo(a) => commands::demo::run(a),
         Command::Gait(a) => commands::gait::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
+        Command::Ik(a) => commands::ik::run(a),
         Command::Dyn(a) => commands::r#dyn::run(a),
         Command::Bench(a) => commands::bench::run(a),
     };

@@ -5,3 +5,4 @@ pub mod bench;
 pub mod demo;
 pub mod r#dyn;
 pub mod gait;
+pub mod ik;
