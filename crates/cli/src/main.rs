@@ -48,6 +48,12 @@ enum Command {
     Optimize(commands::optimize::Args),
     /// Planar linkages: solve positions and angles, loads (joint reactions, drive torque), synthesis.
     Linkage(commands::linkage::Args),
+    /// Least-squares inverse kinematics of a marker trial over a model preset.
+    Ik(commands::ik::Args),
+    /// Rigid-body dynamics on a CSV of states: rnea, crba, aba, bias, fk, energy.
+    Dyn(commands::r#dyn::Args),
+    /// Time RNEA, CRBA and ABA on the sample models (median ns per call).
+    Bench(commands::bench::Args),
 }
 
 fn main() {
@@ -68,6 +74,11 @@ fn main() {
         Command::Rsm(a) => commands::rsm::run(a),
         Command::Optimize(a) => commands::optimize::run(a),
         Command::Linkage(a) => commands::linkage::run(a),
+        Command::Gait(a) => commands::gait::run(a),
+        Command::Analyze(a) => commands::analyze::run(a),
+        Command::Ik(a) => commands::ik::run(a),
+        Command::Dyn(a) => commands::r#dyn::run(a),
+        Command::Bench(a) => commands::bench::run(a),
     };
     std::process::exit(exit::code(result));
 }

@@ -24,6 +24,8 @@ const PARTS: &[Part] = &[
     ("signal processing and motion files", super::demo_signal::run),
     ("C3D and force plates", super::demo_c3d::run),
 ];
+const PARTS: &[Part] =
+    &[("dynamics", super::r#dyn::demo_part), ("gait", super::analyze::demo_part)];
 
 /// Runs every part; stops at the first failure.
 pub fn run(args: Args) -> anyhow::Result<()> {

@@ -18,3 +18,8 @@ pub mod linkage_synth;
 pub mod model;
 pub mod optimize;
 pub mod rsm;
+pub mod bench;
+pub mod demo;
+pub mod r#dyn;
+pub mod gait;
+pub mod ik;
