@@ -7,7 +7,9 @@
 //! [`newton_euler::JointLoad::moment_in`].
 
 pub mod cardan;
+pub mod coordinate_id;
 pub mod error;
+pub mod external_loads;
 pub mod joint_centres;
 pub mod load_matching;
 pub mod newton_euler;

@@ -132,13 +132,16 @@ fn winter_moments_from_raw_markers() {
     let dt = 1.0 / rate;
     let mut filter = ZeroLag::lowpass(4, 6.0, rate).unwrap();
     // Filtered marker trajectories [m], columns 2..18 of A1.
-    let mut cols: Vec<Vec<f64>> = (2..18).map(|c| a1.iter().map(|r| r[c] / 100.0).collect()).collect();
+    let mut cols: Vec<Vec<f64>> =
+        (2..18).map(|c| a1.iter().map(|r| r[c] / 100.0).collect()).collect();
     for c in cols.iter_mut() {
         filter.filter_in_place(c).unwrap();
     }
     let marker = |f: usize, col: usize| Vector3::new(cols[col - 2][f], cols[col - 1][f], 0.0);
     // hip 4, knee 6, ankle 10, metatarsal 14
-    let len = |p: usize, d: usize| (0..n).map(|f| (marker(f, p) - marker(f, d)).norm()).sum::<f64>() / n as f64;
+    let len = |p: usize, d: usize| {
+        (0..n).map(|f| (marker(f, p) - marker(f, d)).norm()).sum::<f64>() / n as f64
+    };
     let subject = Subject::new(MASS, 1.0)
         .unwrap()
         .with_length("Foot", len(10, 14))
@@ -152,7 +155,8 @@ fn winter_moments_from_raw_markers() {
     for (name, p, d) in chain {
         let b = subject.scale(BspTable::DempsterWinter, name).unwrap();
         let frac = b.com_from_proximal / b.length;
-        let com: Vec<_> = (0..n).map(|f| marker(f, p) + frac * (marker(f, d) - marker(f, p))).collect();
+        let com: Vec<_> =
+            (0..n).map(|f| marker(f, p) + frac * (marker(f, d) - marker(f, p))).collect();
         let rot: Vec<_> = (0..n)
             .map(|f| {
                 let v = marker(f, d) - marker(f, p);
