@@ -34,6 +34,7 @@
 pub mod anthropometry;
 mod compile;
 mod error;
+pub mod format;
 mod function;
 mod joint;
 mod model;
@@ -42,6 +43,7 @@ pub mod samples;
 mod spec;
 
 pub use error::ModelError;
+pub use format::{LoadError, ModelFile, load};
 pub use function::{AxisFunction, NaturalCubicSpline, PiecewiseLinear, SimmSpline};
 pub use joint::{CustomJoint, JointKind, TransformAxis};
 pub use model::{
