@@ -22,6 +22,8 @@ enum Command {
     Demo(commands::demo::Args),
     /// Inspect a model: `exodyn model show FILE`.
     Model(commands::model::Args),
+    /// Inverse dynamics of an OpenSim model on a coordinates file (OpenSim's ID tool, faster).
+    Id(commands::id::Args),
 }
 
 fn main() {
@@ -29,6 +31,7 @@ fn main() {
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
         Command::Model(a) => commands::model::run(a),
+        Command::Id(a) => commands::id::run(a),
     };
     std::process::exit(exit::code(result));
 }
