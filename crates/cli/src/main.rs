@@ -50,13 +50,12 @@ enum Command {
     Linkage(commands::linkage::Args),
     /// Least-squares inverse kinematics of a marker trial over a model preset.
     Ik(commands::ik::Args),
-    /// Rigid-body dynamics on a CSV of states: rnea, crba, aba, bias, fk, energy.
-    Dyn(commands::r#dyn::Args),
-    /// Time RNEA, CRBA and ABA on the sample models (median ns per call).
-    Bench(commands::bench::Args),
+    /// Inverse dynamics of an OpenSim model on a coordinates file (OpenSim's ID tool, faster).
+    Id(commands::id::Args),
 }
 
 fn main() {
+    restore_default_sigpipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
@@ -74,11 +73,18 @@ fn main() {
         Command::Rsm(a) => commands::rsm::run(a),
         Command::Optimize(a) => commands::optimize::run(a),
         Command::Linkage(a) => commands::linkage::run(a),
-        Command::Gait(a) => commands::gait::run(a),
-        Command::Analyze(a) => commands::analyze::run(a),
         Command::Ik(a) => commands::ik::run(a),
-        Command::Dyn(a) => commands::r#dyn::run(a),
-        Command::Bench(a) => commands::bench::run(a),
+        Command::Id(a) => commands::id::run(a),
     };
     std::process::exit(exit::code(result));
+}
+
+/// Rust ignores SIGPIPE, so `println!` into a closed pipe (`exodyn ... | head`) would panic.
+/// Restore the default action: the process ends quietly, as other command-line tools do.
+fn restore_default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called once at start-up, before any thread exists; SIG_DFL is a valid handler.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
 }

@@ -8,7 +8,9 @@
 
 pub mod cardan;
 pub mod configuration_rates;
+pub mod coordinate_id;
 pub mod error;
+pub mod external_loads;
 pub mod ik;
 pub mod joint_centres;
 pub mod load_matching;

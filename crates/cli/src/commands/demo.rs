@@ -18,14 +18,12 @@ type Part = (&'static str, fn(&Path) -> anyhow::Result<String>);
 const PARTS: &[Part] = &[
     ("dynamics", super::r#dyn::demo_part),
     ("signal processing and motion files", super::demo_signal::run),
+    ("C3D and force plates", super::demo_c3d::run),
+    ("gait", super::analyze::demo_part),
     ("anfis", super::anfis::demo),
     ("optimisation", optimisation),
     ("linkage", crate::commands::linkage::demo),
-    ("signal processing and motion files", super::demo_signal::run),
-    ("C3D and force plates", super::demo_c3d::run),
 ];
-const PARTS: &[Part] =
-    &[("dynamics", super::r#dyn::demo_part), ("gait", super::analyze::demo_part)];
 
 /// Runs every part; stops at the first failure.
 pub fn run(args: Args) -> anyhow::Result<()> {

@@ -51,6 +51,9 @@ pub enum LoadError {
         /// What is wrong and what to do.
         message: String,
     },
+    /// An OpenSim model was rejected (the error names the element and line).
+    #[error(transparent)]
+    Osim(#[from] crate::osim::OsimError),
     /// The file parsed, but the model it describes is invalid.
     #[error("{path}: {source}")]
     Model {
@@ -61,7 +64,7 @@ pub enum LoadError {
     },
 }
 
-/// Reads a model file, choosing the reader by extension (`.toml`, `.urdf`). The model is
+/// Reads a model file, choosing the reader by extension (`.toml`, `.urdf`, `.osim`). The model is
 /// validated (compiled once) before it is returned.
 pub fn load(path: &Path) -> Result<ModelFile, LoadError> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
@@ -70,6 +73,32 @@ pub fn load(path: &Path) -> Result<ModelFile, LoadError> {
     let file = match ext.as_str() {
         "toml" => toml::parse(&text, path)?,
         "urdf" | "xml" => urdf::parse(&text, path)?,
+        "osim" => {
+            let m = crate::osim::parse(&text, &path.display().to_string())?;
+            let mut notes = Vec::new();
+            let count = |t| m.coordinates.iter().filter(|c| c.motion == t).count();
+            use crate::osim::MotionType as T;
+            notes.push(format!(
+                "OpenSim {} model: {} coordinates ({} rotational, {} translational, {} coupled), in OpenSim's order: {}",
+                m.version,
+                m.coordinates.len(),
+                count(T::Rotational),
+                count(T::Translational),
+                count(T::Coupled),
+                m.coordinates.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+            ));
+            let locked: Vec<&str> =
+                m.coordinates.iter().filter(|c| c.locked).map(|c| c.name.as_str()).collect();
+            if !locked.is_empty() {
+                notes.push(format!(
+                    "locked coordinates (kept free by exodyn): {}",
+                    locked.join(", ")
+                ));
+            }
+            notes.extend(m.skipped_note());
+            notes.extend(m.notes.iter().cloned());
+            ModelFile { spec: m.spec, notes }
+        }
         _ => return Err(LoadError::UnknownFormat { path: path.to_path_buf() }),
     };
     file.spec.compile().map_err(|source| LoadError::Model { path: path.to_path_buf(), source })?;
