@@ -56,3 +56,38 @@ fn model_show_rejects_bad_files_with_exit_1_and_usage_with_exit_2() {
     assert_eq!(code, 2);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn dyn_rnea_reads_a_toml_model_file() {
+    // The double pendulum held horizontal (q1 = π/2, q2 = 0) at rest: the joints carry the
+    // gravity moments of the two 1 kg rods, τ1 = m g (0.5 + 1.5), τ2 = m g 0.5.
+    let dir = std::env::temp_dir().join(format!("exodyn-cli-dynfile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let input = dir.join("states.csv");
+    std::fs::write(
+        &input,
+        "q:shoulder,q:elbow,v:shoulder,v:elbow,a:shoulder,a:elbow\n1.5707963267948966,0,0,0,0,0\n",
+    )
+    .unwrap();
+    let output = dir.join("tau.csv");
+    let (code, _, err) = exodyn(&[
+        "dyn",
+        "rnea",
+        "--model",
+        "examples/models/double_pendulum.toml",
+        "--input",
+        input.to_str().unwrap(),
+        "--output",
+        output.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&output).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<f64> = lines.next().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    let col = |n: &str| row[header.iter().position(|h| *h == n).unwrap()];
+    let g = 9.80665;
+    assert!((col("tau:shoulder") - 2.0 * g).abs() < 1e-9, "{text}");
+    assert!((col("tau:elbow") - 0.5 * g).abs() < 1e-9, "{text}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -75,26 +75,9 @@ pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
 }
 
 /// Loads a model given on the command line: `sample:<name>` for a built-in sample, otherwise
-/// a model file (TOML or URDF, read by the model crate's file loader).
+/// a model file (TOML, URDF or .osim), through the one loader of `exodyn model`.
 pub fn load_model(arg: &str) -> anyhow::Result<Model> {
-    if let Some(name) = arg.strip_prefix("sample:") {
-        return samples::by_name(name).with_context(|| {
-            format!("unknown sample model `{name}` (known: {})", samples::NAMES.join(", "))
-        });
-    }
-    load_model_file(Path::new(arg))
-}
-
-/// The file loader plugs in here (`exodyn_model::load`, from the model-file work).
-fn load_model_file(path: &Path) -> anyhow::Result<Model> {
-    if !path.exists() {
-        bail!("{}: model file not found (hint: give a path, or sample:<name>)", path.display());
-    }
-    bail!(
-        "{}: reading model files is not available in this build yet (hint: use sample:<name>; known: {})",
-        path.display(),
-        samples::NAMES.join(", ")
-    )
+    Ok(super::model::load_model(arg)?.model)
 }
 
 /// A states table read from CSV: the header and the numeric rows (with their file line).
