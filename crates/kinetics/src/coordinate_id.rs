@@ -20,7 +20,7 @@ use exodyn_dynamics::{DynamicsError, Workspace, fk_positions, rnea, segment_pose
 use exodyn_mocap::Table;
 use exodyn_model::osim::{MotionType, OsimModel};
 use exodyn_model::{Model, Pose, SegmentId};
-use exodyn_signal::{GcvSpline, SignalError, ZeroLag, opensim_lowpass_iir};
+use exodyn_signal::{GcvBasis, GcvSpline, SignalError, ZeroLag, opensim_lowpass_iir};
 use exodyn_spatial::{Force, Vec3};
 
 /// How q̇ and q̈ are obtained (see the module docs).
@@ -391,6 +391,8 @@ fn opensim_kinematics(
             }
         }
     }
+    // one factorisation of the spline system serves every coordinate (same time stamps)
+    let basis = GcvBasis::new(3, &grid).map_err(sig("coordinate time stamps"))?;
     let splines: Vec<Series> = osim
         .coordinates
         .iter()
@@ -399,9 +401,7 @@ fn opensim_kinematics(
             Some(d) => {
                 let r = to_rad(c);
                 let y: Vec<f64> = d.iter().map(|v| v * r).collect();
-                GcvSpline::interpolating(3, &grid, &y)
-                    .map(Series::Spline)
-                    .map_err(sig(format!("coordinate `{}`", c.name)))
+                basis.fit(&y).map(Series::Spline).map_err(sig(format!("coordinate `{}`", c.name)))
             }
             None => Ok(Series::Constant(c.default_value)),
         })
@@ -530,7 +530,13 @@ fn prepare_load(
     };
     match settings.mode {
         DerivativeMode::OpenSimCompat => {
-            // ExternalForce: constant (1 row), piecewise linear (2–3 rows), cubic GCV spline
+            // ExternalForce: constant (1 row), piecewise linear (2–3 rows), cubic GCV spline;
+            // the spline system depends on the time stamps only: factorised once per force
+            let basis = if t.len() >= 4 {
+                Some(GcvBasis::new(2, t).map_err(sig(what("time stamps")))?)
+            } else {
+                None
+            };
             let series = |cols: [usize; 3], part: &str| -> Result<[Series; 3], CoordinateIdError> {
                 let mk = |j: usize| -> Result<Series, CoordinateIdError> {
                     let y = col(j);
@@ -542,9 +548,14 @@ fn prepare_load(
                             dt: (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64,
                             y,
                         }),
-                        _ => GcvSpline::interpolating(2, t, &y)
-                            .map(Series::Spline)
-                            .map_err(sig(what(part))),
+                        _ => match &basis {
+                            Some(b) => b.fit(&y).map(Series::Spline).map_err(sig(what(part))),
+                            None => Err(sig(what(part))(SignalError::TooShort {
+                                what: "GCV spline",
+                                len: y.len(),
+                                min: 4,
+                            })),
+                        },
                     }
                 };
                 Ok([mk(cols[0])?, mk(cols[1])?, mk(cols[2])?])

@@ -24,14 +24,20 @@ pub struct GcvSpline {
     c: Vec<f64>,
 }
 
-impl GcvSpline {
-    /// Fits the spline (half order `m` in 1..=4: linear, cubic, quintic, heptic) through at
-    /// least `2m` points with strictly increasing, finite `x` and finite `y`.
-    pub fn interpolating(m: usize, x: &[f64], y: &[f64]) -> Result<GcvSpline> {
+/// The factorised spline system `(B + p W⁻¹E)` of one knot sequence (it does not depend on the
+/// data), to fit many columns sampled at the same times with one factorisation each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GcvBasis {
+    m: usize,
+    x: Vec<f64>,
+    lu: Vec<f64>,
+}
+
+impl GcvBasis {
+    /// Builds and factorises the system for half order `m` in 2..=4 (cubic, quintic, heptic) on
+    /// at least `2m` strictly increasing, finite knots.
+    pub fn new(m: usize, x: &[f64]) -> Result<GcvBasis> {
         let n = x.len();
-        if y.len() != n {
-            return Err(SignalError::LengthMismatch { what: "GCV spline", a: n, b: y.len() });
-        }
         if !(2..=4).contains(&m) {
             return Err(SignalError::BadParameter {
                 name: "GCV spline half order",
@@ -43,7 +49,6 @@ impl GcvSpline {
             return Err(SignalError::TooShort { what: "GCV spline", len: n, min: 2 * m });
         }
         crate::error::check_finite("GCV spline knots", x)?;
-        crate::error::check_finite("GCV spline values", y)?;
         if let Some(i) = x.windows(2).position(|w| w[1] <= w[0]) {
             return Err(SignalError::NotIncreasing { what: "GCV spline knots", index: i + 1 });
         }
@@ -70,10 +75,32 @@ impl GcvSpline {
             }
         }
         bandet(&mut bwe, m, n);
+        Ok(GcvBasis { m, x: x.to_vec(), lu: bwe })
+    }
+
+    /// The spline through `(x_i, y_i)` (`y` finite, as long as the knots).
+    pub fn fit(&self, y: &[f64]) -> Result<GcvSpline> {
+        let n = self.x.len();
+        if y.len() != n {
+            return Err(SignalError::LengthMismatch { what: "GCV spline", a: n, b: y.len() });
+        }
+        crate::error::check_finite("GCV spline values", y)?;
         let mut c = vec![0.0; n];
-        bansol(&bwe, y, &mut c, m, n);
+        bansol(&self.lu, y, &mut c, self.m, n);
         crate::error::check_finite("GCV spline coefficients (knots too close?)", &c)?;
-        Ok(GcvSpline { m, x: x.to_vec(), c })
+        Ok(GcvSpline { m: self.m, x: self.x.clone(), c })
+    }
+}
+
+impl GcvSpline {
+    /// Fits the spline (half order `m` in 2..=4: cubic, quintic, heptic) through at least `2m`
+    /// points with strictly increasing, finite `x` and finite `y` (see [`GcvBasis`] to fit
+    /// several columns on the same knots).
+    pub fn interpolating(m: usize, x: &[f64], y: &[f64]) -> Result<GcvSpline> {
+        if y.len() != x.len() {
+            return Err(SignalError::LengthMismatch { what: "GCV spline", a: x.len(), b: y.len() });
+        }
+        GcvBasis::new(m, x)?.fit(y)
     }
 
     /// Knots.
@@ -445,5 +472,11 @@ mod tests {
             GcvSpline::interpolating(2, &[0.0, 1.0, 2.0, 3.0], &[0.0, f64::NAN, 0.0, 0.0]).is_err()
         );
         assert!(GcvSpline::interpolating(5, &[0.0; 12], &[0.0; 12]).is_err());
+        // one factorisation, many columns: the same splines
+        let x: Vec<f64> = (0..12).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = x.iter().map(|t| t.cos()).collect();
+        let b = GcvBasis::new(3, &x).unwrap();
+        assert_eq!(b.fit(&y).unwrap(), GcvSpline::interpolating(3, &x, &y).unwrap());
+        assert!(b.fit(&y[..5]).is_err());
     }
 }

@@ -26,7 +26,7 @@ pub use derivative::{central_difference, second_difference};
 pub use error::{Result, SignalError};
 pub use filtfilt::{ZeroLag, double_pass_correction, filtfilt};
 pub use gap_fill::{DEFAULT_MAX_GAP, Gap, GapReport, fill_gaps};
-pub use gcv_spline::GcvSpline;
+pub use gcv_spline::{GcvBasis, GcvSpline};
 pub use metrics::{max_abs_deviation, pearson, rmse, rmse_2d};
 pub use opensim_iir::{opensim_filter_padded, opensim_lowpass_iir};
 pub use resample::{Interpolation, resample, resample_uniform};
