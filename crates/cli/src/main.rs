@@ -26,6 +26,8 @@ enum Command {
     Analyze(commands::analyze::Args),
     /// Least-squares inverse kinematics of a marker trial over a model preset.
     Ik(commands::ik::Args),
+    /// Model-based inverse dynamics of a trial: coordinates + ground reactions -> id.sto.
+    Id(commands::id::Args),
     /// Rigid-body dynamics on a CSV of states: rnea, crba, aba, bias, fk, energy.
     Dyn(commands::r#dyn::Args),
     /// Time RNEA, CRBA and ABA on the sample models (median ns per call).
@@ -39,6 +41,7 @@ fn main() {
         Command::Gait(a) => commands::gait::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
         Command::Ik(a) => commands::ik::run(a),
+        Command::Id(a) => commands::id::run(a),
         Command::Dyn(a) => commands::r#dyn::run(a),
         Command::Bench(a) => commands::bench::run(a),
     };

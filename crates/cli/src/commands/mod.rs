@@ -5,4 +5,5 @@ pub mod bench;
 pub mod demo;
 pub mod r#dyn;
 pub mod gait;
+pub mod id;
 pub mod ik;
