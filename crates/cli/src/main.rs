@@ -22,8 +22,18 @@ enum Command {
     Demo(commands::demo::Args),
     /// Inspect a model: `exodyn model show FILE`.
     Model(commands::model::Args),
-    /// Inverse dynamics of an OpenSim model on a coordinates file (OpenSim's ID tool, faster).
+    /// Gait events, cycles and spatio-temporal parameters of a trial.
+    Gait(commands::gait::Args),
+    /// End-to-end gait analysis: events, spatio-temporal, sagittal angles, moments, powers, cycles.
+    Analyze(commands::analyze::Args),
+    /// Least-squares inverse kinematics of a marker trial over a model preset.
+    Ik(commands::ik::Args),
+    /// Inverse dynamics on coordinates: OpenSim .osim + ExternalLoads (OpenSim's ID tool, faster) or a preset + GRF.
     Id(commands::id::Args),
+    /// Rigid-body dynamics on a CSV of states: rnea, crba, aba, bias, fk, energy.
+    Dyn(commands::r#dyn::Args),
+    /// Time RNEA, CRBA and ABA on the sample models (median ns per call).
+    Bench(commands::bench::Args),
 }
 
 fn main() {
@@ -31,7 +41,12 @@ fn main() {
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
         Command::Model(a) => commands::model::run(a),
+        Command::Gait(a) => commands::gait::run(a),
+        Command::Analyze(a) => commands::analyze::run(a),
+        Command::Ik(a) => commands::ik::run(a),
         Command::Id(a) => commands::id::run(a),
+        Command::Dyn(a) => commands::r#dyn::run(a),
+        Command::Bench(a) => commands::bench::run(a),
     };
     std::process::exit(exit::code(result));
 }

@@ -7,13 +7,19 @@
 //! [`newton_euler::JointLoad::moment_in`].
 
 pub mod cardan;
+pub mod configuration_rates;
 pub mod coordinate_id;
 pub mod error;
 pub mod external_loads;
+pub mod ik;
 pub mod joint_centres;
 pub mod load_matching;
+pub mod model_dynamics;
 pub mod newton_euler;
+pub mod presets;
+pub mod sagittal;
 pub mod segment_frame;
 pub mod segment_kinematics;
+pub mod synthetic;
 
 pub use error::KineticsError;
