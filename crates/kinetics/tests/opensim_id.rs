@@ -193,3 +193,34 @@ fn gait10dof18musc_reproduces_opensim_inverse_dynamics() {
         assert!(*e <= 0.01, "{l}: max |exodyn − OpenSim| = {e}");
     }
 }
+
+/// Rajagopal 2015 (OpenSim 3 layout, 39 DOFs) on BMClab's running trial against their OpenSim
+/// result (OpenSim version not recorded; their CoordinateCouplerConstraints for the patellae are
+/// skipped by exodyn). A loose check: same columns, and no column off by more than 10 N m or N
+/// (found: ≤ 9 N on the pelvis residuals, ≤ 6 N m lumbar, median column 0.29).
+#[test]
+fn rajagopal_running_is_close_to_bmclab_opensim_result() {
+    let Some(dir) = exodyn_testdata::require("bmclab-opensim-running/Mod&Sim2018") else { return };
+    let reference = read_sto(&dir.join("ID/results/inverse_dynamics.sto")).unwrap();
+    let settings = CoordinateIdSettings {
+        lowpass_hz: Some(6.0),
+        start: Some(0.0),
+        end: Some(0.72),
+        mode: DerivativeMode::OpenSimCompat,
+        loads_lowpass_hz: None,
+    };
+    // the setup's <datafile> is the authors' Windows path: give the data file explicitly
+    let (_, r) = run(
+        &dir.join("Scale/Rajagopal2015_scaled.osim"),
+        &dir.join("IK/results/ik_output_run.mot"),
+        &dir.join("ID/grf_setup.xml"),
+        Some(&dir.join("ExpData/grf_run.mot")),
+        &settings,
+    );
+    assert_eq!(r.labels, reference.columns);
+    let errs = max_errors(&r, &reference);
+    for (l, e) in &errs {
+        eprintln!("rajagopal {l}: max |diff| {e:.3}");
+        assert!(*e <= 10.0, "{l}: {e}");
+    }
+}

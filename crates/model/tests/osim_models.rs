@@ -93,7 +93,8 @@ fn rajagopal_opensim3_layout() {
     assert_eq!(model.n_segments() + model.merged_segments().len(), 22); // 23 bodies incl. ground
     assert_eq!(model.nv(), 39);
     assert!((model.total_mass() - 70.0).abs() < 0.5, "{}", model.total_mass());
-    assert_eq!(m.coordinate("knee_angle_r_beta").unwrap().motion, MotionType::Coupled);
+    // the file states `rotational` (OpenSim 3); the OpenSim 4 rule alone would say coupled
+    assert_eq!(m.coordinate("knee_angle_r_beta").unwrap().motion, MotionType::Rotational);
     assert_eq!(m.coordinate("knee_angle_r").unwrap().motion, MotionType::Rotational);
     assert_eq!(m.spec.frames.len(), 64);
     // the toes' published inertia breaks the triangle inequality; the reader says what it did

@@ -238,7 +238,20 @@ pub(crate) fn read_joint(
     };
     let mut coordinates = Vec::with_capacity(names.len());
     for (n, m) in names.iter().zip(&motions) {
-        coordinates.push(coordinate(n, *m)?);
+        // OpenSim 3 files state the motion type; OpenSim 3 tools (which made their results)
+        // used it, so it wins over the type derived from the transform
+        let stated = coord_nodes
+            .iter()
+            .find(|c| c.attribute("name").map(str::trim) == Some(n.as_str()))
+            .and_then(|c| xml::child(*c, "motion_type"))
+            .map(|t| cx.text(t).to_ascii_lowercase());
+        let m = match stated.as_deref() {
+            Some("rotational") => MotionType::Rotational,
+            Some("translational") => MotionType::Translational,
+            Some("coupled") => MotionType::Coupled,
+            _ => *m,
+        };
+        coordinates.push(coordinate(n, m)?);
     }
     let spec = JointSpec { name, kind, parent_to_joint, child_to_joint, coordinates: names };
     Ok(JointRead { spec, parent, child, coordinates, kind_name })

@@ -20,7 +20,8 @@
 //!   (OpenSim reorders them so since 4.4); its motion type follows OpenSim's rule: an axis
 //!   driven by a `LinearFunction` of slope ±1 makes the coordinate rotational (rotation axes) or
 //!   translational (translation axes), any other function makes it coupled unless it is
-//!   already pure on another axis.
+//!   already pure on another axis. An OpenSim 3 `<motion_type>` given in the file wins (OpenSim 3
+//!   used it: e.g. Rajagopal's `knee_angle_r_beta` is rotational there, in degrees in IK files).
 //! - [`OsimModel::coordinates`] is in OpenSim's coordinate order: joints in `JointSet` (or
 //!   OpenSim 3 `BodySet`) order, each joint's coordinates in its order. This is the column
 //!   order of OpenSim's `inverse_dynamics.sto` for tree models read in that order.
