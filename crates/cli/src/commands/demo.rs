@@ -15,8 +15,11 @@ pub struct Args {
 type Part = (&'static str, fn(&Path) -> anyhow::Result<String>);
 
 /// The demo parts, in order.
-const PARTS: &[Part] =
-    &[("dynamics", super::r#dyn::demo_part), ("gait", super::analyze::demo_part)];
+const PARTS: &[Part] = &[
+    ("dynamics", super::r#dyn::demo_part),
+    ("gait", super::analyze::demo_part),
+    ("opensim id", super::id::demo_part),
+];
 
 /// Runs every part; stops at the first failure.
 pub fn run(args: Args) -> anyhow::Result<()> {
