@@ -23,6 +23,8 @@ const PARTS: &[Part] = &[
     ("anfis", super::anfis::demo),
     ("optimisation", optimisation),
     ("linkage", crate::commands::linkage::demo),
+    ("gait", super::analyze::demo_part),
+    ("opensim id", super::id::demo_part),
 ];
 
 /// Runs every part; stops at the first failure.

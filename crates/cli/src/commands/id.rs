@@ -1,61 +1,113 @@
-//! `exodyn id`: inverse dynamics of an OpenSim model on a coordinates file (IK `.mot`), with the
-//! external loads of an OpenSim `ExternalLoads` XML; writes OpenSim's `inverse_dynamics.sto`
-//! layout (`<coordinate>_moment` [N m], `<coordinate>_force` [N], OpenSim's column order).
+//! `exodyn id`: inverse dynamics on generalized coordinates, two model sources in one command.
+//!
+//! - `--model M.osim`: an OpenSim model, `--coordinates ik.mot` (OpenSim IK output) and
+//!   `--external-loads loads.xml` (OpenSim ExternalLoads); writes OpenSim's
+//!   `inverse_dynamics.sto` layout (`<coordinate>_moment` [N m], `<coordinate>_force` [N],
+//!   OpenSim's column order); `--opensim-compat` mirrors OpenSim's tool exactly
+//!   (docs/theory/opensim-id.md).
+//! - `--model PRESET` (`lower_body_3d`): coordinates as `exodyn ik` writes them, ground reactions
+//!   from `--grf grf.mot` applied with `--apply SEGMENT=PREFIX`: velocities and accelerations by
+//!   central differences on the joint manifolds, ground reactions at their centre of pressure,
+//!   the engine's RNEA; the floating base's six generalized forces are the residuals.
 
-use crate::exit::UsageError;
-use anyhow::Context;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use exodyn_kinetics::configuration_rates::configuration_rates;
 use exodyn_kinetics::coordinate_id::{
     CoordinateIdSettings, DerivativeMode, LoadData, coordinate_inverse_dynamics,
 };
 use exodyn_kinetics::external_loads::ExternalLoadsSpec;
+use exodyn_kinetics::model_dynamics::{ExternalLoad, ModelInverseDynamics};
 use exodyn_mocap::{Table, read_sto, write_sto};
+use exodyn_model::{JointModel, Model};
 use exodyn_report::{Provenance, write_atomic};
-use std::path::PathBuf;
+use exodyn_signal::ZeroLag;
+use nalgebra::Vector3;
+
+use crate::exit::UsageError;
 
 /// Arguments of `exodyn id`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// OpenSim model (.osim, OpenSim 3 or 4).
+    /// Model: an OpenSim model file (.osim, OpenSim 3 or 4), or the preset `lower_body_3d`
+    /// (coordinates as `exodyn ik` writes them).
     #[arg(long)]
-    pub model: PathBuf,
-    /// Generalized coordinates over time (.mot/.sto, e.g. OpenSim IK output; degrees if its
-    /// header says inDegrees=yes).
+    pub model: String,
+    /// Generalized coordinates over time (.mot/.sto): OpenSim IK output for a .osim model
+    /// (degrees if its header says inDegrees=yes), or the preset's q names in rad and m.
     #[arg(long)]
     pub coordinates: PathBuf,
-    /// OpenSim ExternalLoads XML (forces bound to the columns of its datafile).
+    /// .osim only: OpenSim ExternalLoads XML (forces bound to the columns of its datafile).
     #[arg(long)]
     pub external_loads: Option<PathBuf>,
-    /// Data file of the external loads, overriding the XML's <datafile>.
+    /// .osim only: data file of the external loads, overriding the XML's <datafile>.
     #[arg(long)]
     pub external_loads_data: Option<PathBuf>,
-    /// Low-pass cut-off for the coordinates [Hz] (default: no filtering, as OpenSim's -1).
-    #[arg(long)]
-    pub lowpass_hz: Option<f64>,
-    /// Low-pass cut-off for the external loads [Hz] in the default mode (default: the
-    /// coordinates' cut-off, CONVENTIONS.md; `inf` for none). Ignored with --opensim-compat
-    /// (OpenSim never filters them).
-    #[arg(long)]
-    pub loads_lowpass_hz: Option<f64>,
-    /// First time to report [s] (default: first sample).
-    #[arg(long)]
-    pub start: Option<f64>,
-    /// Last time to report [s] (default: last sample).
-    #[arg(long)]
-    pub end: Option<f64>,
-    /// Mirror OpenSim's Inverse Dynamics Tool: odd-reflection padding, 3rd-order IIR forward and
-    /// backward, degree-5 GCV splines for q, q̇, q̈, loads interpolated by cubic GCV splines.
+    /// .osim only: mirror OpenSim's Inverse Dynamics Tool (odd-reflection padding, 3rd-order
+    /// IIR forward and backward, degree-5 GCV splines for q, q̇, q̈, loads interpolated by cubic
+    /// GCV splines, unfiltered).
     #[arg(long)]
     pub opensim_compat: bool,
-    /// Output .sto file.
+    /// .osim only: low-pass cut-off for the external loads [Hz] in the default mode (default:
+    /// the coordinates' cut-off, CONVENTIONS.md; `inf` for none).
+    #[arg(long)]
+    pub loads_lowpass_hz: Option<f64>,
+    /// Preset only: ground reactions (.mot, OpenSim columns <prefix>vx..vz, px..pz, and
+    /// optionally <prefix-without-force_>torque_x..z), same lab frame as the coordinates.
+    #[arg(long)]
+    pub grf: Option<PathBuf>,
+    /// Preset only: which load goes to which segment: SEGMENT=PREFIX, e.g.
+    /// foot_r=ground_force_ (repeatable).
+    #[arg(long)]
+    pub apply: Vec<String>,
+    /// Low-pass cut-off for the coordinates (and, by default, the loads) [Hz]. Default: none.
+    #[arg(long)]
+    pub lowpass_hz: Option<f64>,
+    /// First time to write [s] (default: first sample).
+    #[arg(long)]
+    pub start: Option<f64>,
+    /// Last time to write [s] (default: last sample).
+    #[arg(long)]
+    pub end: Option<f64>,
+    /// Output .sto.
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Overwrite an existing output file.
+    /// Replace an existing output file.
     #[arg(long)]
     pub force: bool,
 }
 
-/// Runs `exodyn id`.
+/// Runs `exodyn id`: the OpenSim pipeline for a `.osim` model, the preset pipeline otherwise.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let is_osim =
+        Path::new(&args.model).extension().is_some_and(|e| e.eq_ignore_ascii_case("osim"));
+    if is_osim {
+        if args.grf.is_some() || !args.apply.is_empty() {
+            return Err(UsageError(
+                "--grf/--apply are for model presets; with a .osim model give --external-loads loads.xml".into(),
+            )
+            .into());
+        }
+        run_osim(args)
+    } else {
+        if args.external_loads.is_some()
+            || args.external_loads_data.is_some()
+            || args.opensim_compat
+            || args.loads_lowpass_hz.is_some()
+        {
+            return Err(UsageError(
+                "--external-loads, --external-loads-data, --opensim-compat and --loads-lowpass-hz need a .osim model".into(),
+            )
+            .into());
+        }
+        run_preset(args)
+    }
+}
+
+/// `exodyn id` on an OpenSim model with an ExternalLoads XML (OpenSim's Inverse Dynamics Tool).
+fn run_osim(args: Args) -> anyhow::Result<()> {
+    let model_path = PathBuf::from(&args.model);
     for (name, v) in
         [("--lowpass-hz", args.lowpass_hz), ("--loads-lowpass-hz", args.loads_lowpass_hz)]
     {
@@ -71,11 +123,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return Err(UsageError(format!("--start {s} is after --end {e}")).into());
     }
     let started = std::time::Instant::now();
-    let osim = exodyn_model::osim::read(&args.model)?;
-    let model = osim.spec.compile().with_context(|| format!("{}", args.model.display()))?;
+    let osim = exodyn_model::osim::read(&model_path)?;
+    let model = osim.spec.compile().with_context(|| model_path.display().to_string())?;
     let coords = read_sto(&args.coordinates)?;
     let mut prov = Provenance::for_this_run();
-    prov.add_input(&args.model).with_context(|| args.model.display().to_string())?;
+    prov.add_input(&model_path).with_context(|| model_path.display().to_string())?;
     prov.add_input(&args.coordinates).with_context(|| args.coordinates.display().to_string())?;
 
     let mut loads_table: Option<Table> = None;
@@ -179,4 +231,247 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     println!("  wrote {}", args.output.display());
     Ok(())
+}
+
+/// The model named on the command line.
+pub fn load_model(name: &str) -> anyhow::Result<Model> {
+    match name {
+        "lower_body_3d" => Ok(exodyn_kinetics::presets::lower_body_3d().compile()?),
+        other => {
+            Err(UsageError(format!("--model {other}: the available model is lower_body_3d")).into())
+        }
+    }
+}
+
+/// One load source: a force, its point and a free moment per sample of the GRF file.
+struct LoadSeries {
+    segment: exodyn_model::SegmentId,
+    force: Vec<[f64; 3]>,
+    point: Vec<[f64; 3]>,
+    moment: Vec<[f64; 3]>,
+}
+
+/// Loads of the GRF file mapped to segments by `--apply`, resampled to the coordinate times.
+fn read_loads(
+    model: &Model,
+    path: &Path,
+    apply: &[String],
+    times: &[f64],
+) -> anyhow::Result<Vec<LoadSeries>> {
+    let t = exodyn_mocap::io::read_table(path)
+        .with_context(|| format!("reading {}", path.display()))?;
+    let mut out = Vec::new();
+    for a in apply {
+        let Some((seg, prefix)) = a.split_once('=') else {
+            return Err(UsageError(format!(
+                "--apply {a}: give SEGMENT=PREFIX, e.g. foot_r=ground_force_"
+            ))
+            .into());
+        };
+        let segment = model
+            .segment_id(seg)
+            .ok_or_else(|| UsageError(format!("--apply {a}: the model has no segment {seg}")))?;
+        let col = |s: &str| -> anyhow::Result<Vec<f64>> {
+            t.column_by_name(&format!("{prefix}{s}"))
+                .with_context(|| format!("{}: no column {prefix}{s}", path.display()))
+        };
+        let (vx, vy, vz, px, py, pz) =
+            (col("vx")?, col("vy")?, col("vz")?, col("px")?, col("py")?, col("pz")?);
+        let torque =
+            |c: &str| t.column_by_name(&format!("{}torque_{c}", prefix.trim_end_matches("force_")));
+        let (tx, ty, tz) = (torque("x"), torque("y"), torque("z"));
+        let sample = |k: usize| -> ([f64; 3], [f64; 3], [f64; 3]) {
+            let g = |v: &Option<Vec<f64>>| v.as_ref().map_or(0.0, |x| x[k]);
+            ([vx[k], vy[k], vz[k]], [px[k], py[k], pz[k]], [g(&tx), g(&ty), g(&tz)])
+        };
+        // Nearest sample of the load file at each coordinate time.
+        let mut s =
+            LoadSeries { segment, force: Vec::new(), point: Vec::new(), moment: Vec::new() };
+        for &tc in times {
+            let k = t.time.partition_point(|x| *x < tc).min(t.n_rows().saturating_sub(1));
+            let k = if k > 0 && (t.time[k - 1] - tc).abs() < (t.time[k] - tc).abs() {
+                k - 1
+            } else {
+                k
+            };
+            let (f, p, m) = sample(k);
+            let finite = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
+            s.force.push(if finite(&f) { f } else { [0.0; 3] });
+            s.point.push(if finite(&p) { p } else { [0.0; 3] });
+            s.moment.push(if finite(&m) { m } else { [0.0; 3] });
+        }
+        out.push(s);
+    }
+    Ok(out)
+}
+
+/// `exodyn id` on a model preset with a GRF .mot and `--apply` (the gait pipeline).
+fn run_preset(args: Args) -> anyhow::Result<()> {
+    let model = load_model(&args.model)?;
+    if args.grf.is_some() && args.apply.is_empty() {
+        return Err(UsageError("--grf needs at least one --apply SEGMENT=PREFIX".into()).into());
+    }
+    let coords = exodyn_mocap::io::read_table(&args.coordinates)
+        .with_context(|| format!("reading {}", args.coordinates.display()))?;
+    let (nq, nv) = (model.nq(), model.nv());
+    let idx: Vec<usize> = model
+        .q_names()
+        .iter()
+        .map(|n| {
+            coords.column_index(n).with_context(|| {
+                format!("{}: no column {n} (the model's coordinates)", args.coordinates.display())
+            })
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let n = coords.n_rows();
+    if n < 3 {
+        bail!("{}: {n} rows; inverse dynamics needs at least 3", args.coordinates.display());
+    }
+    let h = (coords.time[n - 1] - coords.time[0]) / (n - 1) as f64;
+    if !(h.is_finite() && h > 0.0) {
+        bail!("{}: time does not increase", args.coordinates.display());
+    }
+    let mut q: Vec<Vec<f64>> = (0..n)
+        .map(|r| idx.iter().map(|&c| coords.get(r, c).unwrap_or(f64::NAN)).collect())
+        .collect();
+    if let Some(fc) = args.lowpass_hz {
+        let mut filt = ZeroLag::lowpass(4, fc, 1.0 / h)
+            .map_err(|e| UsageError(format!("--lowpass-hz {fc}: {e}")))?;
+        for k in 0..nq {
+            let mut x: Vec<f64> = q.iter().map(|r| r[k]).collect();
+            filt.filter_in_place(&mut x)
+                .with_context(|| format!("filtering {}", model.q_names()[k]))?;
+            for (r, v) in q.iter_mut().zip(x) {
+                r[k] = v;
+            }
+        }
+        for r in q.iter_mut() {
+            model.normalize_q(r);
+        }
+    }
+    let loads = match &args.grf {
+        Some(g) => read_loads(&model, g, &args.apply, &coords.time)?,
+        None => Vec::new(),
+    };
+    let cols: Vec<String> = model
+        .joints()
+        .iter()
+        .flat_map(|j| {
+            let translational: Vec<bool> = match j.model {
+                JointModel::Free => vec![true, true, true, false, false, false],
+                JointModel::Prismatic { .. } => vec![true],
+                JointModel::Planar => vec![true, true, false],
+                _ => vec![false; j.nv],
+            };
+            (0..j.nv).map(move |k| (j.v_offset + k, translational.get(k).copied().unwrap_or(false)))
+        })
+        .map(|(d, tr)| format!("{}_{}", model.dof_names()[d], if tr { "force" } else { "moment" }))
+        .collect();
+    let mut table = exodyn_mocap::Table::new("Inverse Dynamics", cols, false);
+    let mut id = ModelInverseDynamics::new(&model);
+    let (mut v, mut a) = (vec![0.0; nv], vec![0.0; nv]);
+    let mut ext = Vec::with_capacity(loads.len());
+    for k in 1..n - 1 {
+        let t = coords.time[k];
+        if args.start.is_some_and(|s| t < s) || args.end.is_some_and(|e| t > e) {
+            continue;
+        }
+        configuration_rates(&model, &q[k - 1], &q[k], &q[k + 1], h, &mut v, &mut a)?;
+        ext.clear();
+        for l in &loads {
+            let vec = |x: [f64; 3]| Vector3::new(x[0], x[1], x[2]);
+            ext.push(ExternalLoad {
+                segment: l.segment,
+                force: vec(l.force[k]),
+                point: vec(l.point[k]),
+                moment: vec(l.moment[k]),
+            });
+        }
+        let tau =
+            id.solve(&model, &q[k], &v, &a, &ext).with_context(|| format!("row at t = {t} s"))?;
+        table.push_row(t, tau)?;
+    }
+    let mut prov = Provenance::for_this_run()
+        .unit("moments", "N m")
+        .unit("forces", "N")
+        .setting("model", &args.model)
+        .setting("coordinate_lowpass", args.lowpass_hz.map_or("none".into(), |f| format!("4th-order zero-lag Butterworth {f} Hz")))
+        .setting("apply", args.apply.join(" "))
+        .convention("generalized forces along each DOF (what the joint applies to the child segment); the floating base's are residuals");
+    prov.add_input(&args.coordinates)?;
+    if let Some(g) = &args.grf {
+        prov.add_input(g)?;
+    }
+    write_atomic(
+        &args.output,
+        exodyn_mocap::write_sto(&table, &prov.sto_lines())?.as_bytes(),
+        args.force,
+    )?;
+    println!(
+        "ID: {} rows, {} generalized forces; wrote {}",
+        table.n_rows(),
+        table.n_columns(),
+        args.output.display()
+    );
+    Ok(())
+}
+
+/// The demo's pendulum: one OpenSim body on a PinJoint (mass 2 kg, centre of mass 0.6 m below
+/// the pin, Izz 0.05 kg m² about it).
+const DEMO_OSIM: &str = r#"<OpenSimDocument Version="40000"><Model name="pendulum"><Ground name="ground"/>
+<gravity>0 -9.80665 0</gravity>
+<BodySet><objects><Body name="rod"><mass>2</mass><mass_center>0 -0.6 0</mass_center>
+<inertia>0.05 0.01 0.05 0 0 0</inertia></Body></objects></BodySet>
+<JointSet><objects><PinJoint name="pin"><socket_parent_frame>/ground</socket_parent_frame>
+<socket_child_frame>/bodyset/rod</socket_child_frame>
+<coordinates><Coordinate name="swing"/></coordinates></PinJoint></objects></JointSet>
+</Model></OpenSimDocument>
+"#;
+
+/// `exodyn demo` part: an OpenSim pendulum swung along q = 30° sin 2πt (100 Hz), through the
+/// `.osim` reader and the OpenSim-compatible ID pipeline, against the closed form
+/// τ = (I + m l²) q̈ + m g l sin q.
+pub fn demo_part(dir: &Path) -> anyhow::Result<String> {
+    let model_path = dir.join("pendulum.osim");
+    std::fs::write(&model_path, DEMO_OSIM)?;
+    let osim = exodyn_model::osim::read(&model_path)?;
+    let model = osim.spec.compile()?;
+    let w = 2.0 * std::f64::consts::PI;
+    let mut coords = Table::new("pendulum_ik", vec!["swing".into()], true);
+    for i in 0..=200 {
+        let t = i as f64 / 100.0;
+        coords.push_row(t, &[30.0 * (w * t).sin()])?;
+    }
+    let ik_path = dir.join("pendulum_ik.mot");
+    write_atomic(&ik_path, write_sto(&coords, &[])?.as_bytes(), true)?;
+    let settings = CoordinateIdSettings {
+        start: Some(0.5),
+        end: Some(1.5),
+        mode: DerivativeMode::OpenSimCompat,
+        ..Default::default()
+    };
+    let r = coordinate_inverse_dynamics(&osim, &model, &coords, None, &settings)?;
+    let a = 30f64.to_radians();
+    let worst = r
+        .time
+        .iter()
+        .zip(&r.values)
+        .map(|(t, v)| {
+            let (q, qdd) = (a * (w * t).sin(), -a * w * w * (w * t).sin());
+            (v - ((0.05 + 2.0 * 0.36) * qdd + 2.0 * 9.80665 * 0.6 * q.sin())).abs()
+        })
+        .fold(0.0, f64::max);
+    let mut table = Table::new("Inverse Dynamics Generalized Forces", r.labels.clone(), false);
+    for (t, v) in r.time.iter().zip(&r.values) {
+        table.push_row(*t, std::slice::from_ref(v))?;
+    }
+    let out = dir.join("pendulum_id.sto");
+    let prov = Provenance::for_this_run().unit("moment", "N m").setting("mode", "opensim-compat");
+    write_atomic(&out, write_sto(&table, &prov.sto_lines())?.as_bytes(), true)?;
+    Ok(format!(
+        "OpenSim pendulum ({}): {} frames through the .osim reader and the OpenSim-compatible ID; max |τ − closed form| = {worst:.1e} N m; wrote {}",
+        model_path.display(),
+        r.time.len(),
+        out.display()
+    ))
 }

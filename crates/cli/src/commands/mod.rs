@@ -20,3 +20,8 @@ pub mod linkage_synth;
 pub mod model;
 pub mod optimize;
 pub mod rsm;
+pub mod r#dyn;
+pub mod gait;
+pub mod id;
+pub mod ik;
+pub mod model;
