@@ -22,30 +22,24 @@ enum Command {
     Demo(commands::demo::Args),
     /// Inspect a model: `exodyn model show FILE`.
     Model(commands::model::Args),
-    /// Gait events, cycles and spatio-temporal parameters of a trial.
-    Gait(commands::gait::Args),
-    /// End-to-end gait analysis: events, spatio-temporal, sagittal angles, moments, powers, cycles.
-    Analyze(commands::analyze::Args),
-    /// Least-squares inverse kinematics of a marker trial over a model preset.
-    Ik(commands::ik::Args),
-    /// Inverse dynamics on coordinates: OpenSim .osim + ExternalLoads (OpenSim's ID tool, faster) or a preset + GRF.
-    Id(commands::id::Args),
     /// Rigid-body dynamics on a CSV of states: rnea, crba, aba, bias, fk, energy.
     Dyn(commands::r#dyn::Args),
     /// Time RNEA, CRBA and ABA on the sample models (median ns per call).
     Bench(commands::bench::Args),
-    /// Inspect a model: `exodyn model show FILE`.
-    Model(commands::model::Args),
     /// Summarise a motion-capture file (C3D, TRC): frames, markers, analogs, plates, events, gaps.
     Inspect(commands::inspect::Args),
-    /// Force plates of a C3D trial → OpenSim external-loads MOT (lab frame, SI units).
-    Grf(commands::grf::Args),
     /// Convert between C3D, TRC, MOT, STO and CSV (select markers, units, fill gaps, filter).
     Convert(commands::convert::Args),
+    /// Force plates of a C3D trial → OpenSim external-loads MOT (lab frame, SI units).
+    Grf(commands::grf::Args),
     /// Compare two motion files: RMSE, max deviation, correlation per column.
     Compare(commands::compare::Args),
     /// Gait events, cycles and spatio-temporal parameters of a trial.
     Gait(commands::gait::Args),
+    /// Least-squares inverse kinematics of a marker trial over a model preset.
+    Ik(commands::ik::Args),
+    /// Inverse dynamics on coordinates: OpenSim .osim + ExternalLoads (OpenSim's ID tool, faster) or a preset + GRF.
+    Id(commands::id::Args),
     /// End-to-end gait analysis: events, spatio-temporal, sagittal angles, moments, powers, cycles.
     Analyze(commands::analyze::Args),
     /// ANFIS surrogates: train, predict, show, export (Takagi–Sugeno, hybrid learning).
@@ -58,10 +52,6 @@ enum Command {
     Optimize(commands::optimize::Args),
     /// Planar linkages: solve positions and angles, loads (joint reactions, drive torque), synthesis.
     Linkage(commands::linkage::Args),
-    /// Least-squares inverse kinematics of a marker trial over a model preset.
-    Ik(commands::ik::Args),
-    /// Inverse dynamics of an OpenSim model on a coordinates file (OpenSim's ID tool, faster).
-    Id(commands::id::Args),
 }
 
 fn main() {
@@ -70,26 +60,21 @@ fn main() {
     let result = match cli.command {
         Command::Demo(a) => commands::demo::run(a),
         Command::Model(a) => commands::model::run(a),
-        Command::Gait(a) => commands::gait::run(a),
-        Command::Analyze(a) => commands::analyze::run(a),
-        Command::Ik(a) => commands::ik::run(a),
-        Command::Id(a) => commands::id::run(a),
         Command::Dyn(a) => commands::r#dyn::run(a),
         Command::Bench(a) => commands::bench::run(a),
-        Command::Model(a) => commands::model::run(a),
         Command::Inspect(a) => commands::inspect::run(a),
-        Command::Grf(a) => commands::grf::run(a),
         Command::Convert(a) => commands::convert::run(a),
+        Command::Grf(a) => commands::grf::run(a),
         Command::Compare(a) => commands::compare::run(a),
         Command::Gait(a) => commands::gait::run(a),
+        Command::Ik(a) => commands::ik::run(a),
+        Command::Id(a) => commands::id::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
         Command::Anfis(a) => commands::anfis::run(a),
         Command::Doe(a) => commands::doe::run(a),
         Command::Rsm(a) => commands::rsm::run(a),
         Command::Optimize(a) => commands::optimize::run(a),
         Command::Linkage(a) => commands::linkage::run(a),
-        Command::Ik(a) => commands::ik::run(a),
-        Command::Id(a) => commands::id::run(a),
     };
     std::process::exit(exit::code(result));
 }

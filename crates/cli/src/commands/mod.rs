@@ -20,8 +20,3 @@ pub mod linkage_synth;
 pub mod model;
 pub mod optimize;
 pub mod rsm;
-pub mod r#dyn;
-pub mod gait;
-pub mod id;
-pub mod ik;
-pub mod model;
