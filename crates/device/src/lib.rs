@@ -1,0 +1,22 @@
+//! Assistive-device requirements from joint kinematics and kinetics (seeds 000, 002, 004):
+//!
+//! - [`passive`]: passive joint moments (seed 000 Eq. 4 with Riener & Edrich 1999
+//!   coefficients; the Anderson–Pandy exponential-limit form) and joint stiffness/damping
+//!   (seed 000 Table 1);
+//! - [`uncertainty`]: first-order propagation of segment mass/inertia uncertainty to joint
+//!   torques (seed 000 Eq. 8) through the inertial-parameter regressor, and actuator
+//!   correction factors;
+//! - [`actuator`]: actuator requirements of a joint (peak and RMS torque, speed, power, work,
+//!   torque–speed envelope);
+//! - [`prosthesis`]: a knee linear actuator between thigh and shank attachment points
+//!   (seed 004): length, velocity, moment arm, force and stroke check;
+//! - [`balance`]: peak joint forces and moments per stage of a balance-recovery motion
+//!   (seed 002).
+//!
+//! Units are SI; angles in rad; signs as in CONVENTIONS.md (internal joint moments, hip and
+//! knee flexion positive, ankle dorsiflexion positive).
+
+pub mod error;
+pub mod passive;
+
+pub use error::DeviceError;
