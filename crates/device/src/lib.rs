@@ -18,5 +18,6 @@
 
 pub mod error;
 pub mod passive;
+pub mod uncertainty;
 
 pub use error::DeviceError;
