@@ -59,3 +59,19 @@ impl From<exodyn_dynamics::DynamicsError> for DeviceError {
         DeviceError::Dynamics(e.to_string())
     }
 }
+/// Checks every value of `x` is finite; `what` names the series in the error.
+pub(crate) fn check_finite(what: &str, x: &[f64]) -> Result<(), DeviceError> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(sample) => Err(DeviceError::NotFinite { what: what.to_string(), sample }),
+        None => Ok(()),
+    }
+}
+
+/// Checks `x` has length `n`.
+pub(crate) fn check_len(what: &str, x: &[f64], n: usize) -> Result<(), DeviceError> {
+    if x.len() == n {
+        Ok(())
+    } else {
+        Err(DeviceError::Mismatch { what: format!("{what} has {} samples, expected {n}", x.len()) })
+    }
+}

@@ -16,6 +16,7 @@
 //! Units are SI; angles in rad; signs as in CONVENTIONS.md (internal joint moments, hip and
 //! knee flexion positive, ankle dorsiflexion positive).
 
+pub mod actuator;
 pub mod error;
 pub mod passive;
 pub mod uncertainty;
