@@ -17,8 +17,10 @@
 //! knee flexion positive, ankle dorsiflexion positive).
 
 pub mod actuator;
+pub mod balance;
 pub mod error;
 pub mod passive;
+pub mod prosthesis;
 pub mod uncertainty;
 
 pub use error::DeviceError;
