@@ -48,6 +48,8 @@ enum Command {
     Optimize(commands::optimize::Args),
     /// Planar linkages: solve positions and angles, loads (joint reactions, drive torque), synthesis.
     Linkage(commands::linkage::Args),
+    /// Device requirements: passive moments, mass-uncertainty bands, actuator, prosthesis knee actuator, balance-recovery peaks.
+    Device(commands::device::Args),
 }
 
 fn main() {
@@ -68,6 +70,7 @@ fn main() {
         Command::Rsm(a) => commands::rsm::run(a),
         Command::Optimize(a) => commands::optimize::run(a),
         Command::Linkage(a) => commands::linkage::run(a),
+        Command::Device(a) => commands::device::run(a),
     };
     std::process::exit(exit::code(result));
 }

@@ -21,6 +21,7 @@ const PARTS: &[Part] = &[
     ("anfis", super::anfis::demo),
     ("optimisation", optimisation),
     ("linkage", crate::commands::linkage::demo),
+    ("device", super::device::demo),
 ];
 
 /// Runs every part; stops at the first failure.

@@ -7,6 +7,7 @@ pub mod compare;
 pub mod convert;
 pub mod demo;
 pub mod demo_signal;
+pub mod device;
 pub mod doe;
 pub mod r#dyn;
 pub mod gait;
