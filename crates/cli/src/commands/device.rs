@@ -367,7 +367,8 @@ fn passive(args: PassiveArgs) -> anyhow::Result<()> {
         }
         let _ = writeln!(out, "{},{},{},{}", time[i], m[0], m[1], m[2]);
     }
-    let form = format!("{:?}", args.form);
+    let form = clap::ValueEnum::to_possible_value(&args.form)
+        .map_or_else(|| format!("{:?}", args.form), |v| v.get_name().to_string());
     let prov = provenance(&[&args.input])?
         .setting("form", &form)
         .setting("columns", format!("hip={} knee={} (x{}) ankle={}", args.hip, args.knee, args.knee_sign, args.ankle))
