@@ -30,8 +30,8 @@ fn bench(c: &mut Criterion) {
     // actuator requirements and knee actuator plan over 1001 samples
     let n = 1001;
     let t: Vec<f64> = (0..n).map(|i| i as f64 / 1000.0).collect();
-    let th: Vec<f64> = t.iter().map(|t| 0.6 - 0.5 * (6.283 * t).cos()).collect();
-    let m: Vec<f64> = t.iter().map(|t| 40.0 * (6.283 * t).sin()).collect();
+    let th: Vec<f64> = t.iter().map(|t| 0.6 - 0.5 * (std::f64::consts::TAU * t).cos()).collect();
+    let m: Vec<f64> = t.iter().map(|t| 40.0 * (std::f64::consts::TAU * t).sin()).collect();
     c.bench_function("actuator_requirements_1001_samples", |b| {
         b.iter(|| requirements(black_box(&t), &th, &m, None, 1.3))
     });
