@@ -327,3 +327,49 @@ fn balance_peaks_per_stage() {
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("stage 2"));
 }
+
+#[test]
+fn passive_reads_an_opensim_sto_in_degrees_with_the_knee_sign_flipped() {
+    // OpenSim coordinates: knee_angle negative in flexion; inDegrees=yes converts to rad
+    let d = tmp("sto");
+    let inp = d.join("ik.sto");
+    std::fs::write(
+        &inp,
+        "Coordinates\nversion=1\nnRows=3\nnColumns=4\ninDegrees=yes\nendheader\ntime\thip_flexion_r\tknee_angle_r\tankle_angle_r\n0\t0\t-90\t0\n0.01\t110\t-10\t35\n0.02\t-45\t5\t-50\n",
+    )
+    .unwrap();
+    let out = d.join("ap.csv");
+    let o = exodyn(&[
+        "device",
+        "passive",
+        "-i",
+        s(&inp),
+        "-o",
+        s(&out),
+        "--form",
+        "anderson-pandy",
+        "--hip",
+        "hip_flexion_r",
+        "--knee",
+        "knee_angle_r",
+        "--knee-sign",
+        "-1",
+        "--ankle",
+        "ankle_angle_r",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (h, r) = read_csv(&out);
+    let (hip, knee) = (col(&h, &r, "hip_passive_moment"), col(&h, &r, "knee_passive_moment"));
+    // 3dpredictsim knee_angle: τ(q) = −6.09 e^{33.94 (q − 0.13)} + 11.03 e^{−11.33 (q + 2.4)}, q in rad;
+    // exodyn reports it with flexion positive, M = −τ(−θ)
+    let tau = |q: f64| -6.09 * (33.94 * (q - 0.13)).exp() + 11.03 * (-11.33 * (q + 2.4)).exp();
+    let deg = std::f64::consts::PI / 180.0;
+    for (i, q) in [-90.0, -10.0, 5.0].iter().enumerate() {
+        assert!((knee[i] + tau(q * deg)).abs() < 1e-9 * (1.0 + tau(q * deg).abs()), "row {i}");
+    }
+    // hip_flexion: −2.44 e^{5.05 (q − 1.81)} + 1.51 e^{−21.88 (q + 0.6981)}
+    let q = 110.0 * deg;
+    let want = -2.44 * (5.05 * (q - 1.81)).exp() + 1.51 * (-21.88 * (q + 0.6981)).exp();
+    assert!((hip[1] - want).abs() < 1e-9);
+    assert!(knee[2] > 0.0); // hyper-extended 5° (inside the 0.13 rad limit): already flexing
+}
