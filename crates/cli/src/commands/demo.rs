@@ -25,6 +25,7 @@ const PARTS: &[Part] = &[
     ("linkage", crate::commands::linkage::demo),
     ("gait", super::analyze::demo_part),
     ("opensim id", super::id::demo_part),
+    ("device", super::device::demo),
 ];
 
 /// Runs every part; stops at the first failure.

@@ -8,6 +8,7 @@ pub mod convert;
 pub mod demo;
 pub mod demo_c3d;
 pub mod demo_signal;
+pub mod device;
 pub mod doe;
 pub mod r#dyn;
 pub mod gait;
