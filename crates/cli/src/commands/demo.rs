@@ -20,12 +20,11 @@ const PARTS: &[Part] = &[
     ("signal processing and motion files", super::demo_signal::run),
     ("C3D and force plates", super::demo_c3d::run),
     ("gait", super::analyze::demo_part),
+    ("opensim id", super::id::demo_part),
+    ("device", super::device::demo),
     ("anfis", super::anfis::demo),
     ("optimisation", optimisation),
     ("linkage", crate::commands::linkage::demo),
-    ("gait", super::analyze::demo_part),
-    ("opensim id", super::id::demo_part),
-    ("device", super::device::demo),
 ];
 
 /// Runs every part; stops at the first failure.
