@@ -1,4 +1,5 @@
-//! Output formatting and writing. `report` consumes results; it never recomputes them.
+//! Output writing. `report` consumes results; it never recomputes them. (SVG plots and the
+//! HTML report are not built yet.)
 //!
 //! - [`write_atomic`]: every output file is written to a temporary name and renamed, so an
 //!   interrupted run never leaves a half-written file under the real name (CONVENTIONS.md).
