@@ -56,6 +56,8 @@ pub struct MarkerIk {
     ws: Workspace,
     jtj: DMatrix<f64>,
     jtr: DVector<f64>,
+    /// Damped normal matrix, overwritten by its Cholesky factor each trial step.
+    h: DMatrix<f64>,
     q_trial: Vec<f64>,
     step: Vec<f64>,
 }
@@ -98,6 +100,7 @@ impl MarkerIk {
             ws: Workspace::new(model),
             jtj: DMatrix::zeros(nv, nv),
             jtr: DVector::zeros(nv),
+            h: DMatrix::zeros(nv, nv),
             q_trial: vec![0.0; model.nq()],
             step: vec![0.0; nv],
         })
@@ -190,22 +193,26 @@ impl MarkerIk {
             // Damped step; grow λ until the cost falls.
             let mut accepted = false;
             for _ in 0..30 {
-                let mut h = self.jtj.clone();
+                self.h.copy_from(&self.jtj);
                 for a in 0..nv {
-                    h[(a, a)] += lambda * h[(a, a)] + 1e-12;
+                    self.h[(a, a)] += lambda * self.jtj[(a, a)] + 1e-12;
                 }
-                let Some(chol) = h.cholesky() else {
+                for (s, g) in self.step.iter_mut().zip(self.jtr.iter()) {
+                    *s = -g;
+                }
+                if !cholesky_solve_in_place(&mut self.h, &mut self.step) {
                     lambda *= 10.0;
                     continue;
-                };
-                let d = chol.solve(&(-&self.jtr));
-                self.step.copy_from_slice(d.as_slice());
+                }
                 integrate_configuration(model, q, &self.step, 1.0, &mut self.q_trial)
                     .map_err(dyn_err)?;
-                let trial = self.q_trial.clone();
-                let (c_new, _, _) = self.cost(model, &trial, targets)?;
+                // Taken out of `self` for the cost evaluation (no copy, no allocation).
+                let trial = std::mem::take(&mut self.q_trial);
+                let c_new = self.cost(model, &trial, targets);
+                self.q_trial = trial;
+                let (c_new, _, _) = c_new?;
                 if c_new <= cost {
-                    q.copy_from_slice(&trial);
+                    q.copy_from_slice(&self.q_trial);
                     cost = c_new;
                     lambda = (lambda / 3.0).max(1e-12);
                     accepted = true;
@@ -241,5 +248,72 @@ impl MarkerIk {
             *o = frame_pose(model, &self.ws, *f).map_err(dyn_err)?.trans;
         }
         Ok(())
+    }
+}
+
+/// Solves `H x = b` for a symmetric positive-definite `H` in place: `H` is overwritten by its
+/// lower Cholesky factor `L` (H = L Lᵀ) and `b` by `x` (forward then back substitution).
+/// Returns false when `H` is not positive definite (a pivot ≤ 0 or not finite).
+fn cholesky_solve_in_place(h: &mut DMatrix<f64>, b: &mut [f64]) -> bool {
+    let n = b.len();
+    if h.nrows() != n || h.ncols() != n {
+        return false;
+    }
+    for j in 0..n {
+        let mut d = h[(j, j)];
+        for k in 0..j {
+            d -= h[(j, k)] * h[(j, k)];
+        }
+        if !(d.is_finite() && d > 0.0) {
+            return false;
+        }
+        let d = d.sqrt();
+        h[(j, j)] = d;
+        for i in j + 1..n {
+            let mut v = h[(i, j)];
+            for k in 0..j {
+                v -= h[(i, k)] * h[(j, k)];
+            }
+            h[(i, j)] = v / d;
+        }
+    }
+    // L y = b, then Lᵀ x = y.
+    for i in 0..n {
+        let mut v = b[i];
+        for k in 0..i {
+            v -= h[(i, k)] * b[k];
+        }
+        b[i] = v / h[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut v = b[i];
+        for k in i + 1..n {
+            v -= h[(k, i)] * b[k];
+        }
+        b[i] = v / h[(i, i)];
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn in_place_cholesky_solve_equals_nalgebra() {
+        // A symmetric positive-definite 5×5 (AᵀA + I) and a right-hand side.
+        let a = DMatrix::from_fn(5, 5, |i, j| ((i * 7 + j * 3) % 11) as f64 - 4.5);
+        let h = a.transpose() * &a + DMatrix::identity(5, 5);
+        let b = DVector::from_fn(5, |i, _| i as f64 - 1.5);
+        let want = h.clone().cholesky().map(|c| c.solve(&b)).unwrap(); // ok: SPD by construction
+        let mut l = h.clone();
+        let mut x: Vec<f64> = b.iter().copied().collect();
+        assert!(cholesky_solve_in_place(&mut l, &mut x));
+        for (x, w) in x.iter().zip(want.iter()) {
+            assert!((x - w).abs() < 1e-12 * w.abs().max(1.0), "{x} vs {w}");
+        }
+        // Not positive definite: refused.
+        let mut bad = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+        assert!(!cholesky_solve_in_place(&mut bad, &mut [1.0, 1.0]));
     }
 }
