@@ -5,11 +5,15 @@
 //!   Plug-in-Gait-like lower-body marker set: `RASI LASI RPSI LPSI`, per side `THI KNE TIB ANK
 //!   HEE TOE` and a fifth-metatarsal marker `MT5` (the universal ankle's second axis points
 //!   along the foot, so heel and toe alone cannot observe it).
+//! - [`bipedal_7_segment`]: the seed 004 7-segment bipedal model (pelvis, two thighs, shanks
+//!   and feet) with spherical hips, knees and ankles, the same segments and marker set as
+//!   [`lower_body_3d`] (every segment carries at least two markers off its joint axis, so
+//!   its three rotations are observed).
 //! - The sagittal 7-segment model (seed 000) with Winter-like markers (rib, hip, knee, ankle,
 //!   heel, metatarsal, toe) is the marker-based [`crate::sagittal`] model used by
 //!   `exodyn analyze`; its engine counterpart is the `seven_segment` sample.
 
-use exodyn_model::{FrameKind, ModelSpec, Vec3, samples};
+use exodyn_model::{FrameKind, JointKind, ModelSpec, Vec3, samples};
 
 /// Marker names of [`lower_body_3d`], in model order.
 pub fn lower_body_3d_markers() -> Vec<String> {
@@ -51,6 +55,24 @@ pub fn lower_body_3d() -> ModelSpec {
         s.frame(format!("{up}HEE"), &foot, v(-0.06, -0.04, 0.0), FrameKind::Marker);
         s.frame(format!("{up}TOE"), &foot, v(0.14, -0.05, 0.0), FrameKind::Marker);
         s.frame(format!("{up}MT5"), &foot, v(0.10, -0.05, z * 0.04), FrameKind::Marker);
+    }
+    s
+}
+
+/// Marker names of [`bipedal_7_segment`], in model order (those of [`lower_body_3d`]).
+pub fn bipedal_7_segment_markers() -> Vec<String> {
+    lower_body_3d_markers()
+}
+
+/// The seed 004 7-segment bipedal model: the segments, masses and marker frames of
+/// [`lower_body_3d`] with every joint below the floating pelvis spherical (hips, knees,
+/// ankles: 3 rotations each, 24 velocity DOFs in all), as seed 004's model with spherical
+/// joints. Named `bipedal_7_segment`.
+pub fn bipedal_7_segment() -> ModelSpec {
+    let mut s = lower_body_3d();
+    s.name = "bipedal_7_segment".into();
+    for g in s.segments.iter_mut().filter(|g| g.parent.is_some()) {
+        g.joint.kind = JointKind::Spherical;
     }
     s
 }
