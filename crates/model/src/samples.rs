@@ -47,8 +47,8 @@ pub fn spec_by_name(name: &str) -> Option<ModelSpec> {
 }
 
 fn compiled(spec: ModelSpec) -> Model {
-    // ok: every sample is valid by construction; `tests/samples.rs` compiles each of them
-    spec.compile().expect("sample models are valid")
+    // Every sample is valid by construction; `tests/samples.rs` compiles each of them.
+    spec.compile().expect("sample models are valid") // ok: constant specs, tested
 }
 
 fn diag(x: f64, y: f64, z: f64) -> Mat3 {
