@@ -8,8 +8,9 @@
 //!
 //! ```
 //! use exodyn_optim::{nsga2, Nsga2Settings, test_problems::Zdt1};
-//! let result = nsga2(&Zdt1::new(10), &Nsga2Settings { pop_size: 40, generations: 20, ..Default::default() }).unwrap();
+//! let result = nsga2(&Zdt1::new(10), &Nsga2Settings { pop_size: 40, generations: 20, ..Default::default() })?;
 //! assert_eq!(result.members.len(), 40);
+//! # Ok::<(), exodyn_optim::error::OptimError>(())
 //! ```
 
 pub mod candidates;
