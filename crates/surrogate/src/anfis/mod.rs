@@ -21,10 +21,11 @@
 //!     let (a, b) = (i as f64 / 5.0, j as f64 / 5.0);
 //!     x.extend([a, b]); y.push(2.0 * a - b + 1.0);
 //! } }
-//! let data = Dataset::new(vec!["x1".into(), "x2".into()], "y".into(), x, y).unwrap();
-//! let mut model = grid_partition(&data, &[2], &GridOptions::default()).unwrap();
-//! let report = train(&mut model, &data, None, &TrainOptions { epochs: 5, ..Default::default() }).unwrap();
+//! let data = Dataset::new(vec!["x1".into(), "x2".into()], "y".into(), x, y)?;
+//! let mut model = grid_partition(&data, &[2], &GridOptions::default())?;
+//! let report = train(&mut model, &data, None, &TrainOptions { epochs: 5, ..Default::default() })?;
 //! assert!(report.best_train_rmse < 1e-9);
+//! # Ok::<(), exodyn_surrogate::anfis::AnfisError>(())
 //! ```
 
 pub mod backward;
