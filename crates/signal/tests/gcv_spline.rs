@@ -1,0 +1,45 @@
+//! Tests of `exodyn_signal::gcv_spline` (moved from the unit-test module of `src/gcv_spline.rs`).
+
+use exodyn_signal::gcv_spline::*;
+
+#[test]
+fn interpolates_and_reproduces_polynomials_below_degree_m() {
+    let x: Vec<f64> = (0..20).map(|i| 0.1 * i as f64 + 0.003 * (i as f64).sin()).collect();
+    // data from a smooth function: interpolated at the knots
+    let y: Vec<f64> = x.iter().map(|t| (2.0 * t).sin()).collect();
+    for m in 2..=3 {
+        let s = GcvSpline::interpolating(m, &x, &y).unwrap();
+        for (xi, yi) in x.iter().zip(&y) {
+            assert!((s.derivative(0, *xi) - yi).abs() < 1e-9, "m={m}");
+        }
+        // derivatives agree with finite differences of the value inside the knots
+        for t in [0.33, 0.91, 1.47] {
+            let h = 1e-5;
+            let fd1 = (s.derivative(0, t + h) - s.derivative(0, t - h)) / (2.0 * h);
+            let fd2 = (s.derivative(1, t + h) - s.derivative(1, t - h)) / (2.0 * h);
+            assert!((s.derivative(1, t) - fd1).abs() < 1e-6, "m={m} t={t}");
+            assert!((s.derivative(2, t) - fd2).abs() < 1e-5, "m={m} t={t}");
+            // and with the true function between knots (interpolation error)
+            assert!((s.derivative(0, t) - (2.0 * t).sin()).abs() < 1e-4);
+            assert!((s.derivative(2, t) + 4.0 * (2.0 * t).sin()).abs() < 0.05, "m={m}");
+        }
+    }
+    // a polynomial of degree < m lies in the natural spline space: reproduced exactly
+    let yq: Vec<f64> = x.iter().map(|t| 1.0 - 0.5 * t + 0.25 * t * t).collect();
+    let s = GcvSpline::interpolating(3, &x, &yq).unwrap();
+    for t in [0.05, 0.77, 1.5] {
+        assert!((s.derivative(0, t) - (1.0 - 0.5 * t + 0.25 * t * t)).abs() < 1e-9);
+        assert!((s.derivative(1, t) - (-0.5 + 0.5 * t)).abs() < 1e-8);
+        assert!((s.derivative(2, t) - 0.5).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn rejects_bad_input() {
+    assert!(GcvSpline::interpolating(3, &[0.0, 1.0, 2.0], &[0.0; 3]).is_err());
+    assert!(GcvSpline::interpolating(2, &[0.0, 1.0, 1.0, 2.0], &[0.0; 4]).is_err());
+    assert!(
+        GcvSpline::interpolating(2, &[0.0, 1.0, 2.0, 3.0], &[0.0, f64::NAN, 0.0, 0.0]).is_err()
+    );
+    assert!(GcvSpline::interpolating(5, &[0.0; 12], &[0.0; 12]).is_err());
+}
