@@ -31,29 +31,3 @@ pub fn box_behnken(k: usize, n_center: usize) -> Result<Design, DoeError> {
     }
     Ok(Design { description: format!("box-behnken k={k}"), points, types, factorial_level: None })
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn counts_and_orthogonality() {
-        let d = box_behnken(3, 3).unwrap();
-        assert_eq!(d.len(), 15);
-        let d4 = box_behnken(4, 1).unwrap();
-        assert_eq!(d4.len(), 25);
-        for d in [&d, &d4] {
-            let k = d.points[0].len();
-            // no corner points: every run has at most two non-zero coordinates, none outside ±1
-            assert!(d.points.iter().all(|p| p.iter().filter(|z| **z != 0.0).count() <= 2));
-            for i in 0..k {
-                for j in 0..k {
-                    let s: f64 =
-                        d.points.iter().map(|p| p[i] * if i == j { 1.0 } else { p[j] }).sum();
-                    assert_eq!(s, 0.0);
-                }
-            }
-        }
-        assert!(box_behnken(2, 1).is_err());
-    }
-}

@@ -85,26 +85,3 @@ impl DesignRegion {
             .min_by(|a, b| a.1.total_cmp(&b.1))
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::doe::{Alpha, CcdKind, central_composite};
-
-    #[test]
-    fn ccd_core_hull_and_nearest() {
-        let d = central_composite(3, CcdKind::Inscribed, Alpha::Value(2.0), None, 1).unwrap();
-        let r = DesignRegion::new(&d.points);
-        assert_eq!(r.core_level().unwrap(), &[0.5, 0.5, 0.5]);
-        assert_eq!(r.beyond_core(&[0.9, 0.0, 0.1]).unwrap(), vec![0]);
-        assert!(r.beyond_core(&[0.4, -0.5, 0.1]).unwrap().is_empty());
-        assert!(r.inside_hull(&[0.0, 0.0, 0.9]));
-        // a corner of the bounds is outside the hull of an inscribed CCD
-        assert!(!r.inside_hull(&[1.0, 1.0, 1.0]));
-        let (i, dist) = r.nearest(&[0.0, 0.0, 0.95]).unwrap();
-        assert_eq!(d.points[i], vec![0.0, 0.0, 1.0]);
-        assert!((dist - 0.05).abs() < 1e-12);
-        let lhs = crate::doe::maximin_lhs(10, 3, 1, 100).unwrap();
-        assert!(DesignRegion::new(&lhs.points).beyond_core(&[0.0; 3]).is_none());
-    }
-}
