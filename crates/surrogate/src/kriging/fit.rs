@@ -247,6 +247,8 @@ impl Surrogate for Kriging {
 mod tests {
     use super::*;
 
+    type TestResult = Result<(), Box<dyn std::error::Error>>;
+
     fn data() -> (Vec<Vec<f64>>, Vec<f64>) {
         let x: Vec<Vec<f64>> = (0..12).map(|i| vec![i as f64 / 11.0 * 4.0]).collect();
         let y = x.iter().map(|r| (1.5 * r[0]).sin() + 0.2 * r[0]).collect();
@@ -254,9 +256,9 @@ mod tests {
     }
 
     #[test]
-    fn interpolates_and_predicts_a_smooth_function() {
+    fn interpolates_and_predicts_a_smooth_function() -> TestResult {
         let (x, y) = data();
-        let m = fit_kriging(&x, &y, &["x".into()], "y", &KrigingSettings::default()).unwrap();
+        let m = fit_kriging(&x, &y, &["x".into()], "y", &KrigingSettings::default())?;
         for (xi, yi) in x.iter().zip(&y) {
             // the nugget (1e-8) on an ill-conditioned R lets the fit deviate slightly from the data
             assert!((m.predict(xi) - yi).abs() < 1e-4, "{} vs {yi}", m.predict(xi));
@@ -267,17 +269,19 @@ mod tests {
         let truth = (1.5 * xm[0]).sin() + 0.2 * xm[0];
         assert!((m.predict(&xm) - truth).abs() < 1e-2);
         assert!(m.mse(&xm) > 0.0);
-        let (lo, hi) = m.prediction_interval(&xm, 0.95).unwrap();
+        let (lo, hi) = m.prediction_interval(&xm, 0.95).ok_or("no prediction interval")?;
         assert!(lo < truth && truth < hi);
+        Ok(())
     }
 
     #[test]
-    fn theta_is_a_likelihood_maximum() {
+    fn theta_is_a_likelihood_maximum() -> TestResult {
         let (x, y) = data();
-        let m = fit_kriging(&x, &y, &["x".into()], "y", &KrigingSettings::default()).unwrap();
+        let m = fit_kriging(&x, &y, &["x".into()], "y", &KrigingSettings::default())?;
         let ys = DVector::from_iterator(y.len(), y.iter().map(|v| (v - m.y_shift) / m.y_scale));
         for f in [0.8, 1.25] {
-            let other = factorise(&m.z_train, &ys, &[m.theta[0] * f], m.nugget).unwrap();
+            let other = factorise(&m.z_train, &ys, &[m.theta[0] * f], m.nugget)
+                .ok_or("R is not positive definite")?;
             assert!(
                 other.loglik <= m.log_likelihood + 1e-9,
                 "θ·{f}: {} > {}",
@@ -285,12 +289,13 @@ mod tests {
                 m.log_likelihood
             );
         }
+        Ok(())
     }
 
     #[test]
-    fn loo_residual_closed_form_matches_refit_with_fixed_theta() {
+    fn loo_residual_closed_form_matches_refit_with_fixed_theta() -> TestResult {
         let (x, y) = data();
-        let m = fit_kriging(&x, &y, &["x".into()], "y", &KrigingSettings::default()).unwrap();
+        let m = fit_kriging(&x, &y, &["x".into()], "y", &KrigingSettings::default())?;
         // refit without sample 3 with the same θ and the same (GLS) mean, predict sample 3
         let i = 3;
         let zs: Vec<Vec<f64>> =
@@ -307,7 +312,10 @@ mod tests {
                 + if a == b { m.nugget } else { 0.0 }
         });
         let mu = (m.mean - m.y_shift) / m.y_scale;
-        let w = r.cholesky().unwrap().solve(&DVector::from_iterator(n, ys.iter().map(|v| v - mu)));
+        let w = r
+            .cholesky()
+            .ok_or("R is not positive definite")?
+            .solve(&DVector::from_iterator(n, ys.iter().map(|v| v - mu)));
         let pred: f64 = mu
             + zs.iter()
                 .zip(w.iter())
@@ -319,5 +327,6 @@ mod tests {
             "{e} vs {}",
             m.loo_residuals[i]
         );
+        Ok(())
     }
 }
