@@ -51,10 +51,13 @@ pub fn resample(t: &[f64], x: &[f64], t_new: &[f64], method: Interpolation) -> R
     })
 }
 
+/// Largest ratio `rate_out / rate_in` that [`resample_uniform`] accepts.
+pub const MAX_UPSAMPLING: f64 = 1000.0;
+
 /// Resamples a uniformly sampled signal from `rate_in` to `rate_out` Hz, keeping the first
 /// sample's time and every new sample that lies within the original span. Resampling to a lower
 /// rate does not low-pass filter; filter first when the new Nyquist frequency is below the
-/// signal's content.
+/// signal's content. An output rate above [`MAX_UPSAMPLING`] times the input rate is an error.
 pub fn resample_uniform(
     x: &[f64],
     rate_in: f64,
@@ -65,6 +68,14 @@ pub fn resample_uniform(
     check_rate(rate_out)?;
     if x.len() < 2 {
         return Err(SignalError::TooShort { what: "resample", len: x.len(), min: 2 });
+    }
+    // The output is allocated from the rates: bound it by the input it interpolates.
+    if rate_out / rate_in > MAX_UPSAMPLING {
+        return Err(SignalError::BadParameter {
+            name: "output sampling rate (Hz)",
+            value: format!("{rate_out} (input {rate_in})"),
+            hint: "may be at most 1000 times the input rate; interpolation adds no information",
+        });
     }
     let t: Vec<f64> = (0..x.len()).map(|i| i as f64 / rate_in).collect();
     let duration = (x.len() - 1) as f64 / rate_in;

@@ -123,6 +123,10 @@ fn resampling_linear_and_spline() {
     assert!(resample(&t, &x, &[1.5], Interpolation::Linear).is_err(), "no extrapolation");
     let up = resample_uniform(&x, 10.0, 40.0, Interpolation::Spline).unwrap();
     assert_eq!(up.len(), 41);
+    // an absurd output rate is an error, not a huge allocation
+    let e = resample_uniform(&x, 10.0, 1e15, Interpolation::Linear).unwrap_err();
+    assert!(e.to_string().contains("1000 times"), "{e}");
+    assert_eq!(resample_uniform(&x, 10.0, 10_000.0, Interpolation::Linear).unwrap().len(), 10_001);
 }
 
 #[test]
