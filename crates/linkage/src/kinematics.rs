@@ -26,10 +26,27 @@ pub const SINGULAR_PIVOT: f64 = 1e-10;
 pub const NEWTON_STEP: f64 = 0.05;
 const NEWTON_ITERATIONS: usize = 50;
 const NEWTON_TOL: f64 = 1e-13;
+/// Largest change of crank angle one [`Analysis::solve_position`] call accepts [rad] (bounds
+/// the continuation steps; 1000 turns).
+pub const MAX_CRANK_JUMP: f64 = 2000.0 * std::f64::consts::PI;
 
 impl Analysis<'_> {
     /// Solves the positions at crank angle `phi` [rad] and factors the Jacobian blocks.
+    ///
+    /// `phi` must be finite and within [`MAX_CRANK_JUMP`] of the last solved angle (Newton
+    /// continuation takes steps of [`NEWTON_STEP`] between them); otherwise an error.
     pub fn solve_position(&mut self, phi: f64) -> Result<(), LinkageError> {
+        if !phi.is_finite() || (self.has_newton && (phi - self.phi).abs() > MAX_CRANK_JUMP) {
+            return Err(LinkageError::Invalid {
+                file: self.mech.name.clone(),
+                field: "crank angle".into(),
+                message: format!(
+                    "{phi} rad (last solved {} rad): must be finite and within {MAX_CRANK_JUMP} \
+                     rad of the last solved angle; approach it in smaller steps",
+                    self.phi
+                ),
+            });
+        }
         if self.has_newton {
             let steps = ((phi - self.phi).abs() / NEWTON_STEP).ceil().max(1.0) as usize;
             let start = self.phi;

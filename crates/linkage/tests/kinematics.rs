@@ -246,3 +246,23 @@ proptest::proptest! {
         }
     }
 }
+
+#[test]
+fn crank_angles_that_cannot_be_reached_are_errors() {
+    let mut newton = leg();
+    newton.solver = SolverChoice::Newton;
+    let (md, mn) = (leg().build().unwrap(), newton.build().unwrap());
+    let (mut ad, mut an) = (Analysis::new(&md).unwrap(), Analysis::new(&mn).unwrap());
+    for phi in [f64::NAN, f64::INFINITY] {
+        for a in [&mut ad, &mut an] {
+            let e = a.solve_position(phi).unwrap_err();
+            assert!(matches!(e, LinkageError::Invalid { .. }), "{e}");
+        }
+    }
+    // continuation over a huge jump would take ~1e21 Newton steps: refused, then a near angle works
+    let e = an.solve_position(1e20).unwrap_err();
+    assert!(e.to_string().contains("smaller steps"), "{e}");
+    an.solve_position(an.phi + 0.1).unwrap();
+    // the closed-form dyads need no continuation: any finite angle is fine
+    ad.solve_position(1e6).unwrap();
+}
