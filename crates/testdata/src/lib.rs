@@ -45,8 +45,9 @@ pub fn require(relative: &str) -> Option<PathBuf> {
             }
         }
         None if in_ci => {
-            panic!("shared/data not found under CI (walked up from {})", env!("CARGO_MANIFEST_DIR"))
-        } // ok: test helper
+            let from = env!("CARGO_MANIFEST_DIR");
+            panic!("shared/data not found under CI (walked up from {from})"); // ok: test helper
+        }
         None => {
             eprintln!("skipped: shared/data not found; test needs {relative}");
             None
