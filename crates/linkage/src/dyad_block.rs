@@ -10,6 +10,9 @@
 //! `[k₁ k₂] (θ̇₁, θ̇₂) = b_m − (M₁/S₁) b₁ − (M₂/S₂) b₂` with `kᵢ = cᵢ − (Mᵢ/Sᵢ) aᵢ`, and `Jᵀ λ = f`
 //! to `[k₁ k₂]ᵀ λ_m = (g₁ − a₁·f₁/S₁, g₂ − a₂·f₂/S₂)`. det[k₁ k₂] = 0 is the dyad's dead centre.
 
+use crate::constraints::{Equation, EquationBlocks, EquationKind};
+use crate::mechanism::LinkId;
+
 /// Entries of the block (row-major 6 × 6) that the elimination needs.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct DyadBlock {
@@ -60,6 +63,50 @@ impl DyadBlock {
         let a2 = [at(4, 5), at(5, 5)];
         let c1 = [at(2, 2), at(3, 2)];
         let c2 = [at(2, 5), at(3, 5)];
+        let (r1, r2) = (m1 / s1, m2 / s2);
+        let k1 = [c1[0] - r1 * a1[0], c1[1] - r1 * a1[1]];
+        let k2 = [c2[0] - r2 * a2[0], c2[1] - r2 * a2[1]];
+        let det = k1[0] * k2[1] - k1[1] * k2[0];
+        Some(DyadBlock { s1, s2, m1, m2, a1, a2, k1, k2, det })
+    }
+
+    /// The same block read directly from the three revolute equations of the dyad (rows: outer
+    /// joint 1, middle joint, outer joint 2; unknowns: links `l1`, `l2`), without assembling the
+    /// dense 6 × 6 matrix. Gives exactly what [`DyadBlock::from_matrix`] gives on the assembled
+    /// block; `None` when the equations are not three revolute joints chaining
+    /// located link – `l1` – `l2` – located link (then the caller assembles and uses LU).
+    pub fn from_equations(
+        eqs: [&Equation; 3],
+        blocks: [&EquationBlocks; 3],
+        l1: LinkId,
+        l2: LinkId,
+    ) -> Option<DyadBlock> {
+        if l1 == l2 || eqs.iter().any(|e| e.kind != EquationKind::Revolute) {
+            return None;
+        }
+        // the Jacobian rows of equation k on link l; None when l is not exactly one of its links
+        let on = |k: usize, l: LinkId| -> Option<[[f64; 3]; 2]> {
+            let (e, b) = (eqs[k], blocks[k]);
+            match (e.a == l, e.b == l) {
+                (true, false) => Some(b.jac_a),
+                (false, true) => Some(b.jac_b),
+                _ => None,
+            }
+        };
+        let touches = |k: usize, l: LinkId| eqs[k].a == l || eqs[k].b == l;
+        // outer joints must not touch the other link of the dyad (those entries must be zero)
+        if touches(0, l2) || touches(2, l1) {
+            return None;
+        }
+        let (j1, jm1, jm2, j2) = (on(0, l1)?, on(1, l1)?, on(1, l2)?, on(2, l2)?);
+        let s1 = j1[0][0];
+        let m1 = jm1[0][0];
+        let m2 = jm2[0][0];
+        let s2 = j2[0][0];
+        let a1 = [j1[0][2], j1[1][2]];
+        let a2 = [j2[0][2], j2[1][2]];
+        let c1 = [jm1[0][2], jm1[1][2]];
+        let c2 = [jm2[0][2], jm2[1][2]];
         let (r1, r2) = (m1 / s1, m2 / s2);
         let k1 = [c1[0] - r1 * a1[0], c1[1] - r1 * a1[1]];
         let k2 = [c2[0] - r2 * a2[0], c2[1] - r2 * a2[1]];

@@ -269,19 +269,52 @@ impl Analysis<'_> {
         worst
     }
 
+    /// Evaluates the three equations of RRR group `g` (their blocks are reused by the velocity,
+    /// acceleration and load solves) and reads the dyad block from them.
+    fn dyad_block_direct(&mut self, g: usize, l1: LinkId, l2: LinkId) -> Option<DyadBlock> {
+        let mech = self.mech;
+        let group = &self.plan.groups[g]; // ok: g < len
+        let &[e1, em, e2] = group.equations.as_slice() else { return None };
+        for e in [e1, em, e2] {
+            let eq = self.plan.equations.get(e)?;
+            let (fa, fb) = (
+                self.frames.get(eq.a).copied().unwrap_or(IDENTITY_FRAME),
+                self.frames.get(eq.b).copied().unwrap_or(IDENTITY_FRAME),
+            );
+            evaluate_frames(mech, eq, fa, fb, None, self.phi, self.blocks.get_mut(e)?);
+        }
+        let eqs = &self.plan.equations;
+        DyadBlock::from_equations(
+            [eqs.get(e1)?, eqs.get(em)?, eqs.get(e2)?],
+            [self.blocks.get(e1)?, self.blocks.get(em)?, self.blocks.get(e2)?],
+            l1,
+            l2,
+        )
+    }
+
     /// Evaluates every equation's blocks at the current position and LU-factors each group's
     /// diagonal block of Φ_q (a singular block is a dead centre).
     fn factor_blocks(&mut self) -> Result<(), LinkageError> {
         for g in 0..self.plan.groups.len() {
-            self.assemble_group(g, self.phi);
             let dim = self.plan.groups[g].dim; // ok: g < len
-            // RRR dyads: eliminate the translations (dyad_block); others: LU
+            // RRR dyads: eliminate the translations (dyad_block), read straight from the
+            // equations' blocks; others (and dyads that do not fit): assembled block, LU
             self.dyad_blocks[g] = match self.plan.groups[g].kind {
-                GroupKind::Rrr { .. } => DyadBlock::from_matrix(&self.lu[g]).map(FastBlock::Dyad),
+                GroupKind::Rrr { l1, l2, .. } => match self.dyad_block_direct(g, l1, l2) {
+                    Some(db) => Some(FastBlock::Dyad(db)),
+                    None => {
+                        self.assemble_group(g, self.phi);
+                        DyadBlock::from_matrix(&self.lu[g]).map(FastBlock::Dyad)
+                    }
+                },
                 GroupKind::Crank { .. } => {
+                    self.assemble_group(g, self.phi);
                     CrankBlock::from_matrix(&self.lu[g]).map(FastBlock::Crank)
                 }
-                _ => None,
+                _ => {
+                    self.assemble_group(g, self.phi);
+                    None
+                }
             };
             if let Some(fb) = self.dyad_blocks[g] {
                 let c = match fb {
@@ -390,5 +423,36 @@ impl Analysis<'_> {
         }
         self.forward_substitute(true);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets::{LegGeometry, LegMasses, seed003_leg};
+
+    /// The dyad blocks read straight from the equations equal those read from the assembled
+    /// dense 6 × 6 blocks, bit for bit, over a turn of the seed 003 leg.
+    #[test]
+    fn direct_dyad_blocks_equal_the_assembled_ones() {
+        let spec = seed003_leg(&LegGeometry::seed003(), LegMasses::default()).unwrap();
+        let mech = spec.build().unwrap();
+        let mut an = Analysis::new(&mech).unwrap();
+        let mut dyads = 0;
+        for k in 0..36 {
+            an.solve_position(std::f64::consts::TAU * k as f64 / 36.0).unwrap();
+            for g in 0..an.plan.groups.len() {
+                if !matches!(an.plan.groups[g].kind, GroupKind::Rrr { .. }) {
+                    continue;
+                }
+                let direct = an.dyad_blocks[g];
+                an.assemble_group(g, an.phi);
+                let dense = DyadBlock::from_matrix(&an.lu[g]).map(FastBlock::Dyad);
+                assert!(direct.is_some());
+                assert_eq!(direct, dense, "group {g} at step {k}");
+                dyads += 1;
+            }
+        }
+        assert_eq!(dyads, 36 * 3, "the leg has three RRR dyads");
     }
 }
