@@ -121,6 +121,15 @@ impl DyadBlock {
         if n > 0.0 { (self.det / n).abs() } else { 0.0 }
     }
 
+    /// True when [`Self::conditioning`] certainly exceeds `tol` (det² > (2 tol)² |k₁|²|k₂|², a
+    /// margin of 2 that rounding cannot cross), decided without square roots; false says
+    /// nothing (compute the conditioning).
+    pub fn clearly_above(&self, tol: f64) -> bool {
+        let n2 = (self.k1[0] * self.k1[0] + self.k1[1] * self.k1[1])
+            * (self.k2[0] * self.k2[0] + self.k2[1] * self.k2[1]);
+        self.det * self.det > 4.0 * tol * tol * n2
+    }
+
     /// Solves `J x = b` in place (b: 6 rows → x: 6 coordinates).
     pub fn solve(&self, b: &mut [f64]) {
         let (r1, r2) = (self.m1 / self.s1, self.m2 / self.s2);
@@ -246,6 +255,12 @@ mod tests {
         let r = m.transpose() * nalgebra::DVector::from_column_slice(&y)
             - nalgebra::DVector::from_column_slice(&b);
         assert!(r.norm() < 1e-14, "{r}");
+        assert!(blk.clearly_above(1e-10) && blk.conditioning() > 1e-10);
+        // a dead-centre block (k₁ ∥ k₂) is never "clearly above", and its conditioning is ~0
+        let mut dead = blk;
+        dead.k2 = [2.0 * dead.k1[0], 2.0 * dead.k1[1]];
+        dead.det = dead.k1[0] * dead.k2[1] - dead.k1[1] * dead.k2[0];
+        assert!(!dead.clearly_above(1e-10) && dead.conditioning() < 1e-10);
         let mut other = j;
         other[1] = 0.5;
         assert!(DyadBlock::from_matrix(&other).is_none());

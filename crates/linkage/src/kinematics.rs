@@ -318,6 +318,8 @@ impl Analysis<'_> {
             };
             if let Some(fb) = self.dyad_blocks[g] {
                 let c = match fb {
+                    // the square-root-free test decides all but borderline blocks
+                    FastBlock::Dyad(db) if db.clearly_above(SINGULAR_PIVOT) => 1.0,
                     FastBlock::Dyad(db) => db.conditioning(),
                     FastBlock::Crank(_) => 1.0,
                 };
