@@ -10,6 +10,9 @@
 //! `[k₁ k₂] (θ̇₁, θ̇₂) = b_m − (M₁/S₁) b₁ − (M₂/S₂) b₂` with `kᵢ = cᵢ − (Mᵢ/Sᵢ) aᵢ`, and `Jᵀ λ = f`
 //! to `[k₁ k₂]ᵀ λ_m = (g₁ − a₁·f₁/S₁, g₂ − a₂·f₂/S₂)`. det[k₁ k₂] = 0 is the dyad's dead centre.
 
+use crate::constraints::{Equation, EquationBlocks, EquationKind};
+use crate::mechanism::LinkId;
+
 /// Entries of the block (row-major 6 × 6) that the elimination needs.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct DyadBlock {
@@ -67,11 +70,64 @@ impl DyadBlock {
         Some(DyadBlock { s1, s2, m1, m2, a1, a2, k1, k2, det })
     }
 
+    /// The same block read directly from the three revolute equations of the dyad (rows: outer
+    /// joint 1, middle joint, outer joint 2; unknowns: links `l1`, `l2`), without assembling the
+    /// dense 6 × 6 matrix. Gives exactly what [`DyadBlock::from_matrix`] gives on the assembled
+    /// block; `None` when the equations are not three revolute joints chaining
+    /// located link – `l1` – `l2` – located link (then the caller assembles and uses LU).
+    pub fn from_equations(
+        eqs: [&Equation; 3],
+        blocks: [&EquationBlocks; 3],
+        l1: LinkId,
+        l2: LinkId,
+    ) -> Option<DyadBlock> {
+        if l1 == l2 || eqs.iter().any(|e| e.kind != EquationKind::Revolute) {
+            return None;
+        }
+        // the Jacobian rows of equation k on link l; None when l is not exactly one of its links
+        let on = |k: usize, l: LinkId| -> Option<[[f64; 3]; 2]> {
+            let (e, b) = (eqs[k], blocks[k]);
+            match (e.a == l, e.b == l) {
+                (true, false) => Some(b.jac_a),
+                (false, true) => Some(b.jac_b),
+                _ => None,
+            }
+        };
+        let touches = |k: usize, l: LinkId| eqs[k].a == l || eqs[k].b == l;
+        // outer joints must not touch the other link of the dyad (those entries must be zero)
+        if touches(0, l2) || touches(2, l1) {
+            return None;
+        }
+        let (j1, jm1, jm2, j2) = (on(0, l1)?, on(1, l1)?, on(1, l2)?, on(2, l2)?);
+        let s1 = j1[0][0];
+        let m1 = jm1[0][0];
+        let m2 = jm2[0][0];
+        let s2 = j2[0][0];
+        let a1 = [j1[0][2], j1[1][2]];
+        let a2 = [j2[0][2], j2[1][2]];
+        let c1 = [jm1[0][2], jm1[1][2]];
+        let c2 = [jm2[0][2], jm2[1][2]];
+        let (r1, r2) = (m1 / s1, m2 / s2);
+        let k1 = [c1[0] - r1 * a1[0], c1[1] - r1 * a1[1]];
+        let k2 = [c2[0] - r2 * a2[0], c2[1] - r2 * a2[1]];
+        let det = k1[0] * k2[1] - k1[1] * k2[0];
+        Some(DyadBlock { s1, s2, m1, m2, a1, a2, k1, k2, det })
+    }
+
     /// |det[k₁ k₂]| over |k₁||k₂|: the sine of the angle between the two columns (0 at a dead
     /// centre).
     pub fn conditioning(&self) -> f64 {
         let n = (self.k1[0].hypot(self.k1[1])) * (self.k2[0].hypot(self.k2[1]));
         if n > 0.0 { (self.det / n).abs() } else { 0.0 }
+    }
+
+    /// True when [`Self::conditioning`] certainly exceeds `tol` (det² > (2 tol)² |k₁|²|k₂|², a
+    /// margin of 2 that rounding cannot cross), decided without square roots; false says
+    /// nothing (compute the conditioning).
+    pub fn clearly_above(&self, tol: f64) -> bool {
+        let n2 = (self.k1[0] * self.k1[0] + self.k1[1] * self.k1[1])
+            * (self.k2[0] * self.k2[0] + self.k2[1] * self.k2[1]);
+        self.det * self.det > 4.0 * tol * tol * n2
     }
 
     /// Solves `J x = b` in place (b: 6 rows → x: 6 coordinates).
@@ -168,5 +224,63 @@ impl FastBlock {
             FastBlock::Dyad(d) => d.solve_transposed(f),
             FastBlock::Crank(c) => c.solve_transposed(f),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn elimination_matches_the_dense_solve() {
+        #[rustfmt::skip]
+        let j = [
+            1.0, 0.0, -0.3, 0.0, 0.0, 0.0,
+            0.0, 1.0, 0.7, 0.0, 0.0, 0.0,
+            -1.0, 0.0, 0.2, 1.0, 0.0, -0.4,
+            0.0, -1.0, -0.5, 0.0, 1.0, 0.1,
+            0.0, 0.0, 0.0, -1.0, 0.0, 0.6,
+            0.0, 0.0, 0.0, 0.0, -1.0, 0.25,
+        ];
+        let blk = DyadBlock::from_matrix(&j).unwrap();
+        let m = nalgebra::DMatrix::from_row_slice(6, 6, &j);
+        let b = [0.3, -1.0, 0.5, 2.0, -0.7, 0.1];
+        let mut x = b;
+        blk.solve(&mut x);
+        let r = &m * nalgebra::DVector::from_column_slice(&x)
+            - nalgebra::DVector::from_column_slice(&b);
+        assert!(r.norm() < 1e-14, "{r}");
+        let mut y = b;
+        blk.solve_transposed(&mut y);
+        let r = m.transpose() * nalgebra::DVector::from_column_slice(&y)
+            - nalgebra::DVector::from_column_slice(&b);
+        assert!(r.norm() < 1e-14, "{r}");
+        assert!(blk.clearly_above(1e-10) && blk.conditioning() > 1e-10);
+        // a dead-centre block (k₁ ∥ k₂) is never "clearly above", and its conditioning is ~0
+        let mut dead = blk;
+        dead.k2 = [2.0 * dead.k1[0], 2.0 * dead.k1[1]];
+        dead.det = dead.k1[0] * dead.k2[1] - dead.k1[1] * dead.k2[0];
+        assert!(!dead.clearly_above(1e-10) && dead.conditioning() < 1e-10);
+        let mut other = j;
+        other[1] = 0.5;
+        assert!(DyadBlock::from_matrix(&other).is_none());
+    }
+
+    #[test]
+    fn crank_block_matches_the_dense_solve() {
+        let j = [-1.0, 0.0, 0.02, 0.0, -1.0, -0.01, 0.0, 0.0, 1.0];
+        let blk = CrankBlock::from_matrix(&j).unwrap();
+        let m = nalgebra::DMatrix::from_row_slice(3, 3, &j);
+        let b = [0.3, -1.0, 2.0];
+        let mut x = b;
+        blk.solve(&mut x);
+        let r = &m * nalgebra::DVector::from_column_slice(&x)
+            - nalgebra::DVector::from_column_slice(&b);
+        assert!(r.norm() < 1e-15);
+        let mut y = b;
+        blk.solve_transposed(&mut y);
+        let r = m.transpose() * nalgebra::DVector::from_column_slice(&y)
+            - nalgebra::DVector::from_column_slice(&b);
+        assert!(r.norm() < 1e-15);
     }
 }
