@@ -33,6 +33,7 @@
 
 mod function;
 mod joint;
+mod prune;
 mod xml;
 
 use crate::{FrameKind, FrameSpec, Mat3, ModelError, ModelSpec, Pose, SegmentSpec, Vec3};
@@ -170,6 +171,17 @@ pub fn read(path: impl AsRef<Path>) -> Result<OsimModel, OsimError> {
 
 /// Parses the text of an `.osim` file; `source` names it in messages.
 pub fn parse(text: &str, source: &str) -> Result<OsimModel, OsimError> {
+    parse_with(text, source, true)
+}
+
+/// [`parse`], with or without blanking the skipped blocks first (`false`: tests compare both).
+fn parse_with(text: &str, source: &str, blank: bool) -> Result<OsimModel, OsimError> {
+    // skipped blocks are blanked (same offsets and lines) so the parser does not build them
+    let pruned = if blank { prune::prune(text) } else { None };
+    let (text, counted) = match &pruned {
+        Some(p) => (p.text.as_str(), p.counts.as_slice()),
+        None => (text, &[][..]),
+    };
     let doc = Document::parse(text)
         .map_err(|e| OsimError::Xml { path: source.to_string(), message: e.to_string() })?;
     let cx = Ctx { doc: &doc, path: source };
@@ -185,7 +197,7 @@ pub fn parse(text: &str, source: &str) -> Result<OsimModel, OsimError> {
     } else {
         return Err(cx.err(root, "the root element is neither <OpenSimDocument> nor <Model>"));
     };
-    read_model(&cx, model, version)
+    read_model(&cx, model, version, counted)
 }
 
 /// A body as read: its mass properties and where it is in the file.
@@ -197,7 +209,13 @@ struct Body<'a, 'i> {
     inertia: Mat3,
 }
 
-fn read_model(cx: &Ctx, model: Node, version: u32) -> Result<OsimModel, OsimError> {
+/// `counted`: object counts of the sets whose content [`prune::prune`] blanked.
+fn read_model(
+    cx: &Ctx,
+    model: Node,
+    version: u32,
+    counted: &[(&'static str, Vec<(String, usize)>)],
+) -> Result<OsimModel, OsimError> {
     let name = model.attribute("name").unwrap_or("osim").to_string();
     let gravity = match xml::child(model, "gravity") {
         Some(g) => cx.vec3(g)?,
@@ -331,6 +349,10 @@ fn read_model(cx: &Ctx, model: Node, version: u32) -> Result<OsimModel, OsimErro
     }
 
     // everything else is skipped, counted by element type
+    let mut count = |tag: &str, by: usize| match skipped.iter_mut().find(|(k, _)| k == tag) {
+        Some((_, n)) => *n += by,
+        None => skipped.push((tag.to_string(), by)),
+    };
     for set in [
         "ForceSet",
         "ConstraintSet",
@@ -339,13 +361,13 @@ fn read_model(cx: &Ctx, model: Node, version: u32) -> Result<OsimModel, OsimErro
         "ControllerSet",
         "ComponentSet",
     ] {
-        if let Some(s) = xml::child(model, set) {
+        if let Some((_, list)) = counted.iter().find(|(s, _)| *s == set) {
+            for (tag, n) in list {
+                count(tag, *n);
+            }
+        } else if let Some(s) = xml::child(model, set) {
             for o in xml::objects(s) {
-                let tag = o.tag_name().name().to_string();
-                match skipped.iter_mut().find(|(k, _)| *k == tag) {
-                    Some((_, n)) => *n += 1,
-                    None => skipped.push((tag, 1)),
-                }
+                count(o.tag_name().name(), 1);
             }
         }
     }

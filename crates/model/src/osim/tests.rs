@@ -176,3 +176,94 @@ fn not_xml_is_an_error() {
     assert!(matches!(parse("<OpenSimDocument><Model>", "x.osim"), Err(OsimError::Xml { .. })));
     assert!(matches!(parse("<Foo/>", "x.osim"), Err(OsimError::Element { .. })));
 }
+
+/// Blanking keeps length and newlines, and reading the blanked text gives the same model.
+fn same_with_and_without_blanking(text: &str, source: &str) -> prune::Pruned {
+    let p = prune::prune(text).expect("something to blank");
+    assert_eq!(p.text.len(), text.len(), "{source}");
+    let nl = |s: &str| s.match_indices('\n').map(|(i, _)| i).collect::<Vec<_>>();
+    assert_eq!(nl(&p.text), nl(text), "{source}");
+    let fast = parse_with(text, source, true).unwrap();
+    let full = parse_with(text, source, false).unwrap();
+    assert_eq!(fast, full, "{source}");
+    p
+}
+
+#[test]
+fn blanking_skipped_blocks_changes_nothing_read() {
+    let text = model_text("PinJoint", "pelvis", LINEAR);
+    let p = same_with_and_without_blanking(&text, "tiny.osim");
+    assert!(!p.text.contains("Thelen2003Muscle"));
+    assert!(p.text.contains("<ForceSet name=\"forceset\">"));
+    // the shared models, OpenSim 3 and 4 layouts
+    for rel in [
+        "opensim-gait2354/Models/gait2354_simbody.osim",
+        "opensim-gait2354/OutputReference/subject01_simbody.osim",
+        "bmclab-opensim-running/Mod&Sim2018/Scale/Rajagopal2015_scaled.osim",
+        "opensim-gait10dof18musc/OutputReference/subject01.osim",
+        "opensim-gait10dof18musc/OutputReference/gait10dof18musc.osim",
+    ] {
+        let Some(path) = exodyn_testdata::require(rel) else { return };
+        let text = std::fs::read_to_string(&path).unwrap();
+        let p = same_with_and_without_blanking(&text, rel);
+        assert!(p.counts.iter().any(|(s, _)| *s == "ForceSet"), "{rel}");
+        let tags = |s: &str| s.matches('<').count();
+        assert!(tags(&p.text) * 2 < tags(&text), "{rel}: most of the tags are blanked");
+    }
+}
+
+#[test]
+fn tag_names_in_comments_and_cdata_are_not_blocks() {
+    let text = model_text("PinJoint", "pelvis", LINEAR).replace(
+        "<MarkerSet",
+        "<!-- <ComponentSet> not a block --><![CDATA[ <ProbeSet> ]]><MarkerSet",
+    );
+    let p = same_with_and_without_blanking(&text, "tiny.osim");
+    assert!(p.text.contains("<!-- <ComponentSet> not a block -->"));
+    assert!(p.text.contains("<![CDATA[ <ProbeSet> ]]>"));
+    assert_eq!(p.counts.len(), 1);
+    // a comment inside the ForceSet hides a closing tag
+    let text = model_text("PinJoint", "pelvis", LINEAR).replace(
+        "<CoordinateActuator name=\"a\"/>",
+        "<!-- </ForceSet> --><CoordinateActuator name=\"a\"/>",
+    );
+    let m = same_with_and_without_blanking(&text, "tiny.osim");
+    assert_eq!(m.counts[0].1.len(), 2);
+}
+
+#[test]
+fn malformed_skipped_blocks_are_reported_as_without_blanking() {
+    let good = model_text("PinJoint", "pelvis", LINEAR);
+    for bad in [
+        good.replace("<Thelen2003Muscle name=\"m2\"/>", "<Thelen2003Muscle name=\"m2\">"),
+        good.replace("<Thelen2003Muscle name=\"m2\"/>", "<Thelen2003Muscle name=\"m2\"/>&nbsp;"),
+        good.replace("<Thelen2003Muscle name=\"m2\"/>", "<!-- unterminated"),
+        good.replace("</ForceSet>", "</Forceset>"),
+    ] {
+        let (fast, full) =
+            (parse_with(&bad, "bad.osim", true), parse_with(&bad, "bad.osim", false));
+        match (fast, full) {
+            (Err(OsimError::Xml { message: a, .. }), Err(OsimError::Xml { message: b, .. })) => {
+                assert_eq!(a, b)
+            }
+            other => panic!("expected the same XML error, got {other:?}"),
+        }
+    }
+    // element errors after a blanked block keep their line
+    let text = model_text("HingeJoint", "pelvis", LINEAR)
+        .replace("<JointSet", "<ProbeSet>\n<P/>\n\n</ProbeSet><JointSet");
+    let line = text.lines().position(|l| l.contains("<HingeJoint")).unwrap() as u32 + 1;
+    assert!(prune::prune(&text).is_some());
+    assert_eq!(element_error(&text).0, line);
+}
+
+#[test]
+fn a_block_holding_a_wrap_object_set_is_kept() {
+    let text = model_text("PinJoint", "pelvis", LINEAR).replace(
+        "<CoordinateActuator name=\"a\"/>",
+        "<CoordinateActuator name=\"a\"><WrapObjectSet><objects><WrapCylinder name=\"w\"/></objects></WrapObjectSet></CoordinateActuator>",
+    );
+    assert!(prune::prune(&text).is_none());
+    let m = parse(&text, "tiny.osim").unwrap();
+    assert!(m.skipped.contains(&("wrap object".to_string(), 1)));
+}
