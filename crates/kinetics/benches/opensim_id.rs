@@ -52,6 +52,16 @@ fn bench(c: &mut Criterion) {
         b.iter(|| black_box(run_id(&dir, DerivativeMode::Exodyn)))
     });
     g.finish();
+    // the text-reading parts, to see where the end-to-end time goes
+    let mut g = c.benchmark_group("opensim_id_gait2354_parts");
+    g.sample_size(30);
+    let osim = dir.join("OutputReference/subject01_simbody.osim");
+    g.bench_function("read_osim", |b| {
+        b.iter(|| black_box(exodyn_model::osim::read(&osim).unwrap().coordinates.len()))
+    });
+    let grf = dir.join("subject01_walk1_grf.mot");
+    g.bench_function("read_grf_mot", |b| b.iter(|| black_box(read_sto(&grf).unwrap().n_rows())));
+    g.finish();
 }
 
 criterion_group!(benches, bench);

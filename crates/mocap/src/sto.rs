@@ -223,6 +223,46 @@ fn fields(line: &str) -> Vec<&str> {
     }
 }
 
+/// Powers of ten exactly representable as `f64`.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// A plain decimal (`-12.345`, no exponent) read by Clinger's fast path: when the digits form
+/// an integer `m ≤ 2^53` and there are at most 22 fraction digits, `m / 10^k` is one correctly
+/// rounded IEEE division of two exact values, so the result equals `str::parse::<f64>`'s.
+/// `None` for anything else (the caller falls back to the general parser).
+fn fast_decimal(f: &[u8]) -> Option<f64> {
+    let (negative, digits) = match f {
+        [b'-', rest @ ..] => (true, rest),
+        [b'+', rest @ ..] => (false, rest),
+        _ => (false, f),
+    };
+    let (mut mantissa, mut significant, mut fraction) = (0u64, 0u32, 0usize);
+    let (mut dot, mut any) = (false, false);
+    for &c in digits {
+        match c {
+            b'0'..=b'9' => {
+                if significant >= 19 {
+                    return None;
+                }
+                mantissa = mantissa * 10 + u64::from(c - b'0');
+                significant += u32::from(mantissa != 0);
+                fraction += usize::from(dot);
+                any = true;
+            }
+            b'.' if !dot => dot = true,
+            _ => return None,
+        }
+    }
+    if !any || mantissa > 1 << 53 {
+        return None;
+    }
+    let v = mantissa as f64 / *POW10.get(fraction)?;
+    Some(if negative { -v } else { v })
+}
+
 /// Parses MOT/STO text; `path` names the source in errors.
 pub fn parse_sto(text: &str, path: &Path) -> Result<Table, FormatError> {
     let err =
@@ -327,35 +367,45 @@ pub fn parse_sto(text: &str, path: &Path) -> Result<Table, FormatError> {
         ));
     }
     let ncol = labels.len();
-    let mut row = Vec::with_capacity(ncol);
+    // one reservation for all rows; the header's count is bounded by what the text can hold
+    // (a row is at least two bytes per column)
+    let rows_hint = n_rows.unwrap_or(0).min(text.len() / (2 * ncol) + 1);
+    table.time.reserve(rows_hint);
+    table.data.reserve(rows_hint * (ncol - 1));
     for (ln, raw) in lines {
         let line = raw.trim_end();
         if line.trim().is_empty() {
             continue;
         }
-        row.clear();
-        for (i, f) in fields(line).into_iter().enumerate() {
-            match parse_f64(f) {
-                Some(v) => row.push(v),
-                None => {
-                    let what = labels.get(i).copied().unwrap_or("(extra column)");
-                    return Err(err(
-                        ln,
-                        format!("value {f:?} in column {} ({what}) is not a number", i + 1),
-                        "every data field must be a number (NaN allowed)",
-                    ));
-                }
+        // fields without collecting them: no allocation per row
+        let mut by_tab = line.split('\t').map(str::trim);
+        let mut by_space = line.split_whitespace();
+        let fields: &mut dyn Iterator<Item = &str> =
+            if line.contains('\t') { &mut by_tab } else { &mut by_space };
+        let mut n = 0;
+        for (i, f) in fields.enumerate() {
+            let Some(v) = fast_decimal(f.as_bytes()).or_else(|| parse_f64(f)) else {
+                let what = labels.get(i).copied().unwrap_or("(extra column)");
+                return Err(err(
+                    ln,
+                    format!("value {f:?} in column {} ({what}) is not a number", i + 1),
+                    "every data field must be a number (NaN allowed)",
+                ));
+            };
+            if i == 0 {
+                table.time.push(v);
+            } else {
+                table.data.push(v);
             }
+            n += 1;
         }
-        if row.len() != ncol {
+        if n != ncol {
             return Err(err(
                 ln,
-                format!("{} values, expected {ncol}", row.len()),
+                format!("{n} values, expected {ncol}"),
                 "the file may be truncated or have a damaged line",
             ));
         }
-        table.time.push(row[0]); // ok: row.len() == ncol >= 1
-        table.data.extend_from_slice(&row[1..]);
     }
     if let Some(nr) = n_rows
         && nr != table.time.len()
@@ -372,6 +422,58 @@ pub fn parse_sto(text: &str, path: &Path) -> Result<Table, FormatError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The fast path gives exactly `str::parse`'s value, or declines.
+    fn check_fast(text: &str) {
+        let std = text.parse::<f64>().ok();
+        if let Some(v) = fast_decimal(text.as_bytes()) {
+            assert_eq!(Some(v.to_bits()), std.map(f64::to_bits), "{text}");
+        }
+    }
+
+    #[test]
+    fn fast_decimal_matches_str_parse() {
+        for t in [
+            "0",
+            "-0",
+            "+1",
+            "0.0033",
+            "104.8844976",
+            "-46.28801443",
+            "5.",
+            ".5",
+            ".",
+            "-",
+            "",
+            "1e5",
+            "1.2.3",
+            "9007199254740992",
+            "9007199254740993",
+            "0.1",
+            "-0.30000000000000004",
+            "1234567890123456789",
+            "0.00000000000000000000001",
+            "12345678901234567890",
+            "nan",
+        ] {
+            check_fast(t);
+        }
+        assert_eq!(fast_decimal(b"-46.28801443"), Some(-46.28801443));
+        assert_eq!(fast_decimal(b"1e5"), None);
+        assert_eq!(fast_decimal(b"."), None);
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn fast_decimal_matches_str_parse_on_random_decimals(
+            int in 0u64..100_000_000_000, frac in 0u64..10_000_000_000, width in 0usize..12,
+            neg in proptest::bool::ANY,
+        ) {
+            let sign = if neg { "-" } else { "" };
+            check_fast(&format!("{sign}{int}.{frac:0width$}"));
+            check_fast(&format!("{sign}{int}"));
+        }
+    }
 
     fn sample() -> Table {
         let mut t = Table::new("test", vec!["a_force".into(), "knee_angle".into()], true);
