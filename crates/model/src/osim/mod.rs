@@ -176,15 +176,23 @@ pub fn parse(text: &str, source: &str) -> Result<OsimModel, OsimError> {
 
 /// [`parse`], with or without blanking the skipped blocks first (`false`: tests compare both).
 fn parse_with(text: &str, source: &str, blank: bool) -> Result<OsimModel, OsimError> {
-    // skipped blocks are blanked (same offsets and lines) so the parser does not build them
+    // the content of skipped blocks is removed so the parser does not build it
     let pruned = if blank { prune::prune(text) } else { None };
-    let (text, counted) = match &pruned {
-        Some(p) => (p.text.as_str(), p.counts.as_slice()),
-        None => (text, &[][..]),
+    let (kept, shifts, counted) = match &pruned {
+        Some(p) => (p.text.as_str(), p.shifts.as_slice(), p.counts.as_slice()),
+        None => (text, &[][..], &[][..]),
     };
-    let doc = Document::parse(text)
-        .map_err(|e| OsimError::Xml { path: source.to_string(), message: e.to_string() })?;
-    let cx = Ctx { doc: &doc, path: source };
+    let xml_error =
+        |e: roxmltree::Error| OsimError::Xml { path: source.into(), message: e.to_string() };
+    let doc = match Document::parse(kept) {
+        Ok(doc) => doc,
+        // the message (line, column) from the text as it is
+        Err(e) if pruned.is_some() => {
+            return Err(xml_error(Document::parse(text).err().unwrap_or(e)));
+        }
+        Err(e) => return Err(xml_error(e)),
+    };
+    let cx = Ctx { doc: &doc, path: source, shifts };
     let root = doc.root_element();
     let (version, model) = if root.has_tag_name("OpenSimDocument") {
         let version = root.attribute("Version").and_then(|v| v.trim().parse().ok()).unwrap_or(0);

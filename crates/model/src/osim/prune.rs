@@ -26,8 +26,11 @@ const VISUAL: [&str; 2] = ["attached_geometry", "VisibleObject"];
 
 /// The text with the skipped blocks blanked, and the object counts of each blanked set.
 pub(crate) struct Pruned {
-    /// Same length and same newlines as the input.
+    /// The input without the content of the skipped blocks.
     pub(crate) text: String,
+    /// `(offset in text, newlines removed up to there)` at each removed content, in order:
+    /// a line in `text` plus the newlines removed before its offset is the line in the input.
+    pub(crate) shifts: Vec<(usize, u32)>,
     /// `(set tag, [(object tag, count)])` for each set whose content was blanked.
     pub(crate) counts: Vec<(&'static str, Vec<(String, usize)>)>,
 }
@@ -218,15 +221,18 @@ pub(crate) fn prune(text: &str) -> Option<Pruned> {
     if !stack.is_empty() || region.is_some() || spans.is_empty() {
         return None;
     }
-    let mut out = b.to_vec();
+    let mut text_out = String::with_capacity(text.len());
+    let mut shifts = Vec::with_capacity(spans.len());
+    let (mut kept_from, mut removed_newlines) = (0, 0u32);
     for (start, end) in spans {
-        for c in out.get_mut(start..end)? {
-            if *c != b'\n' {
-                *c = b' ';
-            }
-        }
+        // spans start after a '>' and end at a '<': both are character boundaries
+        text_out.push_str(text.get(kept_from..start)?);
+        let gone = text.get(start..end)?;
+        removed_newlines += u32::try_from(gone.bytes().filter(|&c| c == b'\n').count()).ok()?;
+        shifts.push((text_out.len(), removed_newlines));
+        kept_from = end;
     }
-    // every byte of a blanked span is now ASCII and the rest is unchanged, so this cannot fail
-    let text = String::from_utf8(out).ok()?;
-    Some(Pruned { text, counts })
+    text_out.push_str(text.get(kept_from..)?);
+    let text = text_out;
+    Some(Pruned { text, shifts, counts })
 }

@@ -177,12 +177,11 @@ fn not_xml_is_an_error() {
     assert!(matches!(parse("<Foo/>", "x.osim"), Err(OsimError::Element { .. })));
 }
 
-/// Blanking keeps length and newlines, and reading the blanked text gives the same model.
+/// Removal accounts for every newline, and reading the blanked text gives the same model.
 fn same_with_and_without_blanking(text: &str, source: &str) -> prune::Pruned {
     let p = prune::prune(text).expect("something to blank");
-    assert_eq!(p.text.len(), text.len(), "{source}");
-    let nl = |s: &str| s.match_indices('\n').map(|(i, _)| i).collect::<Vec<_>>();
-    assert_eq!(nl(&p.text), nl(text), "{source}");
+    let nl = |s: &str| s.matches('\n').count() as u32;
+    assert_eq!(nl(&p.text) + p.shifts.last().unwrap().1, nl(text), "{source}");
     let fast = parse_with(text, source, true).unwrap();
     let full = parse_with(text, source, false).unwrap();
     assert_eq!(fast, full, "{source}");
@@ -255,6 +254,7 @@ fn malformed_skipped_blocks_are_reported_as_without_blanking() {
     let line = text.lines().position(|l| l.contains("<HingeJoint")).unwrap() as u32 + 1;
     assert!(prune::prune(&text).is_some());
     assert_eq!(element_error(&text).0, line);
+    assert_eq!(prune::prune(&text).unwrap().shifts[0].1, 3);
 }
 
 #[test]

@@ -8,12 +8,17 @@ use roxmltree::{Document, Node};
 pub(crate) struct Ctx<'d, 'i> {
     pub(crate) doc: &'d Document<'i>,
     pub(crate) path: &'d str,
+    /// Line shifts of removed blocks (see `prune::Pruned::shifts`); empty if none.
+    pub(crate) shifts: &'d [(usize, u32)],
 }
 
 impl Ctx<'_, '_> {
     /// An error on element `n`, naming its tag, `name` attribute and line.
     pub(crate) fn err(&self, n: Node, reason: &str) -> OsimError {
-        let line = self.doc.text_pos_at(n.range().start).row;
+        let at = n.range().start;
+        let before = self.shifts.partition_point(|&(offset, _)| offset <= at);
+        let removed = before.checked_sub(1).and_then(|i| self.shifts.get(i)).map_or(0, |s| s.1);
+        let line = self.doc.text_pos_at(at).row + removed;
         let element = match n.attribute("name") {
             Some(name) => format!("{} name=\"{name}\"", n.tag_name().name()),
             None => n.tag_name().name().to_string(),
