@@ -48,12 +48,19 @@ fn file(n_frames: usize) -> Vec<u8> {
     write_c3d_bytes(&t, None).unwrap()
 }
 
+/// Allocations of one read: the fewest over three reads, because the counter is global and the
+/// test harness's own thread may allocate while a read runs (seen once as a flaky failure).
 fn allocations_of_read(bytes: &[u8]) -> usize {
-    let before = ALLOCS.load(Ordering::Relaxed);
-    let f = read_c3d_bytes(bytes).unwrap();
-    let after = ALLOCS.load(Ordering::Relaxed);
-    drop(f);
-    after - before
+    (0..3)
+        .map(|_| {
+            let before = ALLOCS.load(Ordering::Relaxed);
+            let f = read_c3d_bytes(bytes).unwrap();
+            let after = ALLOCS.load(Ordering::Relaxed);
+            drop(f);
+            after - before
+        })
+        .min()
+        .unwrap_or(usize::MAX)
 }
 
 #[test]
