@@ -15,16 +15,30 @@ use nalgebra::Vector3;
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Only the test's own thread is counted: libtest's main thread may allocate meanwhile
+    /// (seen once as a flaky failure).
+    static COUNTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn counted_thread() -> bool {
+    COUNTED.try_with(|c| c.get()).unwrap_or(false)
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if counted_thread() {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if counted_thread() {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -34,6 +48,7 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn one_ik_frame_allocates_nothing_after_warm_up() {
+    COUNTED.with(|c| c.set(true));
     let model = lower_body_3d().compile().unwrap();
     let names = lower_body_3d_markers();
     let mut ik = MarkerIk::new(&model, &names, &vec![1.0; names.len()]).unwrap();
