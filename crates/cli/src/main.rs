@@ -6,81 +6,136 @@
 mod commands;
 mod exit;
 
-use clap::{Parser, Subcommand};
+use clap::{ArgMatches, Command};
 
-/// exodyn: motion capture → joint kinematics and kinetics → assistive-device requirements and designs.
-#[derive(Parser)]
-#[command(name = "exodyn", version, about, long_about = None)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
+/// One subcommand: its name, its one-line help, its arguments and what runs it. The arguments
+/// are added with `Command::defer`, so a run builds the parser of its own subcommand only (clap
+/// derive builds all of them: 0.4 ms of a 9 ms `exodyn id`, docs/performance.md); `--help`
+/// still lists every subcommand with its line.
+struct Sub {
+    name: &'static str,
+    about: &'static str,
+    args: fn(Command) -> Command,
+    run: fn(&ArgMatches) -> anyhow::Result<()>,
 }
 
-#[derive(Subcommand)]
-enum Command {
-    /// Run each capability on built-in data and print a summary.
-    Demo(commands::demo::Args),
-    /// Inspect a model: `exodyn model show FILE`.
-    Model(commands::model::Args),
-    /// Rigid-body dynamics on a CSV of states: rnea, crba, aba, bias, fk, energy.
-    Dyn(commands::r#dyn::Args),
-    /// Time RNEA, CRBA and ABA on the sample models (median ns per call).
-    Bench(commands::bench::Args),
-    /// Summarise a motion-capture file (C3D, TRC): frames, markers, analogs, plates, events, gaps.
-    Inspect(commands::inspect::Args),
-    /// Convert between C3D, TRC, MOT, STO and CSV (select markers, units, fill gaps, filter).
-    Convert(commands::convert::Args),
-    /// Force plates of a C3D trial → OpenSim external-loads MOT (lab frame, SI units).
-    Grf(commands::grf::Args),
-    /// Compare two motion files: RMSE, max deviation, correlation per column.
-    Compare(commands::compare::Args),
-    /// Gait events, cycles and spatio-temporal parameters of a trial.
-    Gait(commands::gait::Args),
-    /// Least-squares inverse kinematics of a marker trial: a preset, or an OpenSim .osim with its IK setup.
-    Ik(commands::ik::Args),
-    /// Inverse dynamics on coordinates: OpenSim .osim + ExternalLoads (OpenSim's ID tool, faster) or a preset + GRF.
-    Id(commands::id::Args),
-    /// End-to-end gait analysis: events, spatio-temporal, angles, moments, powers, cycles (sagittal, 3-D preset or .osim).
-    Analyze(commands::analyze::Args),
-    /// ANFIS surrogates: train, predict, show, export (Takagi–Sugeno, hybrid learning).
-    Anfis(commands::anfis::Args),
-    /// Design of experiments (ccd, bbd, factorial, lhs) as a CSV table for an FE tool.
-    Doe(commands::doe::Args),
-    /// Response surfaces: fit polynomial or Kriging surrogates to design points.
-    Rsm(commands::rsm::Args),
-    /// Multi-objective optimisation (NSGA-II or level enumeration) on fitted surrogates.
-    Optimize(commands::optimize::Args),
-    /// Planar linkages: solve positions and angles, loads (joint reactions, drive torque), synthesis.
-    Linkage(commands::linkage::Args),
-    /// Device requirements: passive moments, mass-uncertainty bands, actuator, prosthesis knee actuator, balance-recovery peaks.
-    Device(commands::device::Args),
-    /// Scale a generic OpenSim model to a subject as OpenSim's Scale tool does (setup XML, static trial).
-    Scale(commands::scale::Args),
+/// A [`Sub`] for `commands::<module>`, whose `Args` derive `clap::Args`.
+macro_rules! sub {
+    ($name:literal, $module:ident, $about:literal) => {
+        Sub {
+            name: $name,
+            about: $about,
+            // the subcommand's own line, not its `Args` doc comment (what clap derive does)
+            args: |c| {
+                <commands::$module::Args as clap::Args>::augment_args(c)
+                    .about($about)
+                    .long_about(None)
+            },
+            run: |m| {
+                let args = <commands::$module::Args as clap::FromArgMatches>::from_arg_matches(m)
+                    .map_err(|e| exit::UsageError(e.to_string()))?;
+                commands::$module::run(args)
+            },
+        }
+    };
+}
+
+/// The subcommands, in the order `exodyn --help` lists them.
+const SUBCOMMANDS: &[Sub] = &[
+    sub!("demo", demo, "Run each capability on built-in data and print a summary"),
+    sub!("model", model, "Inspect a model: `exodyn model show FILE`"),
+    sub!("dyn", r#dyn, "Rigid-body dynamics on a CSV of states: rnea, crba, aba, bias, fk, energy"),
+    sub!("bench", bench, "Time RNEA, CRBA and ABA on the sample models (median ns per call)"),
+    sub!(
+        "inspect",
+        inspect,
+        "Summarise a motion-capture file (C3D, TRC): frames, markers, analogs, plates, events, gaps"
+    ),
+    sub!(
+        "convert",
+        convert,
+        "Convert between C3D, TRC, MOT, STO and CSV (select markers, units, fill gaps, filter)"
+    ),
+    sub!(
+        "grf",
+        grf,
+        "Force plates of a C3D trial → OpenSim external-loads MOT (lab frame, SI units)"
+    ),
+    sub!(
+        "compare",
+        compare,
+        "Compare two motion files: RMSE, max deviation, correlation per column"
+    ),
+    sub!("gait", gait, "Gait events, cycles and spatio-temporal parameters of a trial"),
+    sub!(
+        "ik",
+        ik,
+        "Least-squares inverse kinematics of a marker trial: a preset, or an OpenSim .osim with its IK setup"
+    ),
+    sub!(
+        "id",
+        id,
+        "Inverse dynamics on coordinates: OpenSim .osim + ExternalLoads (OpenSim's ID tool, faster) or a preset + GRF"
+    ),
+    sub!(
+        "analyze",
+        analyze,
+        "End-to-end gait analysis: events, spatio-temporal, angles, moments, powers, cycles (sagittal, 3-D preset or .osim)"
+    ),
+    sub!(
+        "anfis",
+        anfis,
+        "ANFIS surrogates: train, predict, show, export (Takagi–Sugeno, hybrid learning)"
+    ),
+    sub!(
+        "doe",
+        doe,
+        "Design of experiments (ccd, bbd, factorial, lhs) as a CSV table for an FE tool"
+    ),
+    sub!("rsm", rsm, "Response surfaces: fit polynomial or Kriging surrogates to design points"),
+    sub!(
+        "optimize",
+        optimize,
+        "Multi-objective optimisation (NSGA-II or level enumeration) on fitted surrogates"
+    ),
+    sub!(
+        "linkage",
+        linkage,
+        "Planar linkages: solve positions and angles, loads (joint reactions, drive torque), synthesis"
+    ),
+    sub!(
+        "device",
+        device,
+        "Device requirements: passive moments, mass-uncertainty bands, actuator, prosthesis knee actuator, balance-recovery peaks"
+    ),
+    sub!(
+        "scale",
+        scale,
+        "Scale a generic OpenSim model to a subject as OpenSim's Scale tool does (setup XML, static trial)"
+    ),
+];
+
+/// The whole command line: `exodyn <SUBCOMMAND> ...`.
+fn cli() -> Command {
+    SUBCOMMANDS.iter().fold(
+        Command::new("exodyn")
+            .version(env!("CARGO_PKG_VERSION"))
+            .about(env!("CARGO_PKG_DESCRIPTION"))
+            .subcommand_required(true)
+            .arg_required_else_help(true),
+        |cmd, s| cmd.subcommand(Command::new(s.name).about(s.about).defer(s.args)),
+    )
 }
 
 fn main() {
     restore_default_sigpipe();
-    let cli = Cli::parse();
-    let result = match cli.command {
-        Command::Demo(a) => commands::demo::run(a),
-        Command::Model(a) => commands::model::run(a),
-        Command::Dyn(a) => commands::r#dyn::run(a),
-        Command::Bench(a) => commands::bench::run(a),
-        Command::Inspect(a) => commands::inspect::run(a),
-        Command::Convert(a) => commands::convert::run(a),
-        Command::Grf(a) => commands::grf::run(a),
-        Command::Compare(a) => commands::compare::run(a),
-        Command::Gait(a) => commands::gait::run(a),
-        Command::Ik(a) => commands::ik::run(a),
-        Command::Id(a) => commands::id::run(a),
-        Command::Analyze(a) => commands::analyze::run(a),
-        Command::Anfis(a) => commands::anfis::run(a),
-        Command::Doe(a) => commands::doe::run(a),
-        Command::Rsm(a) => commands::rsm::run(a),
-        Command::Optimize(a) => commands::optimize::run(a),
-        Command::Linkage(a) => commands::linkage::run(a),
-        Command::Device(a) => commands::device::run(a),
-        Command::Scale(a) => commands::scale::run(a),
+    let matches = cli().get_matches();
+    let result = match matches.subcommand() {
+        Some((name, m)) => match SUBCOMMANDS.iter().find(|s| s.name == name) {
+            Some(s) => (s.run)(m),
+            None => Err(exit::UsageError(format!("unknown subcommand {name}")).into()),
+        },
+        None => Err(exit::UsageError("a subcommand is required (see exodyn --help)".into()).into()),
     };
     std::process::exit(exit::code(result));
 }
@@ -92,5 +147,38 @@ fn restore_default_sigpipe() {
     // SAFETY: called once at start-up, before any thread exists; SIG_DFL is a valid handler.
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// clap's own consistency checks over every subcommand (the deferred arguments included).
+    #[test]
+    fn command_line_passes_clap_checks() {
+        cli().debug_assert();
+    }
+
+    /// Every listed subcommand builds its arguments and answers `--help` as clap derive did:
+    /// the subcommand's own line as its description.
+    #[test]
+    fn every_subcommand_has_its_arguments_and_line() {
+        let mut names: Vec<_> = SUBCOMMANDS.iter().map(|s| s.name).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), SUBCOMMANDS.len(), "duplicate subcommand names");
+        let mut cmd = cli();
+        cmd.build();
+        for s in SUBCOMMANDS {
+            let sub = cmd.find_subcommand(s.name).expect("listed subcommand"); // ok: test
+            assert_eq!(sub.get_about().map(|a| a.to_string()).as_deref(), Some(s.about));
+            // beyond clap's own --help: the subcommand's arguments or its own subcommands
+            let own = sub.get_arguments().filter(|a| a.get_id() != "help").count()
+                + sub.get_subcommands().count();
+            assert!(own > 0, "exodyn {} has no arguments", s.name);
+        }
+        let err = cli().try_get_matches_from(["exodyn", "id", "--no-such-flag"]).unwrap_err();
+        assert_eq!(err.exit_code(), 2);
     }
 }

@@ -124,8 +124,15 @@ impl ExternalLoadsSpec {
     pub fn read(path: &Path) -> Result<Self, ExternalLoadsError> {
         let shown = path.display().to_string();
         let text = std::fs::read_to_string(path)
-            .map_err(|source| ExternalLoadsError::Io { path: shown.clone(), source })?;
-        let mut spec = Self::parse(&text, &shown)?;
+            .map_err(|source| ExternalLoadsError::Io { path: shown, source })?;
+        Self::parse_at(&text, path)
+    }
+
+    /// Parses the text of the `ExternalLoads` file at `path` (already read, e.g. to digest the
+    /// same bytes); its data and kinematics file names are resolved against `path`'s folder,
+    /// as [`ExternalLoadsSpec::read`] does.
+    pub fn parse_at(text: &str, path: &Path) -> Result<Self, ExternalLoadsError> {
+        let mut spec = Self::parse(text, &path.display().to_string())?;
         let dir = path.parent().unwrap_or(Path::new(""));
         spec.datafile = spec.datafile.map(|f| dir.join(f));
         spec.kinematics_file = spec.kinematics_file.map(|f| dir.join(f));

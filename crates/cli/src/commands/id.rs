@@ -124,22 +124,28 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         return Err(UsageError(format!("--start {s} is after --end {e}")).into());
     }
     let started = std::time::Instant::now();
-    // Each input is read once (its digest is taken from the bytes parsed), and the model is read
-    // on a second thread while this one reads the coordinates and the loads.
-    let (model_part, loads_part) = std::thread::scope(|scope| {
+    // Each input is read once (its digest is taken from the bytes parsed). The model, the long
+    // pole, is parsed on a second thread while this one reads the coordinates and the loads and
+    // then digests the model's bytes.
+    let model_bytes =
+        std::fs::read(&model_path).with_context(|| format!("reading {}", model_path.display()))?;
+    let (model_part, loads_part, model_digest) = std::thread::scope(|scope| {
         let model_job = scope.spawn(|| -> anyhow::Result<_> {
-            let (text, digest) = read_input(&model_path)?;
+            let text = String::from_utf8_lossy(&model_bytes);
             let osim = exodyn_model::osim::parse(&text, &model_path.display().to_string())?;
             let model = osim.spec.compile().with_context(|| model_path.display().to_string())?;
-            Ok((osim, model, digest))
+            Ok((osim, model))
         });
         let loads = read_coordinates_and_loads(&args);
+        let digest =
+            (model_path.display().to_string(), exodyn_report::provenance::sha256_hex(&model_bytes));
         let model = model_job
             .join()
             .unwrap_or_else(|_| Err(anyhow::anyhow!("reading {}: the reader failed", args.model)));
-        (model, loads)
+        (model, loads, digest)
     });
-    let (osim, model, model_digest) = model_part?;
+    drop(model_bytes);
+    let (osim, model) = model_part?;
     let CoordinatesAndLoads { coords, loads_table, bound, digests } = loads_part?;
     let mut prov = Provenance::for_this_run();
     for (name, digest) in std::iter::once(model_digest).chain(digests) {
@@ -247,11 +253,9 @@ fn read_coordinates_and_loads(args: &Args) -> anyhow::Result<CoordinatesAndLoads
     let mut loads_table: Option<Table> = None;
     let mut bound = Vec::new();
     if let Some(xml) = &args.external_loads {
-        let spec = ExternalLoadsSpec::read(xml)?;
-        digests.push((
-            xml.display().to_string(),
-            exodyn_report::provenance::sha256_hex(&std::fs::read(xml)?),
-        ));
+        let (text, digest) = read_input(xml)?;
+        let spec = ExternalLoadsSpec::parse_at(&text, xml)?;
+        digests.push(digest);
         let data = args.external_loads_data.clone().or(spec.datafile.clone()).ok_or_else(|| {
             anyhow::anyhow!(
                 "{}: no <datafile> (hint: give --external-loads-data FILE)",
