@@ -129,6 +129,7 @@ fn cli() -> Command {
 
 fn main() {
     restore_default_sigpipe();
+    keep_freed_memory();
     let matches = cli().get_matches();
     let result = match matches.subcommand() {
         Some((name, m)) => match SUBCOMMANDS.iter().find(|s| s.name == name) {
@@ -138,6 +139,20 @@ fn main() {
         None => Err(exit::UsageError("a subcommand is required (see exodyn --help)".into()).into()),
     };
     std::process::exit(exit::code(result));
+}
+
+/// A run is short: memory it frees is better kept for its next allocation than returned to the
+/// system. glibc serves blocks of 128 KiB and more (file texts, tables, tableaux) with fresh
+/// `mmap`s, each paid again in page faults, and returns the top of the heap once 128 KiB are
+/// free; raising both limits lets such blocks be reused within the run (docs/performance.md,
+/// "OpenSim inverse dynamics": 15 % fewer page faults for `exodyn id`).
+fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets allocator parameters; called before any thread exists.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 256 << 20);
+    }
 }
 
 /// Rust ignores SIGPIPE, so `println!` into a closed pipe (`exodyn ... | head`) would panic.

@@ -126,6 +126,9 @@ pub enum CoordinateIdError {
     /// A coordinate of the OpenSim model is not a DOF of the compiled model.
     #[error("coordinate `{0}` is not a DOF of the compiled model")]
     UnknownCoordinate(String),
+    /// The system refused a thread for the loads' splines (message of the OS error).
+    #[error("cannot start a thread for the external loads' splines: {0}")]
+    Thread(String),
     /// A signal-processing step failed.
     #[error("{what}: {source}")]
     Signal {
@@ -300,24 +303,27 @@ pub fn coordinate_inverse_dynamics(
     let nc = osim.coordinates.len();
     // The coordinates' splines and the loads' are independent: prepared on two threads.
     let (kinematics, prepared) = std::thread::scope(|scope| {
-        let loads_job = scope.spawn(|| -> Result<Vec<Load>, CoordinateIdError> {
-            let mut prepared = Vec::new();
-            if let Some(l) = &loads {
-                // OpenSim fits a cubic GCV spline per column; the spline system depends on the
-                // time stamps only, which all forces of one table share: factorised once.
-                let t = &l.table.time;
-                let basis = match settings.mode {
-                    DerivativeMode::OpenSimCompat if t.len() >= 4 => {
-                        Some(GcvBasis::new(2, t).map_err(sig("external loads time stamps"))?)
+        let loads_job = std::thread::Builder::new().name("load-splines".into()).spawn_scoped(
+            scope,
+            || -> Result<Vec<Load>, CoordinateIdError> {
+                let mut prepared = Vec::new();
+                if let Some(l) = &loads {
+                    // OpenSim fits a cubic GCV spline per column; the spline system depends on the
+                    // time stamps only, which all forces of one table share: factorised once.
+                    let t = &l.table.time;
+                    let basis = match settings.mode {
+                        DerivativeMode::OpenSimCompat if t.len() >= 4 => {
+                            Some(GcvBasis::new(2, t).map_err(sig("external loads time stamps"))?)
+                        }
+                        _ => None,
+                    };
+                    for f in l.forces {
+                        prepared.push(prepare_load(model, f, l.table, settings, basis.as_ref())?);
                     }
-                    _ => None,
-                };
-                for f in l.forces {
-                    prepared.push(prepare_load(model, f, l.table, settings, basis.as_ref())?);
                 }
-            }
-            Ok(prepared)
-        });
+                Ok(prepared)
+            },
+        );
         let kinematics = match settings.mode {
             DerivativeMode::OpenSimCompat => {
                 opensim_kinematics(osim, times, &columns, &to_rad, settings.lowpass_hz, start, end)
@@ -327,7 +333,10 @@ pub fn coordinate_inverse_dynamics(
             }
         };
         // A panic there is a bug, not bad input: passed on as it would be without the thread.
-        let prepared = loads_job.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
+        let prepared = match loads_job {
+            Ok(job) => job.join().unwrap_or_else(|e| std::panic::resume_unwind(e)),
+            Err(e) => Err(CoordinateIdError::Thread(e.to_string())),
+        };
         (kinematics, prepared)
     });
     let (frame_times, q, qd, qdd) = kinematics?;

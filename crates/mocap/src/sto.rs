@@ -223,6 +223,28 @@ fn fields(line: &str) -> Vec<&str> {
     }
 }
 
+/// Calls `f` on each field of a data row as [`fields`] splits it, without collecting: one
+/// byte scan over the row instead of a `char` search per field (`split('\t')`), the most of
+/// reading a large GRF file.
+fn for_each_field<'a, E>(
+    line: &'a str,
+    mut f: impl FnMut(&'a str) -> Result<(), E>,
+) -> Result<(), E> {
+    let b = line.as_bytes();
+    if !b.contains(&b'\t') {
+        return line.split_whitespace().try_for_each(f);
+    }
+    let mut start = 0;
+    for (i, &c) in b.iter().enumerate() {
+        if c == b'\t' {
+            // a tab is ASCII, so both ends are character boundaries
+            f(line.get(start..i).unwrap_or_default().trim())?;
+            start = i + 1;
+        }
+    }
+    f(line.get(start..).unwrap_or_default().trim())
+}
+
 /// Powers of ten exactly representable as `f64`.
 const POW10: [f64; 23] = [
     1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
@@ -378,27 +400,24 @@ pub fn parse_sto(text: &str, path: &Path) -> Result<Table, FormatError> {
             continue;
         }
         // fields without collecting them: no allocation per row
-        let mut by_tab = line.split('\t').map(str::trim);
-        let mut by_space = line.split_whitespace();
-        let fields: &mut dyn Iterator<Item = &str> =
-            if line.contains('\t') { &mut by_tab } else { &mut by_space };
         let mut n = 0;
-        for (i, f) in fields.enumerate() {
+        for_each_field(line, |f| {
             let Some(v) = fast_decimal(f.as_bytes()).or_else(|| parse_f64(f)) else {
-                let what = labels.get(i).copied().unwrap_or("(extra column)");
+                let what = labels.get(n).copied().unwrap_or("(extra column)");
                 return Err(err(
                     ln,
-                    format!("value {f:?} in column {} ({what}) is not a number", i + 1),
+                    format!("value {f:?} in column {} ({what}) is not a number", n + 1),
                     "every data field must be a number (NaN allowed)",
                 ));
             };
-            if i == 0 {
+            if n == 0 {
                 table.time.push(v);
             } else {
                 table.data.push(v);
             }
             n += 1;
-        }
+            Ok(())
+        })?;
         if n != ncol {
             return Err(err(
                 ln,

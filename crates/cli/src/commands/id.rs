@@ -130,18 +130,28 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
     let model_bytes =
         std::fs::read(&model_path).with_context(|| format!("reading {}", model_path.display()))?;
     let (model_part, loads_part, model_digest) = std::thread::scope(|scope| {
-        let model_job = scope.spawn(|| -> anyhow::Result<_> {
-            let text = String::from_utf8_lossy(&model_bytes);
-            let osim = exodyn_model::osim::parse(&text, &model_path.display().to_string())?;
-            let model = osim.spec.compile().with_context(|| model_path.display().to_string())?;
-            Ok((osim, model))
-        });
+        let model_job = std::thread::Builder::new().name("osim-reader".into()).spawn_scoped(
+            scope,
+            || -> anyhow::Result<_> {
+                // (the validating `from_utf8` is several times faster than `from_utf8_lossy`'s scan)
+                let text = std::str::from_utf8(&model_bytes).map_or_else(
+                    |_| String::from_utf8_lossy(&model_bytes),
+                    std::borrow::Cow::Borrowed,
+                );
+                let osim = exodyn_model::osim::parse(&text, &model_path.display().to_string())?;
+                let model =
+                    osim.spec.compile().with_context(|| model_path.display().to_string())?;
+                Ok((osim, model))
+            },
+        );
         let loads = read_coordinates_and_loads(&args);
         let digest =
             (model_path.display().to_string(), exodyn_report::provenance::sha256_hex(&model_bytes));
-        let model = model_job
-            .join()
-            .unwrap_or_else(|_| Err(anyhow::anyhow!("reading {}: the reader failed", args.model)));
+        let model = model_job.map_err(anyhow::Error::from).and_then(|job| {
+            job.join().unwrap_or_else(|_| {
+                Err(anyhow::anyhow!("reading {}: the reader failed", args.model))
+            })
+        });
         (model, loads, digest)
     });
     drop(model_bytes);

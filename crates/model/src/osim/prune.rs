@@ -68,8 +68,9 @@ fn bump(list: &mut Vec<(String, usize)>, tag: &str) {
     }
 }
 
-fn find(b: &[u8], from: usize, pat: &[u8]) -> Option<usize> {
-    memchr::memmem::find(b.get(from..)?, pat).map(|p| p + from)
+/// The first `finder` match in `b` at or after `from`.
+fn find(b: &[u8], from: usize, finder: &memchr::memmem::Finder) -> Option<usize> {
+    finder.find(b.get(from..)?).map(|p| p + from)
 }
 
 /// Whether `b[at..]` starts an entity or character reference XML accepts without a DTD.
@@ -94,13 +95,19 @@ pub(crate) fn prune(text: &str) -> Option<Pruned> {
     let mut counts: Vec<(&'static str, Vec<(String, usize)>)> = Vec::new();
     let mut seen_sets: Vec<&str> = Vec::new();
     let mut pos = 0;
+    // built once: `memmem::find` builds its searcher on every call (one per comment)
+    let (comment_end, cdata_end, pi_end) = (
+        memchr::memmem::Finder::new(b"-->"),
+        memchr::memmem::Finder::new(b"]]>"),
+        memchr::memmem::Finder::new(b"?>"),
+    );
     loop {
-        let next_lt = b.get(pos..)?.iter().position(|&c| c == b'<').map(|p| p + pos);
+        let next_lt = memchr::memchr(b'<', b.get(pos..)?).map(|p| p + pos);
         // references in text inside a block that will be blanked must be valid XML
         if region.is_some() {
             let end = next_lt.unwrap_or(b.len());
             let mut k = pos;
-            while let Some(amp) = b.get(k..end)?.iter().position(|&c| c == b'&') {
+            while let Some(amp) = memchr::memchr(b'&', b.get(k..end)?) {
                 if !valid_reference(b, k + amp) {
                     return None;
                 }
@@ -110,16 +117,16 @@ pub(crate) fn prune(text: &str) -> Option<Pruned> {
         let Some(lt) = next_lt else { break };
         let rest = b.get(lt..)?;
         if rest.starts_with(b"<!--") {
-            pos = find(b, lt + 4, b"-->")? + 3;
+            pos = find(b, lt + 4, &comment_end)? + 3;
             // Comments are dropped too (half of gait2354's text): the parser would only skip
             // them, and a comment before an element's text would hide that text from it.
             if region.is_none() {
                 spans.push((lt, pos));
             }
         } else if rest.starts_with(b"<![CDATA[") {
-            pos = find(b, lt + 9, b"]]>")? + 3;
+            pos = find(b, lt + 9, &cdata_end)? + 3;
         } else if rest.starts_with(b"<?") {
-            pos = find(b, lt + 2, b"?>")? + 2;
+            pos = find(b, lt + 2, &pi_end)? + 2;
         } else if rest.starts_with(b"<!") {
             return None; // DTD: entities could change the text
         } else if rest.starts_with(b"</") {
@@ -236,7 +243,9 @@ pub(crate) fn prune(text: &str) -> Option<Pruned> {
         // all are character boundaries
         text_out.push_str(text.get(kept_from..start)?);
         let gone = text.get(start..end)?;
-        removed_newlines += u32::try_from(gone.bytes().filter(|&c| c == b'\n').count()).ok()?;
+        // a sum of 0/1 bytes in u32 lanes, which the compiler vectorises (`filter().count()`
+        // stays a byte loop: 1 % of a gait2354 `exodyn id`)
+        removed_newlines += gone.bytes().fold(0u32, |n, c| n + u32::from(c == b'\n'));
         shifts.push((text_out.len(), removed_newlines));
         kept_from = end;
     }
