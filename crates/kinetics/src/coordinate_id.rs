@@ -476,9 +476,11 @@ fn opensim_kinematics(
     let mut qd = q.clone();
     let mut qdd = q.clone();
     for (fi, &t) in frame_times.iter().enumerate() {
+        // all coordinates share the knots: one set of weights per derivative and frame
+        let w = [basis.weights(0, t), basis.weights(1, t), basis.weights(2, t)];
         for (k, s) in splines.iter().enumerate() {
             let (a, b, c) = match s {
-                Series::Spline(s) => (s.derivative(0, t), s.derivative(1, t), s.derivative(2, t)),
+                Series::Spline(s) => (s.apply(&w[0]), s.apply(&w[1]), s.apply(&w[2])),
                 other => (other.at(t), 0.0, 0.0),
             };
             q[fi * nc + k] = a;

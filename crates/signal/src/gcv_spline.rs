@@ -78,6 +78,23 @@ impl GcvBasis {
         Ok(GcvBasis { m, x: x.to_vec(), lu: bwe })
     }
 
+    /// The weights of the `ider`-th derivative at `t` (`ider <= 2m`) for every spline fitted on
+    /// these knots: SPLDER is linear in the coefficients, so `s⁽ⁱᵈᵉʳ⁾(t) = Σⱼ wⱼ c_{first+j}`
+    /// over the at most 2m coefficients that reach `t`. One tableau per weight then serves any
+    /// number of splines ([`GcvSpline::apply`]), instead of one tableau per spline.
+    pub fn weights(&self, ider: usize, t: f64) -> SplineWeights {
+        let (m, n) = (self.m, self.x.len());
+        let l = search(&self.x, t).unsigned_abs();
+        // SPLDER reads c[j − m − 1] for j in l+1 ..= l+2m within m+1 ..= n+m
+        let first = l.saturating_sub(m);
+        let last = (l + m).min(n).saturating_sub(1);
+        let mut w = SplineWeights { first, len: (last + 1).saturating_sub(first), w: [0.0; 8] };
+        for (p, wp) in w.w.iter_mut().take(w.len).enumerate() {
+            *wp = splder(ider, m, t, &self.x, |i| if i == first + p { 1.0 } else { 0.0 });
+        }
+        w
+    }
+
     /// The spline through `(x_i, y_i)` (`y` finite, as long as the knots).
     pub fn fit(&self, y: &[f64]) -> Result<GcvSpline> {
         let n = self.x.len();
@@ -92,7 +109,25 @@ impl GcvBasis {
     }
 }
 
+/// Linear weights of one derivative at one time over a basis's coefficients
+/// ([`GcvBasis::weights`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SplineWeights {
+    first: usize,
+    len: usize,
+    w: [f64; 8],
+}
+
 impl GcvSpline {
+    /// The derivative that `w` was made for (same knots: [`GcvBasis::weights`] of the basis this
+    /// spline was fitted on); NaN if `w` reaches beyond this spline's coefficients.
+    pub fn apply(&self, w: &SplineWeights) -> f64 {
+        match (self.c.get(w.first..w.first + w.len), w.w.get(..w.len)) {
+            (Some(c), Some(w)) => c.iter().zip(w).map(|(c, w)| c * w).sum(),
+            _ => f64::NAN,
+        }
+    }
+
     /// Fits the spline (half order `m` in 2..=4: cubic, quintic, heptic) through at least `2m`
     /// points with strictly increasing, finite `x` and finite `y` (see [`GcvBasis`] to fit
     /// several columns on the same knots).
@@ -111,7 +146,7 @@ impl GcvSpline {
     /// The `ider`-th derivative (0: the value) at `t` (`ider <= 2m`); outside the knots the
     /// spline continues as the polynomial of degree m − 1 of its end interval.
     pub fn derivative(&self, ider: usize, t: f64) -> f64 {
-        splder(ider, self.m, t, &self.x, &self.c)
+        splder(ider, self.m, t, &self.x, |i| self.c[i]) // ok: SPLDER reads i < n = c.len()
     }
 
     /// Value, first and second derivative at `t`.
@@ -333,7 +368,8 @@ fn search(x: &[f64], t: f64) -> isize {
 }
 
 /// Value (`ider = 0`) or `ider`-th derivative of the spline at `t` (GCVSPL's SPLDER).
-fn splder(ider: usize, m: usize, t: f64, x: &[f64], c: &[f64]) -> f64 {
+/// `c(i)` is coefficient `i` (0-based), read for `i` in `l − m ..= l + m − 1` within the knots.
+fn splder(ider: usize, m: usize, t: f64, x: &[f64], c: impl Fn(usize) -> f64) -> f64 {
     let m2 = 2 * m as isize;
     let id = ider as isize;
     let k = m2 - id;
@@ -354,7 +390,7 @@ fn splder(ider: usize, m: usize, t: f64, x: &[f64], c: &[f64]) -> f64 {
     let mut ii = n - m2;
     let mut ml = -l;
     for j in jl..=ju {
-        q[qa(j + ml)] = if j >= mp1 && j <= npm { c[(j - mi - 1) as usize] } else { 0.0 };
+        q[qa(j + ml)] = if j >= mp1 && j <= npm { c((j - mi - 1) as usize) } else { 0.0 };
     }
     // differences of the B-spline coefficients for a derivative
     if id > 0 {

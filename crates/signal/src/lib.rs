@@ -29,7 +29,7 @@ pub use derivative::{central_difference, second_difference};
 pub use error::{Result, SignalError};
 pub use filtfilt::{ZeroLag, double_pass_correction, filtfilt};
 pub use gap_fill::{DEFAULT_MAX_GAP, Gap, GapReport, fill_gaps};
-pub use gcv_spline::{GcvBasis, GcvSpline};
+pub use gcv_spline::{GcvBasis, GcvSpline, SplineWeights};
 pub use metrics::{max_abs_deviation, pearson, rmse, rmse_2d};
 pub use opensim_iir::{opensim_filter_padded, opensim_lowpass_iir, opensim_storage_lowpass};
 pub use opensim_kinematics::{OpensimKinematics, opensim_id_kinematics};

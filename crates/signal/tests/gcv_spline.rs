@@ -49,3 +49,38 @@ fn rejects_bad_input() {
     assert_eq!(b.fit(&y).unwrap(), GcvSpline::interpolating(3, &x, &y).unwrap());
     assert!(b.fit(&y[..5]).is_err());
 }
+
+/// The weights of a basis evaluate every spline fitted on it as its own tableau does: at the
+/// knots, between them, outside them, for each half order and every derivative order.
+#[test]
+fn basis_weights_evaluate_each_spline_as_splder_does() {
+    let x: Vec<f64> = (0..17).map(|i| 0.05 * i as f64 + 0.002 * (3.0 * i as f64).cos()).collect();
+    let columns: Vec<Vec<f64>> = (0..3)
+        .map(|k| x.iter().map(|t| (1.7 * t + k as f64).sin() + 0.3 * k as f64 * t).collect())
+        .collect();
+    let mut times = x.clone();
+    times.extend([-0.1, 0.0123, 0.4001, 0.79, 0.8, 0.95]);
+    for m in 2..=4 {
+        let basis = GcvBasis::new(m, &x).unwrap();
+        let splines: Vec<GcvSpline> = columns.iter().map(|y| basis.fit(y).unwrap()).collect();
+        for ider in 0..=2 * m {
+            for &t in &times {
+                let w = basis.weights(ider, t);
+                for s in &splines {
+                    let (direct, weighted) = (s.derivative(ider, t), s.apply(&w));
+                    // both sum O(1) coefficients times terms of order h^-ider (h = 0.05): their
+                    // rounding differs by a few ulps of that
+                    let scale = direct.abs().max(20f64.powi(ider as i32));
+                    assert!(
+                        (direct - weighted).abs() <= 1e-13 * scale,
+                        "m={m} ider={ider} t={t}: {direct} vs {weighted}"
+                    );
+                }
+            }
+        }
+    }
+    // weights of a basis on other knots reach beyond a shorter spline: NaN, not a panic
+    let short = GcvSpline::interpolating(2, &x[..6], &columns[0][..6]).unwrap();
+    let w = GcvBasis::new(2, &x).unwrap().weights(0, 0.7);
+    assert!(short.apply(&w).is_nan());
+}
