@@ -9,6 +9,9 @@ pub enum WriteError {
     /// The target exists and overwriting was not allowed.
     #[error("{0} already exists; pass --force to overwrite it")]
     Exists(PathBuf),
+    /// The same file was given twice to one [`crate::OutputSet`].
+    #[error("{0} is written twice by this run (a bug: please report it)")]
+    Duplicate(PathBuf),
     /// An I/O error while writing or renaming.
     #[error("cannot write {path}: {source}")]
     Io {
@@ -25,6 +28,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), WriteE
     if path.exists() && !force {
         return Err(WriteError::Exists(path.to_path_buf()));
     }
+    let tmp = write_temporary(path, bytes)?;
+    std::fs::rename(&tmp, path).map_err(|source| {
+        let _ = std::fs::remove_file(&tmp);
+        WriteError::Io { path: path.to_path_buf(), source }
+    })
+}
+
+/// Writes `bytes` durably (`fsync`) to the temporary file of `path` (`.<name>.tmp-<pid>` in the
+/// same folder, created with its parents when missing) and returns that file's path; on an error
+/// the temporary file is removed.
+pub(crate) fn write_temporary(path: &Path, bytes: &[u8]) -> Result<PathBuf, WriteError> {
     let io = |source| WriteError::Io { path: path.to_path_buf(), source };
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(io)?;
@@ -34,11 +48,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), WriteE
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        f.sync_all()
     })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    match result {
+        Ok(()) => Ok(tmp),
+        Err(source) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(io(source))
+        }
     }
-    result.map_err(io)
 }
