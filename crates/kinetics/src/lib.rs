@@ -20,6 +20,7 @@ pub mod model_dynamics;
 pub mod moment_frame;
 pub mod newton_euler;
 pub mod osim_ik;
+pub mod preset_scaling;
 pub mod presets;
 pub mod sagittal;
 pub mod scale_factors;
