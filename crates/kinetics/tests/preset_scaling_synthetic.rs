@@ -234,3 +234,49 @@ fn a_missing_marker_is_named() {
     let text = err.to_string();
     assert!(text.contains("LKNE") && text.contains("static"), "{text}");
 }
+
+/// The synthetic trial of the unscaled preset (what `exodyn demo` walked before the demo used
+/// the preset built for itself) scaled back: the pelvis and foot come back exactly, the shank
+/// within 0.2 mm (the default knee offset 0.055·H/2 + 7 mm = 55.1 mm against the preset's
+/// 50 mm), and the thigh is longer by what Harrington's hip centre for the preset's pelvic
+/// markers lies above the preset's own (13.7 mm): `√(|HJC − KNE|² − d_k²)` from that centre at
+/// the neutral pose, within 1.5 mm (that distance is not rigid when the centre is not the
+/// model's, so its median over the walk differs from the neutral pose's).
+#[test]
+fn the_unscaled_presets_walk_gives_back_the_preset() {
+    let preset = lower_body_3d();
+    let model = preset.compile().unwrap();
+    let tracks = walk(&model, 120);
+    let options = PresetScalingOptions::default();
+    let scaled = scale_lower_body_3d(&tracks, "walking", 70.0, 1.75, &options).unwrap();
+    let g = &scaled.geometry;
+    let pelvis = Pelvis {
+        right_asis: frame(&preset, "RASI"),
+        left_asis: frame(&preset, "LASI"),
+        posterior: 0.5 * (frame(&preset, "RPSI") + frame(&preset, "LPSI")),
+    };
+    let h = hip_centre_local(HipRegression::Harrington, pelvis.width(), pelvis.depth()).unwrap();
+    let hjc = pelvis.frame().unwrap().to_lab(&h);
+    let kne = Vector3::new(0.0, -0.432, 0.085 + 0.05); // RKNE in the pelvis at the neutral pose
+    let dk = 0.5 * (0.055 * 1.75 + 0.014);
+    let thigh = ((hjc - kne).norm_squared() - dk * dk).sqrt();
+    let hip_offset = (hjc - Vector3::new(0.0, 0.0, 0.085)).norm();
+    eprintln!(
+        "unscaled preset's walk: thigh {:.2} mm (preset 432, neutral-pose value {:.2}, Harrington centre {:.1} mm from the preset's), shank {:.2} mm (435), foot {:.2} mm, pelvis width {:.2} mm",
+        1e3 * g.thigh[1],
+        1e3 * thigh,
+        1e3 * hip_offset,
+        1e3 * g.shank[1],
+        1e3 * g.foot[1],
+        1e3 * g.pelvis_width
+    );
+    for k in 0..2 {
+        assert!((g.thigh[k] - thigh).abs() < 1.5e-3);
+        assert!((g.shank[k] - 0.435).abs() < 2e-4);
+        assert!(
+            (g.foot[k] - (frame(&preset, "RHEE") - frame(&preset, "RTOE")).norm()).abs() < 1e-9
+        );
+    }
+    assert!((g.pelvis_width - 0.24).abs() < 1e-9);
+    assert!((hip_offset - 0.0137).abs() < 5e-4);
+}

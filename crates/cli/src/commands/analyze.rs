@@ -38,7 +38,8 @@ pub struct Args {
     pub height: f64,
     /// Model: `sagittal` (the Winter-like sagittal leg model: angles, moments, powers and
     /// reactions from the markers alone), `lower_body_3d` (IK and inverse dynamics over the 3-D
-    /// multibody preset with its Plug-in-Gait-like markers; not scaled to the subject), or a
+    /// multibody preset with its Plug-in-Gait-like markers, scaled to the subject from --mass,
+    /// --height and the markers of --static or of the trial itself), or a
     /// model file, `.osim` or `.toml` (as `exodyn scale` writes): IK over its markers and
     /// inverse dynamics over its coordinates.
     #[arg(long, default_value = "sagittal")]
@@ -60,6 +61,11 @@ pub struct Args {
     /// Pelvis markers for the gait events (as `exodyn gait --pelvis`).
     #[arg(long, value_delimiter = ',')]
     pub pelvis: Option<Vec<String>>,
+    /// `--model lower_body_3d` only: a static calibration trial (.c3d or .trc, the same lab as
+    /// the trial) on which segment lengths and marker placement are measured. Default: the
+    /// walking trial itself.
+    #[arg(long = "static", value_name = "STATIC")]
+    pub static_trial: Option<PathBuf>,
     /// Ground reactions as an OpenSim .mot (instead of the trial's own plates).
     #[arg(long)]
     pub grf: Option<PathBuf>,
@@ -361,6 +367,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             args.model
         ))
         .into());
+    }
+    if args.static_trial.is_some() && args.model != "lower_body_3d" {
+        return Err(UsageError("--static needs --model lower_body_3d".into()).into());
     }
     if !(args.lowpass_hz.is_finite() && args.lowpass_hz > 0.0) {
         return Err(UsageError("--lowpass-hz must be positive".into()).into());

@@ -19,8 +19,12 @@ use exodyn_gait::trial_analysis::{GaitOptions, GaitReport, marker_trajectory};
 use exodyn_kinetics::cardan::{Sequence, decompose};
 use exodyn_kinetics::configuration_rates::configuration_rates;
 use exodyn_kinetics::ik::{IkOptions, MarkerIk};
+use exodyn_kinetics::joint_centres::HipRegression;
 use exodyn_kinetics::model_dynamics::{ExternalLoad, ModelInverseDynamics};
 use exodyn_kinetics::moment_frame::{MomentFrame, resolve_moment};
+use exodyn_kinetics::preset_scaling::{
+    NamedTrajectory, PresetScalingOptions, ScaledPreset, scale_lower_body_3d,
+};
 use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
 use exodyn_model::{JointModel, Model, Rot3};
 use exodyn_report::Provenance;
@@ -79,6 +83,63 @@ fn initial_pelvis(model: &Model, names: &[String], targets: &[Vector3<f64>], q: 
     }
 }
 
+/// Medial knee and ankle marker labels the scaling uses when a trial has them (Eq. PS3).
+const MEDIAL: [&str; 6] = ["MKNE", "KNM", "MFC", "MMA", "MED", "MMAL"];
+
+/// The preset's markers (and any medial knee/ankle markers) of `trial` in the model's frame
+/// [m], gaps filled and filtered as the gait step does.
+fn model_frame_tracks(
+    trial: &exodyn_mocap::Trial,
+    opts: &GaitOptions,
+    rot: &Matrix3<f64>,
+    warn: &mut Vec<String>,
+) -> anyhow::Result<Vec<NamedTrajectory>> {
+    let mut names = lower_body_3d_markers();
+    for side in ["L", "R"] {
+        names.extend(MEDIAL.iter().map(|m| format!("{side}{m}")));
+    }
+    let mut out = Vec::with_capacity(names.len());
+    for name in names {
+        if let Some((_, t)) = marker_trajectory(trial, std::slice::from_ref(&name), opts, warn)? {
+            let t = t.iter().map(|p| rot * Vector3::new(p[0], p[1], p[2])).collect();
+            out.push((name, t));
+        }
+    }
+    Ok(out)
+}
+
+/// The preset scaled to the subject (docs/theory/preset-scaling.md): from the static trial
+/// when `--static` is given, otherwise from the walking trial's own markers.
+fn scaled_preset(
+    args: &Args,
+    trial: &exodyn_mocap::Trial,
+    opts: &GaitOptions,
+    rot: &Matrix3<f64>,
+) -> anyhow::Result<(ScaledPreset, &'static str)> {
+    let hip = match args.hip.as_str() {
+        "bell" => HipRegression::Bell,
+        "davis" => HipRegression::Davis {
+            leg_length: args.leg_length.context("--hip davis needs --leg-length")?,
+            marker_radius: 0.007,
+        },
+        _ => HipRegression::Harrington,
+    };
+    let options = PresetScalingOptions { hip, ..PresetScalingOptions::default() };
+    let mut warn = Vec::new();
+    let (tracks, source) = match &args.static_trial {
+        Some(path) => {
+            let st = exodyn_mocap::io::read_trial(path)
+                .with_context(|| format!("reading the static trial {}", path.display()))?;
+            (model_frame_tracks(&st, opts, rot, &mut warn)?, "static")
+        }
+        None => (model_frame_tracks(trial, opts, rot, &mut warn)?, "walking"),
+    };
+    let file = args.static_trial.as_deref().unwrap_or(&args.trial);
+    let scaled = scale_lower_body_3d(&tracks, source, args.mass, args.height, &options)
+        .with_context(|| format!("{}: scaling lower_body_3d to the subject", file.display()))?;
+    Ok((scaled, source))
+}
+
 /// Runs the 3-D analysis after the gait step (`report`, `opts`, `prov`, `trial` from
 /// `gait::analyze`) with the trial's plates (`plates`, empty without kinetics).
 #[allow(clippy::too_many_arguments)] // the gait step's products, passed on unchanged
@@ -92,7 +153,6 @@ pub(super) fn run(
     have_plates: bool,
     mut messages: Vec<String>,
 ) -> anyhow::Result<()> {
-    let model = lower_body_3d().compile().context("compiling the lower_body_3d preset")?;
     let names = lower_body_3d_markers();
     let rot = lab_to_model(report.vertical_axis)?;
     let n = trial.markers.n_frames;
@@ -120,6 +180,8 @@ pub(super) fn run(
     if !missing.is_empty() {
         messages.push(format!("markers not in the trial (IK without them): {}", missing.join(" ")));
     }
+    let (scaled, source) = scaled_preset(args, trial, opts, &rot)?;
+    let model = scaled.spec.compile().context("compiling the scaled lower_body_3d preset")?;
     let target = |m: usize, f: usize| -> Vector3<f64> {
         match tracks.get(m).and_then(|t| t.as_ref()).and_then(|t| t.get(f)) {
             Some(p) => rot * Vector3::new(p[0], p[1], p[2]),
@@ -224,14 +286,46 @@ pub(super) fn run(
         (ok.iter().sum::<f64>() / ok.len().max(1) as f64, ok.iter().copied().fold(0.0, f64::max))
     };
     messages.push(format!(
-        "IK: {} of {n} frames solved, marker RMS mean {:.1} mm, worst {:.1} mm (lower_body_3d preset, not scaled to the subject)",
+        "IK: {} of {n} frames solved, marker RMS mean {:.1} mm, worst {:.1} mm (lower_body_3d preset scaled to the subject from the {source} trial)",
         rms.iter().filter(|v| v.is_finite()).count(),
         1e3 * mean_rms,
         1e3 * max_rms
     ));
+    let g = &scaled.geometry;
+    let mm = |v: [f64; 2]| format!("left {:.1}, right {:.1}", 1e3 * v[0], 1e3 * v[1]);
+    let lengths = format!(
+        "pelvis width {:.1}, depth {:.1}, hip centres {:.1} apart; thigh {}; shank {}; foot (HEE-TOE) {}; knee offset {}; ankle offset {}",
+        1e3 * g.pelvis_width,
+        1e3 * g.pelvis_depth,
+        1e3 * g.hip_width,
+        mm(g.thigh),
+        mm(g.shank),
+        mm(g.foot),
+        mm(g.knee_offset),
+        mm(g.ankle_offset)
+    );
+    let masses =
+        scaled.masses.iter().map(|(s, m)| format!("{s} {m:.3}")).collect::<Vec<_>>().join(", ");
+    messages.push(format!("scaled segment lengths [mm]: {lengths}"));
+    messages.push(format!("scaled segment masses [kg]: {masses}"));
+    if let Some((first, last)) = scaled.placement_rms {
+        messages.push(format!(
+            "marker placement on the {source} trial: marker RMS {:.1} mm with the preset's placement, {:.1} mm with the subject's",
+            1e3 * first,
+            1e3 * last
+        ));
+    }
+    messages.extend(scaled.notes.iter().cloned());
+    let options = PresetScalingOptions::default();
 
-    let prov = prov
-        .setting("model", "lower_body_3d preset (free pelvis, spherical hips, hinge knees, universal ankles), not scaled to the subject")
+    let mut prov = prov
+        .setting("model", format!("lower_body_3d preset (free pelvis, spherical hips, hinge knees, universal ankles) scaled to the subject from the {source} trial's markers (docs/theory/preset-scaling.md)"))
+        .setting("segment_parameters", format!("{}: thigh, shank, foot from body mass and measured lengths; pelvis carries the rest of the body (HAT), Winter 2009 HAT centre of mass and radius of gyration", options.table))
+        .setting("hip_joint_centre", &args.hip)
+        .setting("knee_ankle_centres", format!("Plug-in Gait rule: (joint width + {} mm marker) / 2 medial of KNE/ANK; widths {} and {} of height unless medial markers are present", 1e3 * options.marker_diameter, exodyn_kinetics::preset_scaling::DEFAULT_KNEE_WIDTH_PER_HEIGHT, exodyn_kinetics::preset_scaling::DEFAULT_ANKLE_WIDTH_PER_HEIGHT))
+        .setting("scaled_segment_lengths_mm", &lengths)
+        .setting("scaled_segment_masses_kg", &masses)
+        .setting("height_m", args.height)
         .setting("ik", "Levenberg-Marquardt on unit-weight marker errors, warm start")
         .setting("derivatives", "central differences on the joint manifolds of the IK coordinates")
         .setting("body_mass_kg", args.mass)
@@ -241,6 +335,9 @@ pub(super) fn run(
         .unit("powers", "W")
         .convention("hip angles: z-x-y Cardan of thigh in pelvis (flexion, adduction, internal rotation); hip moments: JCS components (M·e_i); left side mirrored")
         .convention("moments: internal, positive in the direction of the positive angle; powers: generalized force times joint velocity");
+    if let Some(path) = &args.static_trial {
+        prov.add_input(path).with_context(|| format!("reading {}", path.display()))?;
+    }
     let t0 = exodyn_mocap::io::frame_time(trial, 0);
     let mut extra = Vec::new();
     if cols.residuals.iter().any(|c| c.1.iter().any(|v| v.is_finite())) {
@@ -476,7 +573,28 @@ fn exact_columns(
     Ok(cols.columns.into_iter().map(|c| (c.name, c.values)).collect())
 }
 
-/// `exodyn demo` part: the project's synthetic trial (closed-form walk of the 3-D lower body,
+/// The demo's subject: the preset built for itself, as `exodyn analyze` builds it (with the
+/// preset's body mass and a stature of 1.75 m) from a static trial of the preset standing,
+/// keeping the preset's marker placement: the preset's lengths and markers, with hip centres
+/// where Harrington's regression puts them for its pelvic markers and de Leva's masses for a
+/// body mass of 70 kg. Its walk scaled back by `exodyn analyze` gives this model again.
+pub fn demo_subject() -> anyhow::Result<exodyn_model::ModelSpec> {
+    let preset = lower_body_3d().compile()?;
+    let names = lower_body_3d_markers();
+    let mut ik = MarkerIk::new(&preset, &names, &vec![1.0; names.len()])?;
+    let mut q = preset.neutral_q();
+    if let Some(y) = preset.joints().first().and_then(|j| q.get_mut(j.q_offset + 1)) {
+        *y = 0.95;
+    }
+    let mut pos = vec![Vector3::zeros(); names.len()];
+    ik.marker_positions(&preset, &q, &mut pos)?;
+    let tracks: Vec<NamedTrajectory> =
+        names.iter().zip(&pos).map(|(n, p)| (n.clone(), vec![*p; 10])).collect();
+    let options = PresetScalingOptions { place_markers: false, ..PresetScalingOptions::default() };
+    Ok(scale_lower_body_3d(&tracks, "static", 70.0, 1.75, &options)?.spec)
+}
+
+/// `exodyn demo` part: the project's synthetic trial (closed-form walk of [`demo_subject`],
 /// markers by forward kinematics, 100 Hz, the ground reaction that makes the motion consistent
 /// applied to the right foot) written as `synthetic_walk.trc` + `synthetic_walk_grf.mot`, analysed
 /// back by `exodyn analyze --model lower_body_3d` into `synthetic_analysis/`, and compared with
@@ -485,8 +603,8 @@ pub fn demo_part(dir: &std::path::Path) -> anyhow::Result<String> {
     use exodyn_kinetics::model_dynamics::consistent_load;
     use exodyn_kinetics::synthetic::walk_configuration;
     use exodyn_mocap::{LengthUnit, Markers, Table, TrcMeta, Trial};
-    let model = lower_body_3d().compile()?;
     let names = lower_body_3d_markers();
+    let model = demo_subject()?.compile()?;
     let (rate, n) = (100.0, 160usize);
     let times: Vec<f64> = (0..n).map(|k| k as f64 / rate).collect();
     let foot = model.segment_id("foot_r").context("preset has foot_r")?;
@@ -591,6 +709,7 @@ pub fn demo_part(dir: &std::path::Path) -> anyhow::Result<String> {
         heel: None,
         toe: None,
         pelvis: None,
+        static_trial: None,
         grf: Some(grf_path),
         hip: "harrington".into(),
         leg_length: None,
