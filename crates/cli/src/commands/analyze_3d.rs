@@ -1,5 +1,7 @@
-//! The 3-D path of `exodyn analyze` (`--model lower_body_3d`): least-squares IK of the trial's
-//! markers over the multibody lower body (pelvis on a free joint, spherical hips, hinge knees,
+//! The 3-D path of `exodyn analyze` (`--model lower_body_3d`): the preset built for the subject
+//! (`exodyn_kinetics::preset_scaling`, from `--mass`, `--height` and the markers of `--static` or
+//! of the trial; docs/theory/preset-scaling.md), least-squares IK of the trial's markers over
+//! that multibody lower body (pelvis on a free joint, spherical hips, hinge knees,
 //! universal ankles), velocities and accelerations by central differences on the joint
 //! manifolds, and the engine's inverse dynamics with each plate's ground reaction applied to the
 //! foot it is assigned to. Hip angles are the z-x-y Cardan decomposition of the thigh relative
