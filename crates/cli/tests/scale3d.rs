@@ -121,6 +121,13 @@ fn a_static_trial_missing_a_marker_is_rejected() {
         .unwrap();
     assert_eq!(r.status.code(), Some(0), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(mean_ik_rms(&out) < 1e-4);
+    // The subject's model is written and reads back as a model file with the body mass.
+    let model = out.join("lower_body_3d_scaled.toml");
+    let text = std::fs::read_to_string(&model).unwrap();
+    assert!(text.starts_with("# ") && text.contains("thigh_r"), "{}", &text[..200.min(text.len())]);
+    let file = exodyn_model::format::load(&model).unwrap();
+    let total: f64 = file.spec.segments.iter().map(|s| s.mass).sum();
+    assert!((total - 70.0).abs() < 1e-6, "{total}");
 }
 
 /// `--static` with the sagittal model: usage error.

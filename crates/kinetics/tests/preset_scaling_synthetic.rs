@@ -280,3 +280,100 @@ fn the_unscaled_presets_walk_gives_back_the_preset() {
     assert!((g.pelvis_width - 0.24).abs() < 1e-9);
     assert!((hip_offset - 0.0137).abs() < 5e-4);
 }
+
+/// Medial knee and ankle markers (RMKNE/LMKNE on the thigh, RMMA/LMMA on the shank, opposite
+/// the lateral ones) set the joint offsets: the lengths come back exactly even with the
+/// default (here wrong) joint widths from stature.
+#[test]
+fn medial_markers_replace_the_width_rule() {
+    let mut truth = subject();
+    for (s, side, m) in [("L", "l", -1.0), ("R", "r", 1.0)] {
+        let kne = frame(&truth, &format!("{s}KNE"));
+        let ank = frame(&truth, &format!("{s}ANK"));
+        truth.frame(
+            format!("{s}MKNE"),
+            &format!("thigh_{side}"),
+            Vec3::new(kne.x, kne.y, -kne.z),
+            exodyn_model::FrameKind::Marker,
+        );
+        truth.frame(
+            format!("{s}MMA"),
+            &format!("shank_{side}"),
+            Vec3::new(ank.x, ank.y, -ank.z),
+            exodyn_model::FrameKind::Marker,
+        );
+        assert!(m * kne.z > 0.0);
+    }
+    let model = truth.compile().unwrap();
+    let mut tracks = walk(&model, 60);
+    let extra: Vec<String> = ["LMKNE", "RMKNE", "LMMA", "RMMA"].map(String::from).to_vec();
+    let mut ik = MarkerIk::new(&model, &extra, &[1.0; 4]).unwrap();
+    let mut medial: Vec<NamedTrajectory> = extra.iter().map(|n| (n.clone(), Vec::new())).collect();
+    let mut pos = vec![Vector3::zeros(); 4];
+    for k in 0..60 {
+        let q = walk_configuration(&model, k as f64 / 100.0).unwrap();
+        ik.marker_positions(&model, &q, &mut pos).unwrap();
+        for (o, p) in medial.iter_mut().zip(&pos) {
+            o.1.push(*p);
+        }
+    }
+    let n_preset = tracks.len();
+    tracks.extend(medial);
+    let defaults = PresetScalingOptions::default();
+    let with = scale_lower_body_3d(&tracks, "walking", MASS, HEIGHT, &defaults).unwrap();
+    let without =
+        scale_lower_body_3d(&tracks[..n_preset], "walking", MASS, HEIGHT, &defaults).unwrap();
+    let (l_t, l_s) = (0.432 * 1.10, 0.435 * 0.95);
+    eprintln!(
+        "medial markers: thigh {:.3} mm, shank {:.3} mm (truth {:.3}, {:.3}); width rule alone {:.3}, {:.3}",
+        1e3 * with.geometry.thigh[1],
+        1e3 * with.geometry.shank[1],
+        1e3 * l_t,
+        1e3 * l_s,
+        1e3 * without.geometry.thigh[1],
+        1e3 * without.geometry.shank[1]
+    );
+    for k in 0..2 {
+        assert!((with.geometry.thigh[k] - l_t).abs() < 1e-9);
+        assert!((with.geometry.shank[k] - l_s).abs() < 1e-9);
+        assert!((with.geometry.knee_offset[k] - 0.055).abs() < 1e-12);
+        assert!((with.geometry.ankle_offset[k] - 0.038).abs() < 1e-12);
+    }
+    // The default widths (0.055 H, 0.040 H at 1.83 m) give other offsets, hence other lengths.
+    assert!((without.geometry.knee_offset[1] - 0.055).abs() > 1e-3);
+}
+
+/// The Dempster/Winter table: masses still sum to the body mass, the pelvis carries Winter's
+/// HAT fraction (1 − 2 (0.100 + 0.0465 + 0.0145) = 0.678), the shank is Winter's "Leg", and
+/// the missing longitudinal radius of gyration is borrowed from de Leva with a note.
+#[test]
+fn the_dempster_table_is_selectable() {
+    use exodyn_model::anthropometry::BspTable;
+    let model = subject().compile().unwrap();
+    let tracks = walk(&model, 30);
+    let options = PresetScalingOptions { table: BspTable::DempsterWinter, ..options() };
+    let scaled = scale_lower_body_3d(&tracks, "walking", MASS, HEIGHT, &options).unwrap();
+    let total: f64 = scaled.masses.iter().map(|m| m.1).sum();
+    let mass = |n: &str| scaled.masses.iter().find(|m| m.0 == n).unwrap().1;
+    assert!((total - MASS).abs() < 1e-9);
+    assert!((mass("pelvis") - 0.678 * MASS).abs() < 1e-9);
+    assert!((mass("thigh_r") - 0.100 * MASS).abs() < 1e-12);
+    assert!((mass("shank_l") - 0.0465 * MASS).abs() < 1e-12);
+    let shank = scaled.spec.segments.iter().find(|s| s.name == "shank_r").unwrap();
+    // Winter's leg: centre of mass 0.433 L from the knee, radius of gyration 0.302 L.
+    let l_s = 0.435 * 0.95;
+    assert!((-shank.com.y - 0.433 * l_s).abs() < 1e-12);
+    assert!((shank.inertia[(2, 2)] - 0.0465 * MASS * (0.302 * l_s).powi(2)).abs() < 1e-12);
+    assert!(scaled.notes.iter().any(|n| n.contains("longitudinal")), "{:?}", scaled.notes);
+}
+
+/// Bad subject values are errors naming the quantity.
+#[test]
+fn bad_subject_values_are_rejected() {
+    let model = subject().compile().unwrap();
+    let tracks = walk(&model, 5);
+    for (m, h) in [(0.0, 1.8), (80.0, f64::NAN), (-1.0, 1.8)] {
+        let e = scale_lower_body_3d(&tracks, "walking", m, h, &options()).unwrap_err();
+        assert!(matches!(e, PresetScalingError::InvalidValue { .. }), "{e}");
+    }
+}

@@ -369,6 +369,15 @@ pub(super) fn run(
         args.force,
     )?;
     extra.push("ik_errors.sto".to_string());
+    // The subject's model, for `exodyn ik|id --model` (TOML, provenance as comment lines).
+    let mut model_text: String = prov.sto_lines().iter().map(|l| format!("# {l}\n")).collect();
+    model_text.push_str(&exodyn_model::format::toml::write(&scaled.spec));
+    exodyn_report::write_atomic(
+        &args.output.join("lower_body_3d_scaled.toml"),
+        model_text.as_bytes(),
+        args.force,
+    )?;
+    extra.push("lower_body_3d_scaled.toml".to_string());
     write_outputs(args, report, &prov, trial, cols.columns, extra, messages)
 }
 
