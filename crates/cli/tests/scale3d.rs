@@ -41,9 +41,10 @@ fn mean_ik_rms(dir: &std::path::Path) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
 
-/// BTK's Plug-in Gait walk scaled from its own static calibration trial: the IK fits within
-/// 13 mm RMS on average (the unscaled preset: 60 mm, tests/preset_scaling_pig.rs), and the
-/// summary records the lengths and masses.
+/// BTK's Plug-in Gait walk scaled from its own static calibration trial (knee and ankle widths
+/// from its PROCESSING group): the IK fits within 13 mm RMS on average (measured 9.5 mm; the
+/// unscaled preset: 60 mm, tests/preset_scaling_pig.rs), and the summary records the lengths,
+/// the masses and the widths used.
 #[test]
 fn static_trial_scales_the_preset() {
     let (Some(motion), Some(stat)) = (
@@ -69,6 +70,9 @@ fn static_trial_scales_the_preset() {
     let lengths = setting(&s, "scaled_segment_lengths_mm").unwrap();
     let masses = setting(&s, "scaled_segment_masses_kg").unwrap();
     assert!(lengths.contains("thigh left") && masses.contains("thigh_r"), "{lengths} {masses}");
+    assert!(lengths.contains("knee offset left 58.0"), "(102 + 14) / 2 mm: {lengths}");
+    let notes = s["messages"].to_string();
+    assert!(notes.contains("knee width 102.0 mm (C3D PROCESSING)"), "{notes}");
     // The masses add up to the body mass.
     let total: f64 =
         masses.split(", ").map(|kv| kv.rsplit(' ').next().unwrap().parse::<f64>().unwrap()).sum();

@@ -126,7 +126,14 @@ fn scaled_preset(
         },
         _ => HipRegression::Harrington,
     };
-    let options = PresetScalingOptions { hip, ..PresetScalingOptions::default() };
+    let mut options = PresetScalingOptions { hip, ..PresetScalingOptions::default() };
+    let file = args.static_trial.as_deref().unwrap_or(&args.trial);
+    let widths = pig_widths(file);
+    options.knee_width = widths.knee;
+    options.ankle_width = widths.ankle;
+    if let Some(d) = widths.marker_diameter {
+        options.marker_diameter = d;
+    }
     let mut warn = Vec::new();
     let (tracks, source) = match &args.static_trial {
         Some(path) => {
@@ -136,10 +143,59 @@ fn scaled_preset(
         }
         None => (model_frame_tracks(trial, opts, rot, &mut warn)?, "walking"),
     };
-    let file = args.static_trial.as_deref().unwrap_or(&args.trial);
-    let scaled = scale_lower_body_3d(&tracks, source, args.mass, args.height, &options)
+    let mut scaled = scale_lower_body_3d(&tracks, source, args.mass, args.height, &options)
         .with_context(|| format!("{}: scaling lower_body_3d to the subject", file.display()))?;
+    scaled.notes.push(widths.describe(&options));
     Ok((scaled, source))
+}
+
+/// Knee and ankle widths and marker diameter [m] from a Plug-in Gait C3D's PROCESSING group
+/// (`LKneeWidth`/`RKneeWidth`, `LAnkleWidth`/`RAnkleWidth` averaged over the sides,
+/// `MarkerDiameter`; stored in mm), when the file has them.
+#[derive(Debug, Clone, Copy, Default)]
+struct PigWidths {
+    knee: Option<f64>,
+    ankle: Option<f64>,
+    marker_diameter: Option<f64>,
+}
+
+impl PigWidths {
+    fn describe(&self, options: &PresetScalingOptions) -> String {
+        let w = |v: Option<f64>, per_h: f64| match v {
+            Some(v) => format!("{:.1} mm (C3D PROCESSING)", 1e3 * v),
+            None => format!("{per_h} x height"),
+        };
+        format!(
+            "Plug-in Gait joint centres: knee width {}, ankle width {}, marker diameter {:.1} mm{}",
+            w(self.knee, exodyn_kinetics::preset_scaling::DEFAULT_KNEE_WIDTH_PER_HEIGHT),
+            w(self.ankle, exodyn_kinetics::preset_scaling::DEFAULT_ANKLE_WIDTH_PER_HEIGHT),
+            1e3 * options.marker_diameter,
+            if self.marker_diameter.is_some() { " (C3D PROCESSING)" } else { "" }
+        )
+    }
+}
+
+fn pig_widths(path: &std::path::Path) -> PigWidths {
+    let is_c3d = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    let Some(file) = is_c3d.then(|| exodyn_mocap::c3d::read_c3d(path).ok()).flatten() else {
+        return PigWidths::default();
+    };
+    let mm = |name: &str| {
+        file.parameters
+            .get("PROCESSING", name)
+            .and_then(|p| p.float())
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .map(|v| v / 1000.0)
+    };
+    let both = |l: &str, r: &str| match (mm(l), mm(r)) {
+        (Some(a), Some(b)) => Some(0.5 * (a + b)),
+        (a, b) => a.or(b),
+    };
+    PigWidths {
+        knee: both("LKneeWidth", "RKneeWidth"),
+        ankle: both("LAnkleWidth", "RAnkleWidth"),
+        marker_diameter: mm("MarkerDiameter"),
+    }
 }
 
 /// Runs the 3-D analysis after the gait step (`report`, `opts`, `prov`, `trial` from
@@ -324,7 +380,7 @@ pub(super) fn run(
         .setting("model", format!("lower_body_3d preset (free pelvis, spherical hips, hinge knees, universal ankles) scaled to the subject from the {source} trial's markers (docs/theory/preset-scaling.md)"))
         .setting("segment_parameters", format!("{}: thigh, shank, foot from body mass and measured lengths; pelvis carries the rest of the body (HAT), Winter 2009 HAT centre of mass and radius of gyration", options.table))
         .setting("hip_joint_centre", &args.hip)
-        .setting("knee_ankle_centres", format!("Plug-in Gait rule: (joint width + {} mm marker) / 2 medial of KNE/ANK; widths {} and {} of height unless medial markers are present", 1e3 * options.marker_diameter, exodyn_kinetics::preset_scaling::DEFAULT_KNEE_WIDTH_PER_HEIGHT, exodyn_kinetics::preset_scaling::DEFAULT_ANKLE_WIDTH_PER_HEIGHT))
+        .setting("knee_ankle_centres", format!("Plug-in Gait rule: (joint width + marker diameter) / 2 medial of KNE/ANK, half the lateral-medial distance where medial markers are present; widths from the C3D's PROCESSING group, else {} and {} of height", exodyn_kinetics::preset_scaling::DEFAULT_KNEE_WIDTH_PER_HEIGHT, exodyn_kinetics::preset_scaling::DEFAULT_ANKLE_WIDTH_PER_HEIGHT))
         .setting("scaled_segment_lengths_mm", &lengths)
         .setting("scaled_segment_masses_kg", &masses)
         .setting("height_m", args.height)
