@@ -18,7 +18,7 @@ use exodyn_kinetics::joint_centres::{HipRegression, Pelvis, hip_centres};
 use exodyn_kinetics::newton_euler::Wrench;
 use exodyn_kinetics::sagittal::{LegPoints, PlanarSegment, Plane, SagittalLeg, sagittal_leg};
 use exodyn_model::anthropometry::{BspTable, Subject};
-use exodyn_report::{Provenance, write_atomic};
+use exodyn_report::{OutputSet, Provenance};
 use exodyn_signal::{ZeroLag, normalize_cycle};
 use nalgebra::Vector3;
 
@@ -323,7 +323,7 @@ pub(super) fn write_sto_file(
     rate: f64,
     t0: f64,
     prov: &Provenance,
-    force: bool,
+    out: &mut OutputSet,
 ) -> anyhow::Result<()> {
     let mut table =
         exodyn_mocap::Table::new(name, cols.iter().map(|c| c.0.clone()).collect(), in_degrees);
@@ -336,7 +336,7 @@ pub(super) fn write_sto_file(
         table.push_row(t0 + f as f64 / rate, &row)?;
     }
     let text = exodyn_mocap::write_sto(&table, &prov.sto_lines())?;
-    write_atomic(path, text.as_bytes(), force)?;
+    out.add(path, text)?;
     Ok(())
 }
 
@@ -423,11 +423,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .convention("moments: internal joint moments, flexion / dorsiflexion positive")
     };
     let doc = serde_json::json!({ "provenance": prov, "gait": report });
-    write_atomic(
-        &args.output.join("gait.json"),
-        serde_json::to_string_pretty(&doc)?.as_bytes(),
-        args.force,
-    )?;
+    // every output of the run is written at its end, together (`OutputSet`)
+    let mut out = OutputSet::new(args.force);
+    out.add(args.output.join("gait.json"), serde_json::to_string_pretty(&doc)?)?;
     let mut messages: Vec<String> = report.warnings.clone();
     if args.model == "lower_body_3d" || model_file {
         let have_plates = !trial.force_plates.is_empty() || args.grf.is_some();
@@ -447,6 +445,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 &plates,
                 have_plates,
                 messages,
+                out,
             );
         }
         return super::analyze_3d::run(
@@ -458,6 +457,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             &plates,
             have_plates,
             messages,
+            out,
         );
     }
 
@@ -575,13 +575,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
     let columns: Vec<Column> =
         legs.into_iter().flat_map(|(side, leg, _)| leg_columns(&leg, side)).collect();
-    write_outputs(&args, &report, &prov, &trial, columns, Vec::new(), messages)
+    write_outputs(&args, &report, &prov, &trial, columns, Vec::new(), messages, out)
 }
 
 /// Steps 3 and 4 of `exodyn analyze`, for any model: the time-series files (`kinematics.sto`,
 /// `moments.sto`, `powers.sto`, and `extra` files already made), the per-cycle curves
 /// (`cycles.csv`, 101 points, mean ± SD: angles deg, moments N·m/kg, powers W/kg) and
-/// `summary.json`; prints the summary.
+/// `summary.json`, added to `out`, which is then written; prints the summary.
+#[allow(clippy::too_many_arguments)] // the results of the run's steps, each used once
 pub(super) fn write_outputs(
     args: &Args,
     report: &GaitReport,
@@ -590,6 +591,7 @@ pub(super) fn write_outputs(
     columns: Vec<Column>,
     extra: Vec<String>,
     mut messages: Vec<String>,
+    mut out: OutputSet,
 ) -> anyhow::Result<()> {
     let n = trial.markers.n_frames;
     let rate = trial.rate_hz;
@@ -617,7 +619,7 @@ pub(super) fn write_outputs(
             rate,
             t0,
             prov,
-            args.force,
+            &mut out,
         )?;
         written.push("kinematics.sto".into());
     }
@@ -633,7 +635,7 @@ pub(super) fn write_outputs(
             rate,
             t0,
             prov,
-            args.force,
+            &mut out,
         )?;
         write_sto_file(
             &args.output.join("powers.sto"),
@@ -643,7 +645,7 @@ pub(super) fn write_outputs(
             rate,
             t0,
             prov,
-            args.force,
+            &mut out,
         )?;
         written.push("moments.sto".into());
         written.push("powers.sto".into());
@@ -700,8 +702,8 @@ pub(super) fn write_outputs(
         cycle_summary.push(serde_json::json!({ "side": side.name(), "variable": name, "unit": unit, "cycles": curves.len(), "max_of_mean": peak, "min_of_mean": trough }));
     }
     if !cycle_summary.is_empty() {
-        write_atomic(&args.output.join("cycles.csv"), csv.as_bytes(), args.force)?;
-        write_atomic(&args.output.join("cycles.csv.json"), prov.to_json().as_bytes(), args.force)?;
+        out.add(args.output.join("cycles.csv"), csv)?;
+        out.add(args.output.join("cycles.csv.json"), prov.to_json())?;
         written.push("cycles.csv".into());
     } else {
         messages.push("no complete cycle with all values: no per-cycle curves".into());
@@ -716,12 +718,9 @@ pub(super) fn write_outputs(
         "curves": cycle_summary,
         "messages": messages,
     });
-    write_atomic(
-        &args.output.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
-        args.force,
-    )?;
+    out.add(args.output.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
     written.push("summary.json".into());
+    out.commit()?;
 
     print!("{}", gait::summary_text(&GaitReport { warnings: Vec::new(), ..report.clone() }));
     println!(

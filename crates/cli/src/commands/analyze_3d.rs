@@ -29,7 +29,7 @@ use exodyn_kinetics::preset_scaling::{
 };
 use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
 use exodyn_model::{JointModel, Model, Rot3};
-use exodyn_report::Provenance;
+use exodyn_report::{OutputSet, Provenance};
 use nalgebra::{Matrix3, Vector3};
 
 use super::analyze::{Args, Column, PlateGrf, Quantity, foot_loads, write_outputs, write_sto_file};
@@ -210,6 +210,7 @@ pub(super) fn run(
     plates: &[PlateGrf],
     have_plates: bool,
     mut messages: Vec<String>,
+    mut out: OutputSet,
 ) -> anyhow::Result<()> {
     let names = lower_body_3d_markers();
     let rot = lab_to_model(report.vertical_axis)?;
@@ -407,7 +408,7 @@ pub(super) fn run(
             rate,
             t0,
             &prov,
-            args.force,
+            &mut out,
         )?;
         extra.push("residuals.sto".to_string());
     }
@@ -422,19 +423,15 @@ pub(super) fn run(
         rate,
         t0,
         &prov,
-        args.force,
+        &mut out,
     )?;
     extra.push("ik_errors.sto".to_string());
     // The subject's model, for `exodyn ik|id --model` (TOML, provenance as comment lines).
     let mut model_text: String = prov.sto_lines().iter().map(|l| format!("# {l}\n")).collect();
     model_text.push_str(&exodyn_model::format::toml::write(&scaled.spec));
-    exodyn_report::write_atomic(
-        &args.output.join("lower_body_3d_scaled.toml"),
-        model_text.as_bytes(),
-        args.force,
-    )?;
+    out.add(args.output.join("lower_body_3d_scaled.toml"), model_text)?;
     extra.push("lower_body_3d_scaled.toml".to_string());
-    write_outputs(args, report, &prov, trial, cols.columns, extra, messages)
+    write_outputs(args, report, &prov, trial, cols.columns, extra, messages, out)
 }
 
 fn side_index(side: Side) -> usize {
@@ -751,6 +748,7 @@ pub fn demo_part(dir: &std::path::Path) -> anyhow::Result<String> {
     )?;
     let exact = exact_columns(&model, &times, &loads)?;
     let exact_path = dir.join("synthetic_exact.sto");
+    let mut exact_out = OutputSet::new(true);
     write_sto_file(
         &exact_path,
         "Exact angles and moments",
@@ -759,8 +757,9 @@ pub fn demo_part(dir: &std::path::Path) -> anyhow::Result<String> {
         rate,
         0.0,
         &Provenance::for_this_run(),
-        true,
+        &mut exact_out,
     )?;
+    exact_out.commit()?;
 
     // The analysis itself, as the command runs it. Markers and loads are smooth to the
     // trial's resolution: the low-pass is set well above the walk's harmonics (0.9 Hz).

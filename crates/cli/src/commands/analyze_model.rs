@@ -30,7 +30,7 @@ use exodyn_kinetics::model_dynamics::{ExternalLoad, ModelInverseDynamics};
 use exodyn_kinetics::osim_ik::{OsimIk, opensim_options};
 use exodyn_model::osim::{MotionType, OsimCoordinate, OsimModel};
 use exodyn_model::{JointModel, Model, SegmentId};
-use exodyn_report::Provenance;
+use exodyn_report::{OutputSet, Provenance};
 use nalgebra::Vector3;
 
 use super::analyze::{Args, Column, PlateGrf, Quantity, foot_loads, write_outputs, write_sto_file};
@@ -193,6 +193,7 @@ pub(super) fn run(
     plates: &[PlateGrf],
     have_plates: bool,
     mut messages: Vec<String>,
+    mut out: OutputSet,
 ) -> anyhow::Result<()> {
     let model_path = Path::new(&args.model);
     let FileModel { osim, model, feet, setup } = file;
@@ -461,16 +462,7 @@ pub(super) fn run(
         ),
     ] {
         if cols.iter().any(|c| c.1.iter().any(|v| v.is_finite())) {
-            write_sto_file(
-                &args.output.join(file),
-                title,
-                false,
-                cols,
-                rate,
-                t0,
-                &prov,
-                args.force,
-            )?;
+            write_sto_file(&args.output.join(file), title, false, cols, rate, t0, &prov, &mut out)?;
             extra.push(file.to_string());
         }
     }
@@ -487,8 +479,8 @@ pub(super) fn run(
         rate,
         t0,
         &prov,
-        args.force,
+        &mut out,
     )?;
     extra.push("ik_errors.sto".to_string());
-    write_outputs(args, report, &prov, trial, columns, extra, messages)
+    write_outputs(args, report, &prov, trial, columns, extra, messages, out)
 }
