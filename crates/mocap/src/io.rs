@@ -80,6 +80,14 @@ pub fn text_from_bytes(bytes: Vec<u8>) -> String {
     }
 }
 
+/// Text of bytes without copying them when they are valid UTF-8 (the validating `from_utf8`
+/// is several times faster than `from_utf8_lossy`'s scan), else with invalid sequences replaced
+/// as [`text_from_bytes`] does.
+pub fn text_from_slice(bytes: &[u8]) -> std::borrow::Cow<'_, str> {
+    std::str::from_utf8(bytes)
+        .map_or_else(|_| String::from_utf8_lossy(bytes), std::borrow::Cow::Borrowed)
+}
+
 /// Parses one numeric field. Accepts `nan`, `NaN`, `-nan(ind)`, `inf` as OpenSim and MATLAB
 /// write them.
 pub(crate) fn parse_f64(field: &str) -> Option<f64> {

@@ -26,6 +26,7 @@ use exodyn_report::{Provenance, write_atomic};
 use exodyn_signal::ZeroLag;
 use nalgebra::Vector3;
 
+use super::osim_input::read_model_beside;
 use crate::exit::UsageError;
 
 /// Arguments of `exodyn id`.
@@ -124,39 +125,11 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         return Err(UsageError(format!("--start {s} is after --end {e}")).into());
     }
     let started = std::time::Instant::now();
-    // Each input is read once (its digest is taken from the bytes parsed). The model, the long
-    // pole, is parsed on a second thread while this one reads the coordinates and the loads and
-    // then digests the model's bytes.
-    let model_bytes =
-        std::fs::read(&model_path).with_context(|| format!("reading {}", model_path.display()))?;
-    let (model_part, loads_part, model_digest) = std::thread::scope(|scope| {
-        let model_job = std::thread::Builder::new().name("osim-reader".into()).spawn_scoped(
-            scope,
-            || -> anyhow::Result<_> {
-                // (the validating `from_utf8` is several times faster than `from_utf8_lossy`'s scan)
-                let text = std::str::from_utf8(&model_bytes).map_or_else(
-                    |_| String::from_utf8_lossy(&model_bytes),
-                    std::borrow::Cow::Borrowed,
-                );
-                let osim = exodyn_model::osim::parse(&text, &model_path.display().to_string())?;
-                let model =
-                    osim.spec.compile().with_context(|| model_path.display().to_string())?;
-                Ok((osim, model))
-            },
-        );
-        let loads = read_coordinates_and_loads(&args);
-        let digest =
-            (model_path.display().to_string(), exodyn_report::provenance::sha256_hex(&model_bytes));
-        let model = model_job.map_err(anyhow::Error::from).and_then(|job| {
-            job.join().unwrap_or_else(|_| {
-                Err(anyhow::anyhow!("reading {}: the reader failed", args.model))
-            })
-        });
-        (model, loads, digest)
-    });
-    drop(model_bytes);
-    let (osim, model) = model_part?;
-    let CoordinatesAndLoads { coords, loads_table, bound, digests } = loads_part?;
+    // Each input is read once (its digest is taken from the bytes parsed); the model beside the
+    // coordinates and the loads.
+    let ((osim, model, model_digest), loads_part) =
+        read_model_beside(&model_path, || read_coordinates_and_loads(&args))?;
+    let CoordinatesAndLoads { coords, loads_table, bound, digests } = loads_part;
     let mut prov = Provenance::for_this_run();
     for (name, digest) in std::iter::once(model_digest).chain(digests) {
         prov.add_input_digest(&name, digest);

@@ -20,9 +20,10 @@ use exodyn_kinetics::ik_tasks::IkSetup;
 use exodyn_kinetics::osim_ik::{OsimIk, marker_column, opensim_options};
 use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
 use exodyn_model::osim::MotionType;
-use exodyn_report::{Provenance, write_atomic};
+use exodyn_report::{OutputSet, Provenance, write_atomic};
 use nalgebra::Vector3;
 
+use super::osim_input::read_model_beside;
 use crate::commands::gait::read_any_trial;
 use crate::exit::UsageError;
 
@@ -213,13 +214,21 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
     }
     let started = std::time::Instant::now();
     let model_path = PathBuf::from(&args.model);
-    let osim = exodyn_model::osim::read(&model_path)?;
-    let model = osim.spec.compile().with_context(|| model_path.display().to_string())?;
-    let setup = match &args.setup {
-        Some(p) => Some(IkSetup::read(p)?),
-        None => None,
-    };
-    let trial = read_any_trial(&args.trial)?;
+    let ((osim, model, model_digest), (setup, trial, digests)) =
+        read_model_beside(&model_path, || -> anyhow::Result<_> {
+            let setup = match &args.setup {
+                Some(p) => Some(IkSetup::read(p)?),
+                None => None,
+            };
+            let trial = read_any_trial(&args.trial)?;
+            let mut digests = Vec::new();
+            for p in std::iter::once(&args.trial).chain(&args.setup) {
+                let bytes = std::fs::read(p).with_context(|| format!("reading {}", p.display()))?;
+                digests
+                    .push((p.display().to_string(), exodyn_report::provenance::sha256_hex(&bytes)));
+            }
+            Ok((setup, trial, digests))
+        })?;
     let range = setup.as_ref().and_then(|s| s.time_range);
     let start = args.start.or(range.map(|r| r[0]));
     let end = args.end.or(range.map(|r| r[1]));
@@ -316,17 +325,15 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         .setting("marker_filter", "none (as OpenSim's IK tool)")
         .convention("coordinates as OpenSim defines them (columns in OpenSim's coordinate order; joint angles of the child body relative to the parent)")
         .convention("lab frame: the trial's own (OpenSim: y up)");
-    prov.add_input(&model_path)?;
-    prov.add_input(&args.trial)?;
-    if let Some(s) = &args.setup {
-        prov.add_input(s)?;
+    for (name, digest) in std::iter::once(model_digest).chain(digests) {
+        prov.add_input_digest(&name, digest);
     }
     if let (Some(p), Some(_)) = (&coordinates_file, &coordinates) {
         prov.add_input(p)?;
     }
     let lines = prov.sto_lines();
-    let text = exodyn_mocap::write_sto(&table, &lines)?;
-    write_atomic(&args.output, text.as_bytes(), args.force)?;
+    let mut out = OutputSet::new(args.force);
+    out.add(&args.output, exodyn_mocap::write_sto(&table, &lines)?)?;
     if let Some(path) = &args.marker_errors {
         let mut errors = exodyn_mocap::Table::new(
             "Model Marker Errors from IK",
@@ -342,8 +349,9 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         }
         let mut lines = lines.clone();
         lines.push("# units: total_squared_error m^2 (unweighted sum over the markers used), marker_error_RMS m, marker_error_max m".into());
-        write_atomic(path, exodyn_mocap::write_sto(&errors, &lines)?.as_bytes(), args.force)?;
+        out.add(path, exodyn_mocap::write_sto(&errors, &lines)?)?;
     }
+    out.commit()?;
 
     let solved: Vec<usize> = (0..r.time.len()).filter(|&k| r.rms[k].is_finite()).collect();
     let mean = |v: &[f64]| solved.iter().map(|&k| v[k]).sum::<f64>() / solved.len().max(1) as f64;

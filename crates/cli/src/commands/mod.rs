@@ -22,5 +22,6 @@ pub mod linkage;
 pub mod linkage_synth;
 pub mod model;
 pub mod optimize;
+pub mod osim_input;
 pub mod rsm;
 pub mod scale;
