@@ -8,7 +8,10 @@ Python process (what docs/performance.md compared with before). For docs/perform
     /work/venv/bin/python crates/kinetics/benches/opensim_id_process.py \
         target/release/exodyn /work/shared/data/opensim-gait2354 [runs]
 
-The runs of the two processes alternate, so both see the same machine load. Wall time by
+Further exodyn binaries may follow the run count (e.g. an earlier build, to compare builds in
+the same session); they are timed in the same alternation and reported by their path.
+
+The runs of the processes alternate, so all see the same machine load. Wall time by
 time.perf_counter around subprocess.run; CPU time (user + sys) from RUSAGE_CHILDREN deltas.
 The first run of each is dropped (cold page cache). Prints median and minimum of each, in ms.
 """
@@ -24,6 +27,7 @@ import time
 exodyn = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else "target/release/exodyn")
 data = os.path.abspath(sys.argv[2] if len(sys.argv) > 2 else "/work/shared/data/opensim-gait2354")
 runs = int(sys.argv[3]) if len(sys.argv) > 3 else 21
+others = [os.path.abspath(p) for p in sys.argv[4:]]
 work = tempfile.mkdtemp(prefix="osim_id_proc_")
 ref = os.path.join(data, "OutputReference")
 
@@ -70,9 +74,13 @@ def timed(cmd):
 
 
 times = {"exodyn": [], "opensim": []}
+for p in others:
+    times[p] = []
 for _ in range(runs):
     times["exodyn"].append(timed(exodyn_cmd))
     times["opensim"].append(timed(opensim_cmd))
+    for p in others:
+        times[p].append(timed([p] + exodyn_cmd[1:]))
 
 print(f"load average before/after: {os.getloadavg()}")
 for name, t in times.items():
@@ -85,6 +93,9 @@ for name, t in times.items():
 w_e = statistics.median(w for w, _ in times["exodyn"][1:])
 w_o = statistics.median(w for w, _ in times["opensim"][1:])
 print(f"ratio of wall medians, OpenSim / exodyn: {w_o / w_e:.0f}x")
+for p in others:
+    w_p = statistics.median(w for w, _ in times[p][1:])
+    print(f"ratio of wall medians, OpenSim / {p}: {w_o / w_p:.0f}x")
 
 # Both wrote the same 23 columns. exodyn writes them in the order of the example's reference
 # file (OutputReference/ResultsInverseDynamics, tree order); OpenSim 4.6 itself writes another.
