@@ -13,7 +13,10 @@
 //!   heel, metatarsal, toe) is the marker-based [`crate::sagittal`] model used by
 //!   `exodyn analyze`; its engine counterpart is the `seven_segment` sample.
 
-use exodyn_model::{FrameKind, JointKind, ModelSpec, Vec3, samples};
+use exodyn_model::{
+    AxisFunction, CustomJoint, FrameKind, JointKind, JointModel, Model, ModelSpec, TransformAxis,
+    Vec3, samples,
+};
 
 /// Marker names of [`lower_body_3d`], in model order.
 pub fn lower_body_3d_markers() -> Vec<String> {
@@ -80,4 +83,128 @@ pub fn bipedal_7_segment() -> ModelSpec {
 /// The y offset of the joint that attaches `segment` to its parent (negative: below).
 fn joint_offset_y(s: &ModelSpec, segment: &str) -> f64 {
     s.segments.iter().find(|g| g.name == segment).map_or(-0.4, |g| g.joint.parent_to_joint.trans.y)
+}
+
+/// Whether `model` has the [`lower_body_3d`] topology, which the 3-D gait analysis's angle and
+/// moment columns are defined on: exactly the segments `pelvis` (the only root, joint `pelvis`
+/// free), and per side `s` in `l`, `r`: `thigh_s` on `pelvis` (joint `hip_s` spherical),
+/// `shank_s` on `thigh_s` (joint `knee_s` a hinge about −z, flexion positive), `foot_s` on
+/// `shank_s` (joint `ankle_s` universal, dorsiflexion about z then inversion about x). Joint
+/// placements, lengths, masses and markers may be anything (a subject's model). `Err` says the
+/// first difference found.
+pub fn lower_body_3d_topology(model: &Model) -> Result<(), String> {
+    let segments = model.segments();
+    if segments.len() != 7 {
+        return Err(format!(
+            "{} segments after welding fixed joints (lower_body_3d has 7: pelvis, thigh, shank, foot per side)",
+            segments.len()
+        ));
+    }
+    let near = |a: &Vec3, b: Vec3| (a - b).norm() < 1e-9;
+    let check = |name: &str,
+                 parent: Option<&str>,
+                 joint: &str,
+                 kind: &dyn Fn(&JointModel) -> bool,
+                 what: &str| {
+        let id = model.segment_id(name).ok_or_else(|| format!("no segment {name}"))?;
+        let (seg, j) = (&segments[id.0], &model.joints()[id.0]); // ok: ids index the model's own lists
+        let parent_name = seg.parent.and_then(|p| segments.get(p.0)).map(|p| p.name.as_str());
+        if parent_name != parent {
+            return Err(format!(
+                "segment {name} is on {} (lower_body_3d: on {})",
+                parent_name.unwrap_or("the world"),
+                parent.unwrap_or("the world")
+            ));
+        }
+        if j.name != joint || !kind(&j.model) {
+            return Err(format!(
+                "segment {name}: joint {} ({:?}) where lower_body_3d has {joint}, {what}",
+                j.name, j.model
+            ));
+        }
+        Ok(())
+    };
+    check("pelvis", None, "pelvis", &|k| matches!(k, JointModel::Free), "free")?;
+    for s in ["l", "r"] {
+        let (thigh, shank, foot) =
+            (format!("thigh_{s}"), format!("shank_{s}"), format!("foot_{s}"));
+        check(
+            &thigh,
+            Some("pelvis"),
+            &format!("hip_{s}"),
+            &|k| matches!(k, JointModel::Spherical),
+            "spherical",
+        )?;
+        check(
+            &shank,
+            Some(&thigh),
+            &format!("knee_{s}"),
+            &|k| matches!(k, JointModel::Revolute { axis } if near(axis, -Vec3::z())),
+            "a hinge about -z",
+        )?;
+        check(
+            &foot,
+            Some(&shank),
+            &format!("ankle_{s}"),
+            &|k| matches!(k, JointModel::Custom(c) if universal_zx(c)),
+            "universal about z then x",
+        )?;
+    }
+    Ok(())
+}
+
+/// Whether a compiled joint is the preset's universal ankle: a rotation about z by its first
+/// coordinate, then about x by its second, nothing else moving (what a spec's
+/// `Universal { axis1: z, axis2: x }` compiles to).
+fn universal_zx(c: &CustomJoint) -> bool {
+    let near = |a: &Vec3, b: Vec3| (a - b).norm() < 1e-9;
+    let moving = |t: &TransformAxis, axis: Vec3, k: usize| {
+        t.coordinate == Some(k)
+            && near(&t.axis, axis)
+            && matches!(t.function, AxisFunction::Linear { slope, intercept } if slope == 1.0 && intercept == 0.0)
+    };
+    let still = |t: &TransformAxis| {
+        t.coordinate.is_none() && matches!(t.function, AxisFunction::Constant(v) if v == 0.0)
+    };
+    moving(&c.rotations[0], Vec3::z(), 0)
+        && moving(&c.rotations[1], Vec3::x(), 1)
+        && still(&c.rotations[2])
+        && c.translations.iter().all(still)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_preset_and_only_it_has_the_lower_body_3d_topology() {
+        let compiled = |s: ModelSpec| s.compile().unwrap();
+        assert_eq!(lower_body_3d_topology(&compiled(lower_body_3d())), Ok(()));
+        // Spherical knees (seed 004's model): rejected at the first knee.
+        let e = lower_body_3d_topology(&compiled(bipedal_7_segment())).unwrap_err();
+        assert!(e.contains("knee_l") && e.contains("hinge"), "{e}");
+        // A knee hinged about +z: the flexion sign would flip.
+        let mut s = lower_body_3d();
+        for g in s.segments.iter_mut().filter(|g| g.name == "shank_r") {
+            g.joint.kind = JointKind::Revolute { axis: Vec3::z() };
+        }
+        assert!(lower_body_3d_topology(&compiled(s)).unwrap_err().contains("shank_r"));
+        // A renamed segment, and a model with fewer segments.
+        let mut s = lower_body_3d();
+        for g in s.segments.iter_mut().filter(|g| g.name == "foot_l") {
+            g.name = "calcn_l".into();
+        }
+        for f in s.frames.iter_mut().filter(|f| f.segment == "foot_l") {
+            f.segment = "calcn_l".into();
+        }
+        assert!(lower_body_3d_topology(&compiled(s)).unwrap_err().contains("foot_l"));
+        // The sagittal seven-segment chain: 7 segments too, but no pelvis; a leg alone.
+        let e = lower_body_3d_topology(&samples::seven_segment()).unwrap_err();
+        assert!(e.contains("no segment pelvis"), "{e}");
+        let mut s = lower_body_3d();
+        s.segments.retain(|g| !g.name.ends_with("_l"));
+        s.frames.retain(|f| !f.segment.ends_with("_l"));
+        let e = lower_body_3d_topology(&compiled(s)).unwrap_err();
+        assert!(e.contains("4 segments"), "{e}");
+    }
 }

@@ -16,12 +16,15 @@ use exodyn_gait::trial_analysis::{GaitReport, marker_trajectory};
 use exodyn_gait::{FootEvents, Side};
 use exodyn_kinetics::joint_centres::{HipRegression, Pelvis, hip_centres};
 use exodyn_kinetics::newton_euler::Wrench;
+use exodyn_kinetics::presets::lower_body_3d_topology;
 use exodyn_kinetics::sagittal::{LegPoints, PlanarSegment, Plane, SagittalLeg, sagittal_leg};
+use exodyn_model::JointModel;
 use exodyn_model::anthropometry::{BspTable, Subject};
 use exodyn_report::{OutputSet, Provenance};
 use exodyn_signal::{ZeroLag, normalize_cycle};
 use nalgebra::Vector3;
 
+use super::toml_input::{is_toml, read_toml_model};
 use crate::commands::gait;
 use crate::exit::UsageError;
 
@@ -41,7 +44,9 @@ pub struct Args {
     /// multibody preset with its Plug-in-Gait-like markers, scaled to the subject from --mass,
     /// --height and the markers of --static or of the trial itself), or a
     /// model file, `.osim` or `.toml` (as `exodyn scale` writes): IK over its markers and
-    /// inverse dynamics over its coordinates.
+    /// inverse dynamics over its coordinates. A `.toml` with the lower_body_3d segments and
+    /// joints (e.g. the lower_body_3d_scaled.toml an earlier run wrote) takes the 3-D path with
+    /// that model as given, not rescaled.
     #[arg(long, default_value = "sagittal")]
     pub model: String,
     /// Model file only: OpenSim IK setup (InverseKinematicsTool XML) for the marker weights and
@@ -385,8 +390,36 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         other => return Err(UsageError(format!("--hip {other}: harrington, bell or davis")).into()),
     };
-    // A model file is read (and its feet found) before anything is written.
-    let file_model = if model_file { Some(super::analyze_model::load(&args)?) } else { None };
+    // A model file is read (and its feet found) before anything is written. A .toml model with
+    // the lower_body_3d topology takes the 3-D path as given; other models the model-file path.
+    let toml =
+        if is_toml(&args.model) { Some(read_toml_model(Path::new(&args.model))?) } else { None };
+    let (given_3d, toml) = match toml {
+        Some(t) => match lower_body_3d_topology(&t.model) {
+            Ok(()) => (Some(t), None),
+            Err(why) => {
+                let ball = t
+                    .model
+                    .joints()
+                    .iter()
+                    .find(|j| matches!(j.model, JointModel::Free | JointModel::Spherical));
+                if let Some(j) = ball {
+                    anyhow::bail!(
+                        "{}: joint {} is free or spherical, but the model is not the lower_body_3d topology ({why}); analyze takes ball-jointed models only with the lower_body_3d segments and joints (pelvis free; thigh, shank, foot per side on spherical hips, hinge knees about -z, universal ankles) (hint: use the lower_body_3d_scaled.toml of `exodyn analyze --model lower_body_3d`, or a model with OpenSim-style scalar coordinates)",
+                        t.path.display(),
+                        j.name
+                    );
+                }
+                (None, Some(t))
+            }
+        },
+        None => (None, None),
+    };
+    let file_model = if model_file && given_3d.is_none() {
+        Some(super::analyze_model::load(&args, toml)?)
+    } else {
+        None
+    };
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
 
@@ -458,6 +491,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             have_plates,
             messages,
             out,
+            given_3d,
         );
     }
 

@@ -1,6 +1,9 @@
 //! The 3-D path of `exodyn analyze` (`--model lower_body_3d`): the preset built for the subject
 //! (`exodyn_kinetics::preset_scaling`, from `--mass`, `--height` and the markers of `--static` or
-//! of the trial; docs/theory/preset-scaling.md), least-squares IK of the trial's markers over
+//! of the trial; docs/theory/preset-scaling.md) — or, for `--model FILE.toml` with the same
+//! segments and joints (`exodyn_kinetics::presets::lower_body_3d_topology`, e.g. the
+//! `lower_body_3d_scaled.toml` an earlier run wrote), that model as given, not rescaled, its
+//! own marker frames tracked — least-squares IK of the trial's markers over
 //! that multibody lower body (pelvis on a free joint, spherical hips, hinge knees,
 //! universal ankles), velocities and accelerations by central differences on the joint
 //! manifolds, and the engine's inverse dynamics with each plate's ground reaction applied to the
@@ -28,11 +31,12 @@ use exodyn_kinetics::preset_scaling::{
     NamedTrajectory, PresetScalingOptions, ScaledPreset, scale_lower_body_3d,
 };
 use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
-use exodyn_model::{JointModel, Model, Rot3};
+use exodyn_model::{JointModel, Model, ModelSpec, Rot3};
 use exodyn_report::{OutputSet, Provenance};
 use nalgebra::{Matrix3, Vector3};
 
 use super::analyze::{Args, Column, PlateGrf, Quantity, foot_loads, write_outputs, write_sto_file};
+use super::toml_input::TomlModel;
 
 /// Rotation from the trial's lab frame (vertical axis `vertical`) to the model's (y up).
 pub(super) fn lab_to_model(vertical: usize) -> anyhow::Result<Matrix3<f64>> {
@@ -47,8 +51,14 @@ pub(super) fn lab_to_model(vertical: usize) -> anyhow::Result<Matrix3<f64>> {
 }
 
 /// Pelvis pose of the first frame from its four markers (x anterior, y up, z right, as the
-/// preset's pelvis): a rigid start for the IK, whatever the walking direction.
-fn initial_pelvis(model: &Model, names: &[String], targets: &[Vector3<f64>], q: &mut [f64]) {
+/// preset's pelvis): a rigid start for the IK, whatever the walking direction. `false` (and `q`
+/// unchanged) when a marker is missing or the root joint is not free.
+pub(super) fn initial_pelvis(
+    model: &Model,
+    names: &[String],
+    targets: &[Vector3<f64>],
+    q: &mut [f64],
+) -> bool {
     let seen = |n: &str| {
         names
             .iter()
@@ -59,7 +69,7 @@ fn initial_pelvis(model: &Model, names: &[String], targets: &[Vector3<f64>], q: 
     let (Some(ra), Some(la), Some(rp), Some(lp)) =
         (seen("RASI"), seen("LASI"), seen("RPSI"), seen("LPSI"))
     else {
-        return;
+        return false;
     };
     let z = (ra - la).normalize();
     let forward = (ra + la - rp - lp) / 2.0;
@@ -75,14 +85,16 @@ fn initial_pelvis(model: &Model, names: &[String], targets: &[Vector3<f64>], q: 
         / 4.0;
     let centroid = (ra + la + rp + lp) / 4.0;
     let t = centroid - r * local;
-    if let Some(j) = model.joints().first() {
+    if let Some(j) = model.joints().first().filter(|j| matches!(j.model, JointModel::Free)) {
         let o = j.q_offset;
         let quat = Rot3::from_matrix_unchecked(r).to_quaternion();
         if let Some(s) = q.get_mut(o..o + 7) {
             s[..3].copy_from_slice(t.as_slice());
             s[3..].copy_from_slice(&quat);
+            return true;
         }
     }
+    false
 }
 
 /// Medial knee and ankle marker labels the scaling uses when a trial has them (Eq. PS3).
@@ -108,6 +120,139 @@ fn model_frame_tracks(
         }
     }
     Ok(out)
+}
+
+/// The subject's model of the 3-D path, and how the outputs describe it.
+struct Subject3d {
+    /// The model as built or read (written as `lower_body_3d_scaled.toml` when built).
+    spec: ModelSpec,
+    /// The compiled model.
+    model: Model,
+    /// How the IK note names the model.
+    described: String,
+    /// Notes for the summary (scaled lengths and masses, or the given model's mass).
+    messages: Vec<String>,
+    /// Provenance settings describing the model.
+    settings: Vec<(String, String)>,
+    /// `(path, SHA-256)` of a given model file; `None` when the preset was scaled here.
+    digest: Option<(String, String)>,
+}
+
+/// The preset scaled to the subject from `--mass`, `--height` and the markers of `--static` or
+/// of the trial ([`scaled_preset`]), with its lengths and masses for the notes and provenance.
+fn scaled_subject(
+    args: &Args,
+    trial: &exodyn_mocap::Trial,
+    opts: &GaitOptions,
+    rot: &Matrix3<f64>,
+) -> anyhow::Result<Subject3d> {
+    let (scaled, source) = scaled_preset(args, trial, opts, rot)?;
+    let model = scaled.spec.compile().context("compiling the scaled lower_body_3d preset")?;
+    let g = &scaled.geometry;
+    let mm = |v: [f64; 2]| format!("left {:.1}, right {:.1}", 1e3 * v[0], 1e3 * v[1]);
+    let lengths = format!(
+        "pelvis width {:.1}, depth {:.1}, hip centres {:.1} apart; thigh {}; shank {}; foot (HEE-TOE) {}; knee offset {}; ankle offset {}",
+        1e3 * g.pelvis_width,
+        1e3 * g.pelvis_depth,
+        1e3 * g.hip_width,
+        mm(g.thigh),
+        mm(g.shank),
+        mm(g.foot),
+        mm(g.knee_offset),
+        mm(g.ankle_offset)
+    );
+    let masses =
+        scaled.masses.iter().map(|(s, m)| format!("{s} {m:.3}")).collect::<Vec<_>>().join(", ");
+    let mut messages = vec![
+        format!("scaled segment lengths [mm]: {lengths}"),
+        format!("scaled segment masses [kg]: {masses}"),
+    ];
+    if let Some((first, last)) = scaled.placement_rms {
+        messages.push(format!(
+            "marker placement on the {source} trial: marker RMS {:.1} mm with the preset's placement, {:.1} mm with the subject's",
+            1e3 * first,
+            1e3 * last
+        ));
+    }
+    messages.extend(scaled.notes.iter().cloned());
+    let options = PresetScalingOptions::default();
+    let settings = [
+        (
+            "model",
+            format!(
+                "lower_body_3d preset (free pelvis, spherical hips, hinge knees, universal ankles) scaled to the subject from the {source} trial's markers (docs/theory/preset-scaling.md)"
+            ),
+        ),
+        (
+            "segment_parameters",
+            format!(
+                "{}: thigh, shank, foot from body mass and measured lengths; pelvis carries the rest of the body (HAT), Winter 2009 HAT centre of mass and radius of gyration",
+                options.table
+            ),
+        ),
+        ("hip_joint_centre", args.hip.clone()),
+        (
+            "knee_ankle_centres",
+            format!(
+                "Plug-in Gait rule: (joint width + marker diameter) / 2 medial of KNE/ANK, half the lateral-medial distance where medial markers are present; widths from the C3D's PROCESSING group, else {} and {} of height",
+                exodyn_kinetics::preset_scaling::DEFAULT_KNEE_WIDTH_PER_HEIGHT,
+                exodyn_kinetics::preset_scaling::DEFAULT_ANKLE_WIDTH_PER_HEIGHT
+            ),
+        ),
+        ("scaled_segment_lengths_mm", lengths),
+        ("scaled_segment_masses_kg", masses),
+        ("height_m", args.height.to_string()),
+    ];
+    Ok(Subject3d {
+        spec: scaled.spec,
+        model,
+        described: format!("lower_body_3d preset scaled to the subject from the {source} trial"),
+        messages,
+        settings: settings.into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+        digest: None,
+    })
+}
+
+/// A model file with the lower_body_3d topology used as given (e.g. the
+/// `lower_body_3d_scaled.toml` of an earlier run on the subject): no rescaling, `--height` and
+/// `--hip` unused; a mass differing from `--mass` is noted (cycles are normalised by `--mass`).
+fn given_subject(args: &Args, file: TomlModel) -> Subject3d {
+    let from = format!("model from {}, not rescaled", file.path.display());
+    let mass = file.model.total_mass();
+    let mut messages = vec![format!(
+        "{from}: --height and --hip are not used (the model's segment lengths, joint centres and marker placement are as the file gives them)"
+    )];
+    if (mass - args.mass).abs() > 1e-3 * args.mass {
+        messages.push(format!(
+            "the model's mass is {mass:.3} kg, --mass is {} kg: inverse dynamics uses the model's segment masses, the per-cycle curves are divided by --mass",
+            args.mass
+        ));
+    }
+    let masses = file
+        .model
+        .segments()
+        .iter()
+        .map(|s| format!("{} {:.3}", s.name, s.inertia.mass))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let settings = vec![
+        (
+            "model".to_string(),
+            format!(
+                "{from}: {} with the lower_body_3d topology (free pelvis, spherical hips, hinge knees, universal ankles)",
+                file.describe()
+            ),
+        ),
+        ("segment_masses_kg".to_string(), masses),
+    ];
+    Subject3d {
+        described: from,
+        digest: Some(file.digest()),
+        spec: file.spec,
+        model: file.model,
+        messages,
+        settings,
+    }
 }
 
 /// The preset scaled to the subject (docs/theory/preset-scaling.md): from the static trial
@@ -211,8 +356,10 @@ pub(super) fn run(
     have_plates: bool,
     mut messages: Vec<String>,
     mut out: OutputSet,
+    given: Option<TomlModel>,
 ) -> anyhow::Result<()> {
-    let names = lower_body_3d_markers();
+    // A given model tracks its own marker frames; the scaled preset has the preset's.
+    let names = given.as_ref().map_or_else(lower_body_3d_markers, TomlModel::marker_names);
     let rot = lab_to_model(report.vertical_axis)?;
     let n = trial.markers.n_frames;
     let rate = trial.rate_hz;
@@ -231,16 +378,20 @@ pub(super) fn run(
     let found = names.len() - missing.len();
     if found < 8 {
         anyhow::bail!(
-            "{}: only {found} of the lower_body_3d markers are in the trial (missing: {}); the 3-D analysis needs at least 8 (hint: use --model sagittal)",
+            "{}: only {found} of the {} markers are in the trial (missing: {}); the 3-D analysis needs at least 8 (hint: use --model sagittal)",
             args.trial.display(),
+            given.as_ref().map_or("lower_body_3d".to_string(), |g| g.path.display().to_string()),
             missing.join(" ")
         );
     }
     if !missing.is_empty() {
         messages.push(format!("markers not in the trial (IK without them): {}", missing.join(" ")));
     }
-    let (scaled, source) = scaled_preset(args, trial, opts, &rot)?;
-    let model = scaled.spec.compile().context("compiling the scaled lower_body_3d preset")?;
+    let subject = match given {
+        Some(file) => given_subject(args, file),
+        None => scaled_subject(args, trial, opts, &rot)?,
+    };
+    let model = &subject.model;
     let target = |m: usize, f: usize| -> Vector3<f64> {
         match tracks.get(m).and_then(|t| t.as_ref()).and_then(|t| t.get(f)) {
             Some(p) => rot * Vector3::new(p[0], p[1], p[2]),
@@ -249,7 +400,7 @@ pub(super) fn run(
     };
 
     // 1. IK, warm-started frame to frame.
-    let mut ik = MarkerIk::new(&model, &names, &vec![1.0; names.len()])?;
+    let mut ik = MarkerIk::new(model, &names, &vec![1.0; names.len()])?;
     let mut q = model.neutral_q();
     let mut targets = vec![Vector3::zeros(); names.len()];
     // All frames' coordinates in one buffer (no allocation per frame): frame f at qs(f).
@@ -261,9 +412,9 @@ pub(super) fn run(
             *t = target(m, f);
         }
         if f == 0 {
-            initial_pelvis(&model, &names, &targets, &mut q);
+            let _ = initial_pelvis(model, &names, &targets, &mut q);
         }
-        if let Ok(r) = ik.solve(&model, &mut q, &targets, &IkOptions::default()) {
+        if let Ok(r) = ik.solve(model, &mut q, &targets, &IkOptions::default()) {
             rms[f] = r.rms;
             worst[f] = r.max;
         }
@@ -298,25 +449,25 @@ pub(super) fn run(
 
     // 3. Angles, moments and powers per frame.
     let mut cols = Columns3d::new(n);
-    let mut ws = Workspace::new(&model);
-    let mut id = ModelInverseDynamics::new(&model);
+    let mut ws = Workspace::new(model);
+    let mut id = ModelInverseDynamics::new(model);
     let (nv, h) = (model.nv(), 1.0 / rate);
     let (mut v, mut a) = (vec![0.0; nv], vec![0.0; nv]);
     let mut ext: Vec<ExternalLoad> = Vec::with_capacity(2);
     let mut tau = vec![0.0; nv];
     for f in 0..n {
-        fk_positions(&model, &mut ws, qs(f)).with_context(|| format!("frame {f}"))?;
+        fk_positions(model, &mut ws, qs(f)).with_context(|| format!("frame {f}"))?;
         let known = [0, 1].map(|s| loads[s].1[f].is_some());
         let rates = f > 0
             && f + 1 < n
             && rms[f - 1].is_finite()
             && rms[f].is_finite()
             && rms[f + 1].is_finite()
-            && configuration_rates(&model, qs(f - 1), qs(f), qs(f + 1), h, &mut v, &mut a).is_ok();
+            && configuration_rates(model, qs(f - 1), qs(f), qs(f + 1), h, &mut v, &mut a).is_ok();
         let kinetics = rates && (known[0] || known[1]) && {
             ext.clear();
             ext.extend(loads.iter().filter_map(|(_, l)| l[f]));
-            match id.solve(&model, qs(f), &v, &a, &ext) {
+            match id.solve(model, qs(f), &v, &a, &ext) {
                 Ok(t) => {
                     tau.copy_from_slice(t);
                     true
@@ -328,7 +479,7 @@ pub(super) fn run(
             continue;
         }
         cols.frame(
-            &model,
+            model,
             &ws,
             qs(f),
             rates.then_some(&v[..]),
@@ -345,46 +496,18 @@ pub(super) fn run(
         (ok.iter().sum::<f64>() / ok.len().max(1) as f64, ok.iter().copied().fold(0.0, f64::max))
     };
     messages.push(format!(
-        "IK: {} of {n} frames solved, marker RMS mean {:.1} mm, worst {:.1} mm (lower_body_3d preset scaled to the subject from the {source} trial)",
+        "IK: {} of {n} frames solved, marker RMS mean {:.1} mm, worst {:.1} mm ({})",
         rms.iter().filter(|v| v.is_finite()).count(),
         1e3 * mean_rms,
-        1e3 * max_rms
+        1e3 * max_rms,
+        subject.described
     ));
-    let g = &scaled.geometry;
-    let mm = |v: [f64; 2]| format!("left {:.1}, right {:.1}", 1e3 * v[0], 1e3 * v[1]);
-    let lengths = format!(
-        "pelvis width {:.1}, depth {:.1}, hip centres {:.1} apart; thigh {}; shank {}; foot (HEE-TOE) {}; knee offset {}; ankle offset {}",
-        1e3 * g.pelvis_width,
-        1e3 * g.pelvis_depth,
-        1e3 * g.hip_width,
-        mm(g.thigh),
-        mm(g.shank),
-        mm(g.foot),
-        mm(g.knee_offset),
-        mm(g.ankle_offset)
-    );
-    let masses =
-        scaled.masses.iter().map(|(s, m)| format!("{s} {m:.3}")).collect::<Vec<_>>().join(", ");
-    messages.push(format!("scaled segment lengths [mm]: {lengths}"));
-    messages.push(format!("scaled segment masses [kg]: {masses}"));
-    if let Some((first, last)) = scaled.placement_rms {
-        messages.push(format!(
-            "marker placement on the {source} trial: marker RMS {:.1} mm with the preset's placement, {:.1} mm with the subject's",
-            1e3 * first,
-            1e3 * last
-        ));
+    messages.extend(subject.messages.iter().cloned());
+    let mut prov = prov;
+    for (name, value) in &subject.settings {
+        prov = prov.setting(name, value);
     }
-    messages.extend(scaled.notes.iter().cloned());
-    let options = PresetScalingOptions::default();
-
     let mut prov = prov
-        .setting("model", format!("lower_body_3d preset (free pelvis, spherical hips, hinge knees, universal ankles) scaled to the subject from the {source} trial's markers (docs/theory/preset-scaling.md)"))
-        .setting("segment_parameters", format!("{}: thigh, shank, foot from body mass and measured lengths; pelvis carries the rest of the body (HAT), Winter 2009 HAT centre of mass and radius of gyration", options.table))
-        .setting("hip_joint_centre", &args.hip)
-        .setting("knee_ankle_centres", format!("Plug-in Gait rule: (joint width + marker diameter) / 2 medial of KNE/ANK, half the lateral-medial distance where medial markers are present; widths from the C3D's PROCESSING group, else {} and {} of height", exodyn_kinetics::preset_scaling::DEFAULT_KNEE_WIDTH_PER_HEIGHT, exodyn_kinetics::preset_scaling::DEFAULT_ANKLE_WIDTH_PER_HEIGHT))
-        .setting("scaled_segment_lengths_mm", &lengths)
-        .setting("scaled_segment_masses_kg", &masses)
-        .setting("height_m", args.height)
         .setting("ik", "Levenberg-Marquardt on unit-weight marker errors, warm start")
         .setting("derivatives", "central differences on the joint manifolds of the IK coordinates")
         .setting("body_mass_kg", args.mass)
@@ -396,6 +519,9 @@ pub(super) fn run(
         .convention("moments: internal, positive in the direction of the positive angle; powers: generalized force times joint velocity");
     if let Some(path) = &args.static_trial {
         prov.add_input(path).with_context(|| format!("reading {}", path.display()))?;
+    }
+    if let Some((name, digest)) = &subject.digest {
+        prov.add_input_digest(name, digest.clone());
     }
     let t0 = exodyn_mocap::io::frame_time(trial, 0);
     let mut extra = Vec::new();
@@ -426,11 +552,14 @@ pub(super) fn run(
         &mut out,
     )?;
     extra.push("ik_errors.sto".to_string());
-    // The subject's model, for `exodyn ik|id --model` (TOML, provenance as comment lines).
-    let mut model_text: String = prov.sto_lines().iter().map(|l| format!("# {l}\n")).collect();
-    model_text.push_str(&exodyn_model::format::toml::write(&scaled.spec));
-    out.add(args.output.join("lower_body_3d_scaled.toml"), model_text)?;
-    extra.push("lower_body_3d_scaled.toml".to_string());
+    // The subject's model, for `exodyn ik|id|analyze --model` (TOML, provenance as comment
+    // lines); a given model is not written again.
+    if subject.digest.is_none() {
+        let mut model_text: String = prov.sto_lines().iter().map(|l| format!("# {l}\n")).collect();
+        model_text.push_str(&exodyn_model::format::toml::write(&subject.spec));
+        out.add(args.output.join("lower_body_3d_scaled.toml"), model_text)?;
+        extra.push("lower_body_3d_scaled.toml".to_string());
+    }
     write_outputs(args, report, &prov, trial, cols.columns, extra, messages, out)
 }
 

@@ -35,21 +35,25 @@ use nalgebra::Vector3;
 
 use super::analyze::{Args, Column, PlateGrf, Quantity, foot_loads, write_outputs, write_sto_file};
 use super::analyze_3d::lab_to_model;
+use super::toml_input::{TomlModel, read_toml_model};
 
 /// Foot segment pairs (left, right) tried in order when `--feet` is not given.
 const FEET: [[&str; 2]; 2] = [["calcn_l", "calcn_r"], ["foot_l", "foot_r"]];
 
-/// The model of a file: an `.osim` as read, or a `.toml` with its coordinates derived from the
-/// compiled joints (default value 0, unlocked, unclamped).
-fn read_model(path: &Path) -> anyhow::Result<(OsimModel, Model)> {
+/// The model of a file: an `.osim` as read, or a `.toml` (`toml`, already read by
+/// [`read_toml_model`]) with its coordinates derived from the compiled joints (default value 0,
+/// unlocked, unclamped).
+fn read_model(path: &Path, toml: Option<TomlModel>) -> anyhow::Result<(OsimModel, Model)> {
     let is = |e: &str| path.extension().is_some_and(|x| x.eq_ignore_ascii_case(e));
     if is("osim") {
         let osim = exodyn_model::osim::read(path)?;
         let model = osim.spec.compile().with_context(|| path.display().to_string())?;
         return Ok((osim, model));
     }
-    let file = exodyn_model::load(path)?;
-    let model = file.spec.compile().with_context(|| path.display().to_string())?;
+    let TomlModel { spec, model, .. } = match toml {
+        Some(t) => t,
+        None => read_toml_model(path)?,
+    };
     let mut coordinates = Vec::with_capacity(model.nv());
     for j in model.joints() {
         let motions: Vec<MotionType> = match &j.model {
@@ -98,13 +102,7 @@ fn read_model(path: &Path) -> anyhow::Result<(OsimModel, Model)> {
             });
         }
     }
-    let osim = OsimModel {
-        spec: file.spec,
-        coordinates,
-        version: 0,
-        skipped: Vec::new(),
-        notes: file.notes,
-    };
+    let osim = OsimModel { spec, coordinates, version: 0, skipped: Vec::new(), notes: Vec::new() };
     Ok((osim, model))
 }
 
@@ -169,9 +167,10 @@ pub(super) struct FileModel {
     setup: Option<IkSetup>,
 }
 
-/// Reads `--model` and `--ik-setup` and finds the feet (`--feet` or [`FEET`]).
-pub(super) fn load(args: &Args) -> anyhow::Result<FileModel> {
-    let (osim, model) = read_model(Path::new(&args.model))?;
+/// Reads `--model` (unless it is the `.toml` already read, `toml`) and `--ik-setup` and finds
+/// the feet (`--feet` or [`FEET`]).
+pub(super) fn load(args: &Args, toml: Option<TomlModel>) -> anyhow::Result<FileModel> {
+    let (osim, model) = read_model(Path::new(&args.model), toml)?;
     let feet = feet(&model, args.feet.as_deref())?;
     let setup = match &args.ik_setup {
         Some(p) => Some(IkSetup::read(p)?),

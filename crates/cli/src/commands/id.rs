@@ -5,7 +5,9 @@
 //!   `inverse_dynamics.sto` layout (`<coordinate>_moment` [N m], `<coordinate>_force` [N],
 //!   OpenSim's column order); `--opensim-compat` mirrors OpenSim's tool exactly
 //!   (docs/theory/opensim-id.md).
-//! - `--model PRESET` (`lower_body_3d`): coordinates as `exodyn ik` writes them, ground reactions
+//! - `--model PRESET` (`lower_body_3d`) or `--model FILE.toml` (an exodyn model file, e.g. the
+//!   subject's `lower_body_3d_scaled.toml` that `exodyn analyze` writes; its segments are the
+//!   `--apply` targets): coordinates as `exodyn ik` writes them, ground reactions
 //!   from `--grf grf.mot` applied with `--apply SEGMENT=PREFIX`: velocities and accelerations by
 //!   central differences on the joint manifolds, ground reactions at their centre of pressure,
 //!   the engine's RNEA; the floating base's six generalized forces are the residuals.
@@ -27,13 +29,15 @@ use exodyn_signal::ZeroLag;
 use nalgebra::Vector3;
 
 use super::osim_input::read_model_beside;
+use super::toml_input::{is_toml, read_toml_model};
 use crate::exit::UsageError;
 
 /// Arguments of `exodyn id`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Model: an OpenSim model file (.osim, OpenSim 3 or 4), or the preset `lower_body_3d`
-    /// (coordinates as `exodyn ik` writes them).
+    /// Model: an OpenSim model file (.osim, OpenSim 3 or 4), the preset `lower_body_3d`, or an
+    /// exodyn model file (.toml, e.g. the lower_body_3d_scaled.toml of `exodyn analyze`);
+    /// for the last two, coordinates as `exodyn ik` writes them.
     #[arg(long)]
     pub model: String,
     /// Generalized coordinates over time (.mot/.sto): OpenSim IK output for a .osim model
@@ -55,11 +59,11 @@ pub struct Args {
     /// the coordinates' cut-off, CONVENTIONS.md; `inf` for none).
     #[arg(long)]
     pub loads_lowpass_hz: Option<f64>,
-    /// Preset only: ground reactions (.mot, OpenSim columns <prefix>vx..vz, px..pz, and
+    /// Preset or .toml only: ground reactions (.mot, OpenSim columns <prefix>vx..vz, px..pz, and
     /// optionally <prefix-without-force_>torque_x..z), same lab frame as the coordinates.
     #[arg(long)]
     pub grf: Option<PathBuf>,
-    /// Preset only: which load goes to which segment: SEGMENT=PREFIX, e.g.
+    /// Preset or .toml only: which load goes to which of the model's segments: SEGMENT=PREFIX, e.g.
     /// foot_r=ground_force_ (repeatable).
     #[arg(long)]
     pub apply: Vec<String>,
@@ -264,13 +268,28 @@ fn read_coordinates_and_loads(args: &Args) -> anyhow::Result<CoordinatesAndLoads
     Ok(CoordinatesAndLoads { coords, loads_table, bound, digests })
 }
 
-/// The model named on the command line.
-pub fn load_model(name: &str) -> anyhow::Result<Model> {
+/// A model of `exodyn id`'s gait pipeline: the compiled model, how the provenance names it, and
+/// the model file's `(path, SHA-256)` (`None` for the preset).
+pub type PipelineModel = (Model, String, Option<(String, String)>);
+
+/// The model named on the command line: the preset `lower_body_3d`, or an exodyn model file
+/// (`.toml`, read once).
+pub fn load_model(name: &str) -> anyhow::Result<PipelineModel> {
+    if is_toml(name) {
+        let file = read_toml_model(Path::new(name))?;
+        let (describe, digest) = (file.describe(), file.digest());
+        return Ok((file.model, describe, Some(digest)));
+    }
     match name {
-        "lower_body_3d" => Ok(exodyn_kinetics::presets::lower_body_3d().compile()?),
-        other => {
-            Err(UsageError(format!("--model {other}: the available model is lower_body_3d")).into())
-        }
+        "lower_body_3d" => Ok((
+            exodyn_kinetics::presets::lower_body_3d().compile()?,
+            "lower_body_3d preset (unscaled)".into(),
+            None,
+        )),
+        other => Err(UsageError(format!(
+            "--model {other}: the available preset is lower_body_3d; or give an exodyn model file (.toml) or an OpenSim model (.osim)"
+        ))
+        .into()),
     }
 }
 
@@ -338,7 +357,7 @@ fn read_loads(
 
 /// `exodyn id` on a model preset with a GRF .mot and `--apply` (the gait pipeline).
 fn run_preset(args: Args) -> anyhow::Result<()> {
-    let model = load_model(&args.model)?;
+    let (model, model_setting, model_digest) = load_model(&args.model)?;
     if args.grf.is_some() && args.apply.is_empty() {
         return Err(UsageError("--grf needs at least one --apply SEGMENT=PREFIX".into()).into());
     }
@@ -425,10 +444,13 @@ fn run_preset(args: Args) -> anyhow::Result<()> {
     let mut prov = Provenance::for_this_run()
         .unit("moments", "N m")
         .unit("forces", "N")
-        .setting("model", &args.model)
+        .setting("model", model_setting)
         .setting("coordinate_lowpass", args.lowpass_hz.map_or("none".into(), |f| format!("4th-order zero-lag Butterworth {f} Hz")))
         .setting("apply", args.apply.join(" "))
         .convention("generalized forces along each DOF (what the joint applies to the child segment); the floating base's are residuals");
+    if let Some((name, digest)) = model_digest {
+        prov.add_input_digest(&name, digest);
+    }
     prov.add_input(&args.coordinates)?;
     if let Some(g) = &args.grf {
         prov.add_input(g)?;

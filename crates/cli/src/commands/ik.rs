@@ -11,6 +11,10 @@
 //!   generalized coordinates in rad and m (quaternions for spherical joints) and the marker RMS
 //!   error per frame. The preset is not scaled to the subject yet: on real trials the marker
 //!   errors show the mismatch.
+//! - `--model FILE.toml`: an exodyn model file (docs/model-format.md), e.g. the subject's
+//!   `lower_body_3d_scaled.toml` that `exodyn analyze --model lower_body_3d` writes, used as
+//!   given: its marker frames (`kind = "marker"`) found in the trial, unit weights; the same
+//!   output as the preset's.
 
 use std::path::{Path, PathBuf};
 
@@ -20,10 +24,13 @@ use exodyn_kinetics::ik_tasks::IkSetup;
 use exodyn_kinetics::osim_ik::{OsimIk, marker_column, opensim_options};
 use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
 use exodyn_model::osim::MotionType;
+use exodyn_model::{JointModel, Model};
 use exodyn_report::{OutputSet, Provenance, write_atomic};
 use nalgebra::Vector3;
 
+use super::analyze_3d::initial_pelvis;
 use super::osim_input::read_model_beside;
+use super::toml_input::{is_toml, read_toml_model};
 use crate::commands::gait::read_any_trial;
 use crate::exit::UsageError;
 
@@ -32,8 +39,10 @@ use crate::exit::UsageError;
 pub struct Args {
     /// Marker trial (.c3d or .trc), lab frame y up (OpenSim convention) unless --z-up.
     pub trial: PathBuf,
-    /// Model: an OpenSim model file (.osim, with its MarkerSet), or the preset lower_body_3d
-    /// (Plug-in-Gait-like markers RASI LASI RPSI LPSI, per side THI KNE TIB ANK HEE TOE MT5).
+    /// Model: an OpenSim model file (.osim, with its MarkerSet), an exodyn model file (.toml with
+    /// marker frames, e.g. the lower_body_3d_scaled.toml of `exodyn analyze`), or the preset
+    /// lower_body_3d (Plug-in-Gait-like markers RASI LASI RPSI LPSI, per side THI KNE TIB ANK
+    /// HEE TOE MT5).
     #[arg(long, default_value = "lower_body_3d")]
     pub model: String,
     /// .osim only: OpenSim IK setup (InverseKinematicsTool XML): marker and coordinate task
@@ -57,7 +66,7 @@ pub struct Args {
     /// The trial's lab frame has z up (Vicon): rotate it to y up before solving.
     #[arg(long)]
     pub z_up: bool,
-    /// Output .mot file: .osim: OpenSim's IK layout (degrees); preset: generalized coordinates
+    /// Output .mot file: .osim: OpenSim's IK layout (degrees); preset or .toml: generalized coordinates
     /// in rad and m plus marker_rms_m per frame.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -84,9 +93,32 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         )
         .into());
     }
+    let trial_path = args.trial.clone();
+    if is_toml(&args.model) {
+        // The model file beside the trial (each read once).
+        let path = PathBuf::from(&args.model);
+        let (file, trial) = std::thread::scope(|scope| {
+            let job = scope.spawn(|| read_toml_model(&path));
+            let trial = read_any_trial(&trial_path);
+            let file = job.join().unwrap_or_else(|_| {
+                Err(anyhow::anyhow!("reading {}: the reader failed", path.display()))
+            });
+            (file, trial)
+        });
+        let (file, trial) = (file?, trial?);
+        let names = file.marker_names();
+        if names.is_empty() {
+            anyhow::bail!(
+                "{}: the model has no marker frames, so IK has nothing to track (hint: add [[frame]] tables with kind = \"marker\" named as the trial's markers, docs/model-format.md; or use the lower_body_3d_scaled.toml that `exodyn analyze --model lower_body_3d` writes)",
+                file.path.display()
+            );
+        }
+        let setting = format!("{} (exodyn model file, used as given)", file.describe());
+        return solve_markers(&args, &trial, &file.model, &names, setting, Some(file.digest()));
+    }
     if args.model != "lower_body_3d" {
         return Err(UsageError(format!(
-            "--model {}: the available preset is lower_body_3d",
+            "--model {}: the available preset is lower_body_3d; or give an exodyn model file (.toml) or an OpenSim model (.osim)",
             args.model
         ))
         .into());
@@ -94,6 +126,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let trial = read_any_trial(&args.trial)?;
     let model = lower_body_3d().compile().context("compiling the lower_body_3d preset")?;
     let names = lower_body_3d_markers();
+    solve_markers(&args, &trial, &model, &names, "lower_body_3d preset (unscaled)".into(), None)
+}
+
+/// IK of the trial's markers named `names` (model marker frames) over `model`, unit weights,
+/// warm-started frame to frame; writes the coordinates and the marker RMS per frame.
+/// `model_setting` names the model in the provenance; `model_digest` is the model file's
+/// `(path, SHA-256)` when there is one.
+fn solve_markers(
+    args: &Args,
+    trial: &exodyn_mocap::Trial,
+    model: &Model,
+    names: &[String],
+    model_setting: String,
+    model_digest: Option<(String, String)>,
+) -> anyhow::Result<()> {
     // Trial column of each model marker (exact label, or after a `Subject:` prefix).
     let columns: Vec<Option<usize>> = names
         .iter()
@@ -116,7 +163,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             missing.join(" ")
         );
     }
-    let mut ik = MarkerIk::new(&model, &names, &vec![1.0; names.len()])?;
+    let mut ik = MarkerIk::new(model, names, &vec![1.0; names.len()])?;
     let scale = trial.to_metres();
     let n = trial.markers.n_frames;
     let nm = trial.markers.n_markers();
@@ -125,10 +172,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut table = exodyn_mocap::Table::new("Coordinates", cols, false);
     let mut q = model.neutral_q();
     let mut targets = vec![Vector3::zeros(); names.len()];
-    let t0 = exodyn_mocap::io::frame_time(&trial, 0);
+    let t0 = exodyn_mocap::io::frame_time(trial, 0);
     let (mut solved, mut rms_sum, mut worst) = (0usize, 0.0, 0.0f64);
     let mut row = vec![0.0; model.nq() + 1];
     let mut started = false;
+    // Markers on the root segment, for the first frame's start.
+    let on_root: Vec<bool> = names
+        .iter()
+        .map(|n| {
+            model
+                .frame_id(n)
+                .and_then(|f| model.frames().get(f.0))
+                .is_some_and(|f| f.segment.0 == 0)
+        })
+        .collect();
+    let free_root = model.joints().first().is_some_and(|j| matches!(j.model, JointModel::Free));
     for f in 0..n {
         for (t, c) in targets.iter_mut().zip(&columns) {
             *t = match c {
@@ -149,18 +207,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 None => Vector3::new(f64::NAN, f64::NAN, f64::NAN),
             };
         }
-        if !started {
-            // Start the pelvis at the centroid of the pelvic markers seen in the first frame.
-            let pel: Vec<&Vector3<f64>> =
-                targets[..4].iter().filter(|p| p.iter().all(|v| v.is_finite())).collect();
-            if !pel.is_empty() {
-                let c = pel.iter().fold(Vector3::zeros(), |a, p| a + **p) / pel.len() as f64;
-                let po = model.joints()[0].q_offset;
-                q[po..po + 3].copy_from_slice(&[c.x, c.y - 0.05, c.z]);
+        if !started && free_root {
+            // Start the floating root at the pelvis pose of its four markers (as `exodyn analyze`
+            // does), else at the centroid of the root's markers seen in the first frame.
+            started = initial_pelvis(model, names, &targets, &mut q);
+            let seen: Vec<&Vector3<f64>> = targets
+                .iter()
+                .zip(&on_root)
+                .filter(|(p, root)| **root && p.iter().all(|v| v.is_finite()))
+                .map(|(p, _)| p)
+                .collect();
+            if !started && !seen.is_empty() {
+                let c = seen.iter().fold(Vector3::zeros(), |a, p| a + **p) / seen.len() as f64;
+                let po = model.joints()[0].q_offset; // ok: free_root says joint 0 exists
+                if let Some(t) = q.get_mut(po..po + 3) {
+                    t.copy_from_slice(&[c.x, c.y - 0.05, c.z]);
+                }
                 started = true;
             }
         }
-        let rms = match ik.solve(&model, &mut q, &targets, &IkOptions::default()) {
+        let rms = match ik.solve(model, &mut q, &targets, &IkOptions::default()) {
             Ok(r) => {
                 solved += 1;
                 rms_sum += r.rms;
@@ -176,10 +242,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut prov = Provenance::for_this_run()
         .unit("angles", "quaternion components / rad")
         .unit("translations", "m")
-        .setting("model", "lower_body_3d preset (unscaled)")
-        .setting("solver", "Levenberg-Marquardt, unit weights, warm start")
+        .unit("marker_rms_m", "m")
+        .setting("model", model_setting)
+        .setting("markers", format!("{found} of the model's {} marker frames found in the trial", names.len()))
+        .setting("solver", "Levenberg-Marquardt, unit weights, warm start; first frame from the pelvis markers' pose")
+        .setting("marker_filter", "none (the trial's markers as recorded)")
         .setting("lab_frame", if args.z_up { "z up rotated to y up" } else { "y up" })
         .convention("coordinates as the engine defines them (spherical and free joints as unit quaternions w, x, y, z)");
+    if let Some((name, digest)) = model_digest {
+        prov.add_input_digest(&name, digest);
+    }
     prov.add_input(&args.trial)?;
     let text = exodyn_mocap::write_sto(&table, &prov.sto_lines())?;
     write_atomic(&args.output, text.as_bytes(), args.force)?;

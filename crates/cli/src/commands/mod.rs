@@ -25,3 +25,4 @@ pub mod optimize;
 pub mod osim_input;
 pub mod rsm;
 pub mod scale;
+pub mod toml_input;
