@@ -64,7 +64,9 @@ pub fn read_toml_model(path: &Path) -> anyhow::Result<TomlModel> {
             e.utf8_error().valid_up_to()
         )
     })?;
-    let file = exodyn_model::format::toml::parse(&text, path)?;
+    let file = exodyn_model::format::toml::parse(&text, path).map_err(|e| {
+        anyhow::anyhow!("{e} (hint: fix the model file; its format is in docs/model-format.md)")
+    })?;
     let model = file.spec.compile().map_err(|source| exodyn_model::format::LoadError::Model {
         path: path.to_path_buf(),
         source,
