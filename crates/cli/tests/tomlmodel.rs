@@ -129,6 +129,13 @@ fn the_written_model_reproduces_the_scaled_run_and_drives_ik_and_id() {
     assert!(stdout.contains("not rescaled"), "{stdout}");
     assert_identical(&first, &second, &OUTPUTS);
     assert!(!second.join("lower_body_3d_scaled.toml").exists(), "a given model is not rewritten");
+    // The model-file path's options do not apply to it (usage error), nor --static.
+    for extra in [["--feet", "foot_l,foot_r"], ["--static", trc.to_str().unwrap()]] {
+        let mut c = exodyn();
+        c.arg("analyze").arg(&trc).args(["--model", model.to_str().unwrap()]).args(body);
+        let (_, err) = run(c.args(extra).arg("-o").arg(d.join("usage")), 2);
+        assert!(err.contains(extra[0]), "{err}");
+    }
     let header = Sto::read(&second.join("moments.sto")).header.join("\n");
     let digest = sha256_of(&model);
     assert!(header.contains(&format!("sha256={digest}")), "{header}");

@@ -415,6 +415,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         },
         None => (None, None),
     };
+    if given_3d.is_some() && (args.ik_setup.is_some() || args.feet.is_some()) {
+        return Err(UsageError(format!(
+            "--model {}: a model with the lower_body_3d topology takes the 3-D path (its own marker frames at weight 1, loads on foot_l/foot_r): --ik-setup and --feet do not apply",
+            args.model
+        ))
+        .into());
+    }
     let file_model = if model_file && given_3d.is_none() {
         Some(super::analyze_model::load(&args, toml)?)
     } else {
