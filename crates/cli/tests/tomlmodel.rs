@@ -129,6 +129,18 @@ fn the_written_model_reproduces_the_scaled_run_and_drives_ik_and_id() {
     assert!(stdout.contains("not rescaled"), "{stdout}");
     assert_identical(&first, &second, &OUTPUTS);
     assert!(!second.join("lower_body_3d_scaled.toml").exists(), "a given model is not rewritten");
+    // A --mass other than the model's is noted (the model's masses are used).
+    let heavier = d.join("heavier");
+    analyze(
+        &trc,
+        Some(&grf),
+        model.to_str().unwrap(),
+        &heavier,
+        &["--mass", "80", "--height", "1.75"],
+    );
+    let summary = std::fs::read_to_string(heavier.join("summary.json")).unwrap();
+    assert!(summary.contains("the model's mass is 70.000 kg, --mass is 80 kg"), "{summary}");
+    assert_identical(&first, &heavier, &["moments.sto"]);
     // The model-file path's options do not apply to it (usage error), nor --static.
     for extra in [["--feet", "foot_l,foot_r"], ["--static", trc.to_str().unwrap()]] {
         let mut c = exodyn();
@@ -148,7 +160,9 @@ fn the_written_model_reproduces_the_scaled_run_and_drives_ik_and_id() {
         run(exodyn().arg("ik").arg(&trc).arg("--model").arg(&model).arg("-o").arg(&ik), 0);
     assert!(stdout.contains("160 of 160 frames solved") && stdout.contains("18 of 18"), "{stdout}");
     let ik_sto = Sto::read(&ik);
-    assert!(ik_sto.header.iter().any(|l| l.contains(&digest)), "{:?}", ik_sto.header);
+    for sha in [&digest, &sha256_of(&trc)] {
+        assert!(ik_sto.header.iter().any(|l| l.contains(sha.as_str())), "{:?}", ik_sto.header);
+    }
     assert!(ik_sto.column("marker_rms_m").iter().all(|r| *r < 1e-4));
 
     // id with the model, the ik output and the walk's ground reaction on the right foot.

@@ -99,13 +99,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let path = PathBuf::from(&args.model);
         let (file, trial) = std::thread::scope(|scope| {
             let job = scope.spawn(|| read_toml_model(&path));
-            let trial = read_any_trial(&trial_path);
+            let trial = read_trial_once(&trial_path);
             let file = job.join().unwrap_or_else(|_| {
                 Err(anyhow::anyhow!("reading {}: the reader failed", path.display()))
             });
             (file, trial)
         });
-        let (file, trial) = (file?, trial?);
+        let (file, (trial, trial_digest)) = (file?, trial?);
         let names = file.marker_names();
         if names.is_empty() {
             anyhow::bail!(
@@ -114,7 +114,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             );
         }
         let setting = format!("{} (exodyn model file, used as given)", file.describe());
-        return solve_markers(&args, &trial, &file.model, &names, setting, Some(file.digest()));
+        let digests = [file.digest(), (trial_path.display().to_string(), trial_digest)];
+        return solve_markers(&args, &trial, &file.model, &names, setting, &digests);
     }
     if args.model != "lower_body_3d" {
         return Err(UsageError(format!(
@@ -123,23 +124,52 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ))
         .into());
     }
-    let trial = read_any_trial(&args.trial)?;
+    let (trial, digest) = read_trial_once(&args.trial)?;
     let model = lower_body_3d().compile().context("compiling the lower_body_3d preset")?;
     let names = lower_body_3d_markers();
-    solve_markers(&args, &trial, &model, &names, "lower_body_3d preset (unscaled)".into(), None)
+    let digests = [(args.trial.display().to_string(), digest)];
+    solve_markers(&args, &trial, &model, &names, "lower_body_3d preset (unscaled)".into(), &digests)
+}
+
+/// A marker trial and the SHA-256 of the bytes it was parsed from (a C3D or TRC is read once;
+/// another format through [`read_any_trial`], then digested).
+fn read_trial_once(path: &Path) -> anyhow::Result<(exodyn_mocap::Trial, String)> {
+    let is = |e: &str| path.extension().is_some_and(|x| x.eq_ignore_ascii_case(e));
+    if !(is("c3d") || is("trc")) {
+        let trial = read_any_trial(path)?;
+        let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+        return Ok((trial, exodyn_report::provenance::sha256_hex(&bytes)));
+    }
+    let bytes = std::fs::read(path).with_context(|| format!("reading trial {}", path.display()))?;
+    let digest = exodyn_report::provenance::sha256_hex(&bytes);
+    let trial = if is("c3d") {
+        let f = exodyn_mocap::c3d::read_c3d_bytes(&bytes)
+            .map_err(|e| e.in_file(path))
+            .with_context(|| format!("reading trial {}", path.display()))?;
+        for w in &f.warnings {
+            eprintln!("warning: {}: {w}", path.display());
+        }
+        f.trial
+    } else {
+        let text = exodyn_mocap::io::text_from_slice(&bytes);
+        exodyn_mocap::trc::parse_trc(&text, path)
+            .with_context(|| format!("reading trial {}", path.display()))?
+            .0
+    };
+    Ok((trial, digest))
 }
 
 /// IK of the trial's markers named `names` (model marker frames) over `model`, unit weights,
 /// warm-started frame to frame; writes the coordinates and the marker RMS per frame.
-/// `model_setting` names the model in the provenance; `model_digest` is the model file's
-/// `(path, SHA-256)` when there is one.
+/// `model_setting` names the model in the provenance; `digests` are the `(path, SHA-256)` of the
+/// files read (the model file when there is one, the trial).
 fn solve_markers(
     args: &Args,
     trial: &exodyn_mocap::Trial,
     model: &Model,
     names: &[String],
     model_setting: String,
-    model_digest: Option<(String, String)>,
+    digests: &[(String, String)],
 ) -> anyhow::Result<()> {
     // Trial column of each model marker (exact label, or after a `Subject:` prefix).
     let columns: Vec<Option<usize>> = names
@@ -249,10 +279,9 @@ fn solve_markers(
         .setting("marker_filter", "none (the trial's markers as recorded)")
         .setting("lab_frame", if args.z_up { "z up rotated to y up" } else { "y up" })
         .convention("coordinates as the engine defines them (spherical and free joints as unit quaternions w, x, y, z)");
-    if let Some((name, digest)) = model_digest {
-        prov.add_input_digest(&name, digest);
+    for (name, digest) in digests {
+        prov.add_input_digest(name, digest.clone());
     }
-    prov.add_input(&args.trial)?;
     let text = exodyn_mocap::write_sto(&table, &prov.sto_lines())?;
     write_atomic(&args.output, text.as_bytes(), args.force)?;
     println!(
