@@ -181,7 +181,9 @@ fn the_written_model_reproduces_the_scaled_run_and_drives_ik_and_id() {
         0,
     );
     let (id, exact) = (Sto::read(&id), Sto::read(&exact));
-    assert!(id.header.iter().any(|l| l.contains(&format!("sha256={digest}"))), "{:?}", id.header);
+    for sha in [digest.clone(), sha256_of(&ik), sha256_of(&grf)] {
+        assert!(id.header.iter().any(|l| l.contains(&format!("sha256={sha}"))), "{:?}", id.header);
+    }
     let (t, te) = (id.column("time"), exact.column("time"));
     // interior frames (0.1 s from either end), matched by time
     let frames: Vec<(usize, usize)> = t

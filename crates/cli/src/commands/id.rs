@@ -223,6 +223,15 @@ fn read_input(path: &Path) -> anyhow::Result<(String, (String, String))> {
     Ok((exodyn_mocap::io::text_from_bytes(bytes), digest))
 }
 
+/// A table (.mot/.sto, or .csv) read once, with `(path, SHA-256 of its bytes)`.
+fn read_table_once(path: &Path) -> anyhow::Result<(Table, (String, String))> {
+    let (text, digest) = read_input(path)?;
+    let is_csv = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+    let table =
+        if is_csv { exodyn_mocap::csv::parse_csv(&text, path)? } else { parse_sto(&text, path)? };
+    Ok((table, digest))
+}
+
 /// What `exodyn id` reads beside the model.
 struct CoordinatesAndLoads {
     coords: Table,
@@ -307,9 +316,10 @@ fn read_loads(
     path: &Path,
     apply: &[String],
     times: &[f64],
+    digests: &mut Vec<(String, String)>,
 ) -> anyhow::Result<Vec<LoadSeries>> {
-    let t = exodyn_mocap::io::read_table(path)
-        .with_context(|| format!("reading {}", path.display()))?;
+    let (t, digest) = read_table_once(path)?;
+    digests.push(digest);
     let mut out = Vec::new();
     for a in apply {
         let Some((seg, prefix)) = a.split_once('=') else {
@@ -361,8 +371,8 @@ fn run_preset(args: Args) -> anyhow::Result<()> {
     if args.grf.is_some() && args.apply.is_empty() {
         return Err(UsageError("--grf needs at least one --apply SEGMENT=PREFIX".into()).into());
     }
-    let coords = exodyn_mocap::io::read_table(&args.coordinates)
-        .with_context(|| format!("reading {}", args.coordinates.display()))?;
+    let (coords, digest) = read_table_once(&args.coordinates)?;
+    let mut digests = vec![digest];
     let (nq, nv) = (model.nq(), model.nv());
     let idx: Vec<usize> = model
         .q_names()
@@ -400,7 +410,7 @@ fn run_preset(args: Args) -> anyhow::Result<()> {
         }
     }
     let loads = match &args.grf {
-        Some(g) => read_loads(&model, g, &args.apply, &coords.time)?,
+        Some(g) => read_loads(&model, g, &args.apply, &coords.time, &mut digests)?,
         None => Vec::new(),
     };
     let cols: Vec<String> = model
@@ -451,9 +461,8 @@ fn run_preset(args: Args) -> anyhow::Result<()> {
     if let Some((name, digest)) = model_digest {
         prov.add_input_digest(&name, digest);
     }
-    prov.add_input(&args.coordinates)?;
-    if let Some(g) = &args.grf {
-        prov.add_input(g)?;
+    for (name, digest) in digests {
+        prov.add_input_digest(&name, digest);
     }
     write_atomic(
         &args.output,
