@@ -1,7 +1,7 @@
 //! Forward kinematics: segment and frame poses, spatial velocities and accelerations.
 
 use crate::error::check_len;
-use crate::joint::{joint_kinematics, joint_subspace, joint_transform};
+use crate::joint::{joint_kinematics, joint_transform_subspace};
 use crate::{DynamicsError, Workspace};
 use exodyn_model::{FrameId, Model, SegmentId};
 use exodyn_spatial::{Motion, Pose};
@@ -14,12 +14,8 @@ pub fn fk_positions(model: &Model, ws: &mut Workspace, q: &[f64]) -> Result<(), 
     check_len("q", q, model.nq())?;
     for (i, (j, seg)) in model.joints().iter().zip(model.segments()).enumerate() {
         let qj = &q[j.q_offset..j.q_offset + j.nq];
-        let x = crate::workspace::place(
-            ws.pure_translation[i],
-            &j.placement,
-            &joint_transform(&j.model, qj),
-        );
-        joint_subspace(&j.model, qj, &mut ws.s[j.v_offset..j.v_offset + j.nv]);
+        let xj = joint_transform_subspace(&j.model, qj, &mut ws.s[j.v_offset..j.v_offset + j.nv]);
+        let x = crate::workspace::place(ws.pure_translation[i], &j.placement, &xj);
         ws.pose_parent[i] = x;
         ws.pose_world[i] = match seg.parent {
             Some(p) => ws.pose_world[p.0] * x,

@@ -5,7 +5,7 @@
 //! frame).
 
 use exodyn_model::{CustomJoint, JointModel};
-use exodyn_spatial::{Motion, Pose, Rot3, Vec3};
+use exodyn_spatial::{Mat3, Motion, Pose, Rot3, Vec3};
 
 /// Result of [`joint_kinematics`]: `(X_J, v_J, c_J)`; S is written to the slice given.
 pub(crate) struct JointState {
@@ -19,25 +19,18 @@ fn quat_rot(q: &[f64]) -> Rot3 {
     Rot3::from_quaternion(q[0], q[1], q[2], q[3])
 }
 
-/// Joint transform only (positions).
+/// Joint transform and motion-subspace columns (written to `s`) together, for positions-only
+/// forward kinematics: a custom joint's six functions are evaluated once, in closed form
+/// ([`custom_position`]), instead of once for `X_J` and again for `S`.
 #[inline]
-pub(crate) fn joint_transform(model: &JointModel, q: &[f64]) -> Pose {
+pub(crate) fn joint_transform_subspace(model: &JointModel, q: &[f64], s: &mut [Motion]) -> Pose {
     match model {
-        JointModel::Revolute { axis } => Pose::from_rotation(Rot3::from_axis_angle(axis, q[0])),
-        JointModel::Prismatic { axis } => Pose::from_translation(axis * q[0]),
-        JointModel::Spherical => Pose::from_rotation(quat_rot(q)),
-        JointModel::Free => Pose::new(quat_rot(&q[3..7]), Vec3::new(q[0], q[1], q[2])),
-        JointModel::Planar => Pose::new(Rot3::rot_z(q[2]), Vec3::new(q[0], q[1], 0.0)),
-        JointModel::Fixed => Pose::identity(),
-        JointModel::Custom(c) => custom(c, q, None, &mut []).x,
+        JointModel::Custom(c) => custom_position(c, q, s),
+        _ => {
+            let zero = [0.0f64; 6];
+            joint_kinematics(model, q, &zero[..s.len().min(6)], s).x
+        }
     }
-}
-
-/// Motion-subspace columns only (written to `s`, one per DOF).
-#[inline]
-pub(crate) fn joint_subspace(model: &JointModel, q: &[f64], s: &mut [Motion]) {
-    let zero = [0.0f64; 6];
-    let _ = joint_kinematics(model, q, &zero[..s.len()], s);
 }
 
 /// Full joint kinematics; `v` holds the joint's DOF velocities, `s` receives S's columns.
@@ -118,6 +111,64 @@ pub(crate) fn joint_kinematics(
     }
 }
 
+/// Custom joint transform and motion subspace in closed form (positions only; same result as
+/// [`custom`] without the velocity terms). With the translations `p = Σ_{k=1..3} f_k t_k` along
+/// parent-frame axes and the rotations `R = R_1 R_2 R_3`, `R_k = R(r_k, f_{k+3})`:
+///
+/// `X_J = (R, p)`, translation column `k`: `(0; Rᵀ t_k f_k')`, rotation column `k`:
+/// `((R_{k+1} ⋯ R_3)ᵀ r_k f_k'; 0)` (child frame; axes sharing a coordinate add up).
+/// Axes without a coordinate whose value is 0 are skipped (no rotation evaluated).
+fn custom_position(c: &CustomJoint, q: &[f64], s: &mut [Motion]) -> Pose {
+    let z = Vec3::zeros();
+    for col in s.iter_mut() {
+        *col = Motion::zero();
+    }
+    let value = |ax: &exodyn_model::TransformAxis| {
+        let qc = ax.coordinate.map_or(0.0, |i| q.get(i).copied().unwrap_or(0.0));
+        let (f, d1, _) = ax.function.eval(qc);
+        (f, d1)
+    };
+    let mut p = z;
+    let mut dt = [0.0f64; 3];
+    for (k, ax) in c.translations.iter().enumerate() {
+        let (f, d1) = value(ax);
+        p += ax.axis * f;
+        dt[k] = d1;
+    }
+    // Rotations, and Q = R_{k+1} ⋯ R_3 built from the last one back.
+    let mut rot = [Mat3::identity(); 3];
+    let mut dr = [0.0f64; 3];
+    let mut moving = [false; 3];
+    for (k, ax) in c.rotations.iter().enumerate() {
+        let (f, d1) = value(ax);
+        dr[k] = d1;
+        moving[k] = f != 0.0;
+        if moving[k] {
+            rot[k] = Rot3::from_axis_angle(&ax.axis, f).m;
+        }
+    }
+    let mut tail = Mat3::identity(); // R_{k+1} ⋯ R_3
+    let mut tail_identity = true;
+    for k in (0..3).rev() {
+        let ax = &c.rotations[k];
+        if let Some(col) = ax.coordinate.and_then(|i| s.get_mut(i)) {
+            let a = if tail_identity { ax.axis } else { tail.tr_mul(&ax.axis) };
+            col.ang += a * dr[k];
+        }
+        if moving[k] {
+            tail = if tail_identity { rot[k] } else { rot[k] * tail };
+            tail_identity = false;
+        }
+    }
+    for (k, ax) in c.translations.iter().enumerate() {
+        if let Some(col) = ax.coordinate.and_then(|i| s.get_mut(i)) {
+            let a = if tail_identity { ax.axis } else { tail.tr_mul(&ax.axis) };
+            col.lin += a * dt[k];
+        }
+    }
+    Pose::new(Rot3::from_matrix_unchecked(tail), p)
+}
+
 /// Custom joint as a chain of six elementary sub-joints (three prismatic along the translation
 /// axes of the parent frame, then three revolute about the rotation axes), sub-joint k moving by
 /// `θ_k = f_k(q_c)`, so `θ̇_k = f_k' q̇_c` and the velocity-product term gains `f_k'' q̇_c²`:
@@ -172,4 +223,75 @@ fn custom(c: &CustomJoint, q: &[f64], v: Option<&[f64]>, s: &mut [Motion]) -> Jo
         }
     }
     JointState { x: last, vj: vel, cj: cacc }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use exodyn_model::{AxisFunction, NaturalCubicSpline, TransformAxis};
+
+    fn unit(x: f64, y: f64, z: f64) -> Vec3 {
+        Vec3::new(x, y, z).normalize()
+    }
+
+    /// A custom joint with non-orthogonal axes, a spline, a constant non-zero axis, a fixed
+    /// (zero) axis and two axes sharing coordinate 0 (as OpenSim's knee).
+    fn joint() -> CustomJoint {
+        let spline = NaturalCubicSpline::new(
+            vec![-2.0, -1.0, 0.0, 1.0, 2.0],
+            vec![0.01, -0.02, 0.0, 0.03, 0.01],
+        )
+        .unwrap(); // ok: test
+        CustomJoint {
+            rotations: [
+                TransformAxis {
+                    axis: unit(0.2, 0.1, 1.0),
+                    coordinate: Some(0),
+                    function: AxisFunction::Linear { slope: 0.9, intercept: 0.05 },
+                },
+                TransformAxis::fixed(Vec3::x()),
+                TransformAxis {
+                    axis: unit(1.0, -0.3, 0.2),
+                    coordinate: Some(1),
+                    function: AxisFunction::Multiplier {
+                        function: Box::new(AxisFunction::identity()),
+                        scale: 1.1,
+                    },
+                },
+            ],
+            translations: [
+                TransformAxis {
+                    axis: unit(1.0, 0.0, 0.1),
+                    coordinate: Some(0),
+                    function: AxisFunction::NaturalCubicSpline(spline),
+                },
+                TransformAxis {
+                    axis: Vec3::y(),
+                    coordinate: None,
+                    function: AxisFunction::Constant(0.4),
+                },
+                TransformAxis::coordinate(unit(0.1, 0.2, 1.0), 2),
+            ],
+        }
+    }
+
+    #[test]
+    fn closed_form_custom_joint_equals_the_sub_joint_chain() {
+        let c = joint();
+        for k in 0..20 {
+            let t = k as f64 * 0.37;
+            let q = [1.7 * t.sin(), 0.8 * (1.3 * t).cos() - 0.2, 0.05 * t - 0.3];
+            let (mut s_chain, mut s_fast) = ([Motion::zero(); 3], [Motion::zero(); 3]);
+            let chain = custom(&c, &q, Some(&[0.0; 3]), &mut s_chain);
+            let fast = custom_position(&c, &q, &mut s_fast);
+            assert!((chain.x.rot.m - fast.rot.m).norm() < 1e-14, "{:?} vs {fast:?}", chain.x);
+            assert!((chain.x.trans - fast.trans).norm() < 1e-14);
+            for (a, b) in s_chain.iter().zip(&s_fast) {
+                assert!(
+                    (a.ang - b.ang).norm() < 1e-14 && (a.lin - b.lin).norm() < 1e-14,
+                    "{a:?} vs {b:?}"
+                );
+            }
+        }
+    }
 }
