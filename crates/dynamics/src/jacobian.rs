@@ -40,6 +40,34 @@ pub fn point_jacobian<'w>(
     Ok(&ws.jacobian)
 }
 
+/// Every DOF's unit motion in world coordinates about the world origin, `out[k] = X_{0←i} S_k`
+/// (`i` the DOF's segment; Pinocchio's "joint Jacobians"): angular part [rad/s] and the linear
+/// velocity of the point at the world origin [m/s] per unit DOF velocity. The column of DOF k in
+/// [`point_jacobian`] at a world point `p` that k moves is `(ω_k, v_k + ω_k × p)`, so one call
+/// serves the Jacobians of every point. Requires positions from [`crate::fk_positions`] (or any
+/// algorithm that computes them) at the same `q`; `out` has nv entries.
+pub fn dof_motions_world(
+    model: &Model,
+    ws: &Workspace,
+    out: &mut [Motion],
+) -> Result<(), DynamicsError> {
+    ws.check(model)?;
+    if out.len() != model.nv() {
+        return Err(DynamicsError::Dimension {
+            what: "dof_motions_world output",
+            expected: model.nv(),
+            got: out.len(),
+        });
+    }
+    for (j, x) in model.joints().iter().zip(&ws.pose_world) {
+        let range = j.v_offset..j.v_offset + j.nv;
+        for (o, s) in out[range.clone()].iter_mut().zip(&ws.s[range]) {
+            *o = x.act_motion(s);
+        }
+    }
+    Ok(())
+}
+
 /// Jacobian (6 × nv) of a named frame's origin, as [`point_jacobian`].
 pub fn frame_jacobian<'w>(
     model: &Model,

@@ -41,7 +41,7 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;
 pub use fk::{fk, fk_positions, frame_acceleration, frame_pose, frame_velocity, segment_pose};
 pub use integrate::{Integrator, configuration_derivative, integrate_configuration};
-pub use jacobian::{frame_jacobian, frame_jdot_v, point_jacobian};
+pub use jacobian::{dof_motions_world, frame_jacobian, frame_jdot_v, point_jacobian};
 pub use momentum::momentum;
 pub use regressor::{inertial_parameters, regressor};
 pub use rnea::{rnea, rnea_general};

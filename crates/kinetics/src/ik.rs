@@ -14,10 +14,11 @@
 //! model and a setup by [`crate::osim_ik`]).
 
 use exodyn_dynamics::{
-    DynamicsError, Workspace, fk_positions, frame_pose, integrate_configuration, point_jacobian,
+    DynamicsError, Motion, Workspace, dof_motions_world, fk_positions, frame_pose,
+    integrate_configuration,
 };
-use exodyn_model::{DofId, FrameId, Model, SegmentId};
-use exodyn_spatial::Vec3;
+use exodyn_model::{DofId, FrameId, Model};
+use exodyn_spatial::{Mat3, Vec3};
 use nalgebra::{DMatrix, DVector, Vector3};
 
 use crate::KineticsError;
@@ -102,18 +103,61 @@ pub struct MarkerIk {
     tasks: Vec<CoordinateTask>,
     /// Per DOF, per iteration: held (locked, or at a bound the gradient pushes past).
     held: Vec<bool>,
-    /// Per marker: the DOFs that move it (its segment's and its ancestors' joints), ascending;
-    /// the other Jacobian columns are zero.
-    chain_dofs: Vec<Vec<usize>>,
-    /// Per marker chain: its three linear Jacobian rows, gathered (scratch).
-    rows: Vec<[f64; 3]>,
-    /// Segments carrying markers, once each.
-    marker_segments: Vec<SegmentId>,
-    /// Per marker: its slot in `marker_segments`.
-    segment_slot: Vec<usize>,
-    /// Per marker segment, per DOF: the angular and linear Jacobian columns of the segment
-    /// origin, `[ω; v_o]` (scratch, one `point_jacobian` per segment instead of per marker).
-    origin_columns: Vec<[f64; 6]>,
+    /// Per marker: its world position at the configuration last evaluated [m].
+    positions: Vec<Vector3<f64>>,
+    /// Per marker: its segment's index.
+    marker_segment: Vec<usize>,
+    /// Per segment: its parent's index (segments are ordered parents first).
+    parent: Vec<Option<usize>>,
+    /// Per segment: the DOFs of its joint and of its ancestors' joints (the DOFs that move it).
+    segment_dofs: Vec<Vec<usize>>,
+    /// Per DOF: the segment its joint moves.
+    dof_segment: Vec<usize>,
+    /// Per DOF: its unit motion in world coordinates about the reference point (scratch).
+    dof_motions: Vec<Motion>,
+    /// Per segment: the weighted marker sums of its subtree (scratch, Eq. IK5).
+    sums: Vec<MarkerSums>,
+}
+
+/// Weighted sums over a set of markers at positions `p` (relative to a reference point) with
+/// residuals `r` (docs/theory/opensim-ik.md Eq. IK5): `m = Σ w`, `h = Σ w p`, `P = Σ w p pᵀ`,
+/// `f_ang = Σ w p × r`, `f_lin = Σ w r`. The markers' Gauss–Newton blocks `Σ w J_pᵀ J_p` form a
+/// point-mass spatial inertia `(m, h, P)`, their gradient the force `(f_ang, f_lin)`.
+#[derive(Debug, Clone, Copy)]
+struct MarkerSums {
+    m: f64,
+    h: Vec3,
+    p: Mat3,
+    f_ang: Vec3,
+    f_lin: Vec3,
+}
+
+impl MarkerSums {
+    const ZERO: MarkerSums = MarkerSums {
+        m: 0.0,
+        h: Vec3::new(0.0, 0.0, 0.0),
+        p: Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        f_ang: Vec3::new(0.0, 0.0, 0.0),
+        f_lin: Vec3::new(0.0, 0.0, 0.0),
+    };
+
+    fn add(&mut self, o: &MarkerSums) {
+        self.m += o.m;
+        self.h += o.h;
+        self.p += o.p;
+        self.f_ang += o.f_ang;
+        self.f_lin += o.f_lin;
+    }
+
+    /// `Σ w J_pᵀ J_p c` for the motion `c = (ω, v)`: with `u = v + ω × p` the markers'
+    /// velocities, `(Σ w p × u, Σ w u) = (h × v + tr(P) ω − P ω, m v + ω × h)`.
+    fn apply(&self, c: &Motion) -> Motion {
+        let tr = self.p.trace();
+        Motion::new(
+            self.h.cross(&c.lin) + c.ang * tr - self.p * c.ang,
+            c.lin * self.m + c.ang.cross(&self.h),
+        )
+    }
 }
 
 fn dyn_err(e: DynamicsError) -> KineticsError {
@@ -170,42 +214,37 @@ impl MarkerIk {
                 }
             }
         }
-        let chain_dofs = frames
-            .iter()
-            .map(|f| {
-                let mut dofs = Vec::new();
-                let mut seg = model.frames().get(f.0).map(|fr| fr.segment);
-                while let Some(sj) = seg {
-                    if let Some(j) = model.joints().get(sj.0) {
-                        dofs.extend(j.v_offset..j.v_offset + j.nv);
-                    }
-                    seg = model.segments().get(sj.0).and_then(|s| s.parent);
+        let n = model.n_segments();
+        let parent: Vec<Option<usize>> =
+            model.segments().iter().map(|seg| seg.parent.map(|p| p.0)).collect();
+        if parent.iter().enumerate().any(|(i, p)| p.is_some_and(|p| p >= i)) {
+            return Err(KineticsError::InvalidInput {
+                what: format!("model {}: a segment comes before its parent", model.name()),
+                hint: "compiled models list parents first; rebuild the model".into(),
+            });
+        }
+        let mut dof_segment = vec![0; nv];
+        let mut segment_dofs: Vec<Vec<usize>> = Vec::with_capacity(n);
+        for (i, j) in model.joints().iter().enumerate() {
+            let mut dofs: Vec<usize> =
+                parent.get(i).copied().flatten().map_or(Vec::new(), |p| segment_dofs[p].clone());
+            for k in j.v_offset..j.v_offset + j.nv {
+                if let Some(d) = dof_segment.get_mut(k) {
+                    *d = i;
                 }
-                dofs.sort_unstable();
-                dofs
-            })
-            .collect();
-        let mut marker_segments: Vec<SegmentId> = Vec::new();
-        let segment_slot = frames
-            .iter()
-            .map(|f| {
-                let seg = model.frames()[f.0].segment; // ok: ids from model.frame_id
-                match marker_segments.iter().position(|s| *s == seg) {
-                    Some(k) => k,
-                    None => {
-                        marker_segments.push(seg);
-                        marker_segments.len() - 1
-                    }
-                }
-            })
-            .collect();
-        let origin_columns = vec![[0.0; 6]; marker_segments.len() * nv];
+                dofs.push(k);
+            }
+            segment_dofs.push(dofs);
+        }
+        let marker_segment = frames.iter().map(|f| model.frames()[f.0].segment.0).collect(); // ok: ids from model.frame_id
         Ok(MarkerIk {
-            marker_segments,
-            segment_slot,
-            origin_columns,
-            chain_dofs,
-            rows: vec![[0.0; 3]; nv],
+            positions: vec![Vector3::zeros(); frames.len()],
+            marker_segment,
+            parent,
+            segment_dofs,
+            dof_segment,
+            dof_motions: vec![Motion::zero(); nv],
+            sums: vec![MarkerSums::ZERO; n],
             frames,
             weights: weights.to_vec(),
             ws: Workspace::new(model),
@@ -314,17 +353,21 @@ impl MarkerIk {
     }
 
     /// Marker errors at the configuration whose positions are in the workspace.
+    /// The model marker positions are kept in `positions`.
     fn marker_cost(
-        &self,
+        &mut self,
         model: &Model,
         targets: &[Vector3<f64>],
     ) -> Result<MarkerCost, KineticsError> {
         let mut m = MarkerCost { weighted: 0.0, squared: 0.0, max: 0.0, used: 0 };
-        for ((f, w), x) in self.frames.iter().zip(&self.weights).zip(targets) {
+        for (((f, w), x), pos) in
+            self.frames.iter().zip(&self.weights).zip(targets).zip(&mut self.positions)
+        {
             if !x.iter().all(|v| v.is_finite()) {
                 continue;
             }
             let p = frame_pose(model, &self.ws, *f).map_err(dyn_err)?.trans;
+            *pos = p;
             let e = (p - x).norm();
             m.weighted += w * e * e;
             m.squared += e * e;
@@ -388,6 +431,70 @@ impl MarkerIk {
         Ok(())
     }
 
+    /// `JᵀWJ` and `JᵀW r` of the marker and coordinate tasks (Eqs. IK2, IK5) into `jtj`, `jtr`,
+    /// from the workspace's positions and `positions` at `q`. Per segment, the weighted sums of
+    /// the markers of its subtree (one backward pass); then per DOF `b` moving segment `i`,
+    /// `F_b = M_i c_b` and `H_ab = c_a · F_b` for every DOF `a` of `i`'s chain, `g_b = c_b · f_i`
+    /// (`c` the DOF's world motion about the reference point). `H_ab = 0` off the chains.
+    fn normal_equations(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        targets: &[Vector3<f64>],
+    ) -> Result<(), KineticsError> {
+        let nv = self.step.len();
+        dof_motions_world(model, &self.ws, &mut self.dof_motions).map_err(dyn_err)?;
+        // Reference point: the root segment's origin (small lever arms, no cancellation).
+        let o = self.ws.pose_world().first().map_or(Vec3::zeros(), |x| x.trans);
+        for c in &mut self.dof_motions {
+            c.lin += c.ang.cross(&o);
+        }
+        self.sums.fill(MarkerSums::ZERO);
+        for (((&seg, w), x), pos) in
+            self.marker_segment.iter().zip(&self.weights).zip(targets).zip(&self.positions)
+        {
+            if !x.iter().all(|v| v.is_finite()) {
+                continue;
+            }
+            let (p, r) = (pos - o, pos - x);
+            if let Some(s) = self.sums.get_mut(seg) {
+                s.m += w;
+                s.h += p * *w;
+                s.p += (p * *w) * p.transpose();
+                s.f_ang += p.cross(&r) * *w;
+                s.f_lin += r * *w;
+            }
+        }
+        for i in (1..self.sums.len()).rev() {
+            if let Some(p) = self.parent[i] {
+                let (head, tail) = self.sums.split_at_mut(i);
+                head[p].add(&tail[0]); // ok: p < i checked in new()
+            }
+        }
+        self.jtj.fill(0.0);
+        let jtj = self.jtj.as_mut_slice();
+        for (b, (cb, &seg)) in self.dof_motions.iter().zip(&self.dof_segment).enumerate() {
+            let sums = &self.sums[seg]; // ok: segment indices of the model
+            self.jtr[b] = cb.ang.dot(&sums.f_ang) + cb.lin.dot(&sums.f_lin);
+            if sums.m == 0.0 {
+                continue; // no marker moved by b
+            }
+            let f = sums.apply(cb);
+            for &a in &self.segment_dofs[seg] {
+                let ca = &self.dof_motions[a]; // ok: a < nv
+                let v = ca.ang.dot(&f.ang) + ca.lin.dot(&f.lin);
+                jtj[a + b * nv] = v;
+                jtj[b + a * nv] = v;
+            }
+        }
+        // Coordinate tasks (Eq. IK2): residual q_c − q_c,ref, Jacobian the unit row e_c.
+        for t in &self.tasks {
+            self.jtj[(t.dof, t.dof)] += t.weight;
+            self.jtr[t.dof] += t.weight * (q[t.q] - t.target); // ok: indices checked on add
+        }
+        Ok(())
+    }
+
     /// Solves one frame: `q` (warm start in, solution out), `targets` the measured marker
     /// positions [m] in the order given to [`MarkerIk::new`] (NaN: missing).
     pub fn solve(
@@ -400,7 +507,7 @@ impl MarkerIk {
         self.check(model, q, targets)?;
         let nv = model.nv();
         self.make_feasible(q);
-        let (mut cost, m) = self.evaluate(model, q, targets)?;
+        let (mut cost, mut m) = self.evaluate(model, q, targets)?;
         let free = self.locked.iter().filter(|l| l.is_none()).count();
         let need = free.min(6).saturating_sub(self.tasks.len());
         if m.used * 3 < need {
@@ -411,72 +518,12 @@ impl MarkerIk {
         let mut ws_at_q = true; // evaluate() just ran at q
         while iterations < opts.max_iterations {
             iterations += 1;
-            // Normal equations at q (the workspace holds q's positions unless the last trial
-            // step was rejected).
+            // Normal equations at q (the workspace and `positions` hold q's unless the last
+            // trial step was rejected).
             if !ws_at_q {
-                fk_positions(model, &mut self.ws, q).map_err(dyn_err)?;
+                self.evaluate(model, q, targets)?;
             }
-            self.jtj.fill(0.0);
-            self.jtr.fill(0.0);
-            // Segment-origin Jacobians, once per marker segment.
-            for (k, seg) in self.marker_segments.iter().enumerate() {
-                let j =
-                    point_jacobian(model, &mut self.ws, *seg, &Vec3::zeros()).map_err(dyn_err)?;
-                let cols = &mut self.origin_columns[k * nv..(k + 1) * nv];
-                for (a, c) in cols.iter_mut().enumerate() {
-                    *c = [j[(0, a)], j[(1, a)], j[(2, a)], j[(3, a)], j[(4, a)], j[(5, a)]];
-                }
-            }
-            for ((((f, w), x), dofs), &slot) in self
-                .frames
-                .iter()
-                .zip(&self.weights)
-                .zip(targets)
-                .zip(&self.chain_dofs)
-                .zip(&self.segment_slot)
-            {
-                if !x.iter().all(|v| v.is_finite()) {
-                    continue;
-                }
-                let frame = &model.frames()[f.0]; // ok: ids from model.frame_id
-                let origin = self.ws.pose_world()[frame.segment.0].trans; // ok: model's segment
-                let p = frame_pose(model, &self.ws, *f).map_err(dyn_err)?.trans;
-                let r = p - x;
-                let d = p - origin;
-                // Marker columns from the origin's: v_p = v_o + ω × (p − o).
-                let cols = &self.origin_columns[slot * nv..(slot + 1) * nv];
-                for (row, &a) in self.rows.iter_mut().zip(dofs) {
-                    let c = &cols[a]; // ok: a < nv
-                    *row = [
-                        c[3] + c[1] * d.z - c[2] * d.y,
-                        c[4] + c[2] * d.x - c[0] * d.z,
-                        c[5] + c[0] * d.y - c[1] * d.x,
-                    ];
-                }
-                // JᵀWJ (upper triangle, column-major storage: (a, b) at a + b·nv) and JᵀW r
-                // over the marker's chain.
-                let rows = &self.rows[..dofs.len().min(self.rows.len())];
-                let jtj = self.jtj.as_mut_slice();
-                for (ia, (ja, &a)) in rows.iter().zip(dofs).enumerate() {
-                    let wa = [w * ja[0], w * ja[1], w * ja[2]];
-                    self.jtr[a] += wa[0] * r.x + wa[1] * r.y + wa[2] * r.z;
-                    for (jb, &b) in rows[ia..].iter().zip(&dofs[ia..]) {
-                        if let Some(h) = jtj.get_mut(a + b * nv) {
-                            *h += wa[0] * jb[0] + wa[1] * jb[1] + wa[2] * jb[2];
-                        }
-                    }
-                }
-            }
-            // Coordinate tasks (Eq. IK2): residual q_c − q_c,ref, Jacobian the unit row e_c.
-            for t in &self.tasks {
-                self.jtj[(t.dof, t.dof)] += t.weight;
-                self.jtr[t.dof] += t.weight * (q[t.q] - t.target); // ok: indices checked on add
-            }
-            for a in 0..nv {
-                for b in 0..a {
-                    self.jtj[(a, b)] = self.jtj[(b, a)];
-                }
-            }
+            self.normal_equations(model, q, targets)?;
             // Active set (Eq. IK3): locked DOFs, and clamped DOFs at a bound the descent
             // direction −g would cross.
             for k in 0..nv {
@@ -528,10 +575,11 @@ impl MarkerIk {
                 let trial = std::mem::take(&mut self.q_trial);
                 let c_new = self.evaluate(model, &trial, targets);
                 self.q_trial = trial;
-                let (c_new, _) = c_new?;
+                let (c_new, m_new) = c_new?;
                 ws_at_q = c_new <= cost;
                 if ws_at_q {
                     q.copy_from_slice(&self.q_trial);
+                    m = m_new;
                     decrease = cost - c_new;
                     cost = c_new;
                     lambda = (lambda / 3.0).max(1e-12);
@@ -548,7 +596,9 @@ impl MarkerIk {
                 break;
             }
         }
-        let (cost, m) = self.evaluate(model, q, targets)?;
+        if !ws_at_q {
+            (cost, m) = self.evaluate(model, q, targets)?;
+        }
         let wsum: f64 = self
             .weights
             .iter()
@@ -581,46 +631,45 @@ impl MarkerIk {
     }
 }
 
-/// Solves `H x = b` for a symmetric positive-definite `H` in place: `H` is overwritten by its
-/// lower Cholesky factor `L` (H = L Lᵀ) and `b` by `x` (forward then back substitution).
-/// Returns false when `H` is not positive definite (a pivot ≤ 0 or not finite).
+/// Solves `H x = b` for a symmetric positive-definite `H` in place: the upper triangle of `H`
+/// (column-major) is overwritten by the upper Cholesky factor `U` (H = UᵀU, read from the upper
+/// triangle only) and `b` by `x` (`Uᵀ y = b`, then `U x = y`). Every inner product runs down
+/// a contiguous column. Returns false when `H` is not positive definite (a pivot ≤ 0 or not
+/// finite).
 fn cholesky_solve_in_place(h: &mut DMatrix<f64>, b: &mut [f64]) -> bool {
     let n = b.len();
     if h.nrows() != n || h.ncols() != n {
         return false;
     }
+    let h = h.as_mut_slice();
+    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
     for j in 0..n {
-        let mut d = h[(j, j)];
-        for k in 0..j {
-            d -= h[(j, k)] * h[(j, k)];
+        let (done, rest) = h.split_at_mut(j * n);
+        let col = &mut rest[..n];
+        // U_ij = (H_ij − Σ_{k<i} U_ki U_kj) / U_ii for i < j, then the pivot.
+        for i in 0..j {
+            let ci = &done[i * n..i * n + i + 1];
+            let v = col[i] - dot(&ci[..i], &col[..i]);
+            col[i] = v / ci[i];
         }
+        let d = col[j] - dot(&col[..j], &col[..j]);
         if !(d.is_finite() && d > 0.0) {
             return false;
         }
-        let d = d.sqrt();
-        h[(j, j)] = d;
-        for i in j + 1..n {
-            let mut v = h[(i, j)];
-            for k in 0..j {
-                v -= h[(i, k)] * h[(j, k)];
-            }
-            h[(i, j)] = v / d;
-        }
+        col[j] = d.sqrt();
     }
-    // L y = b, then Lᵀ x = y.
+    // Uᵀ y = b (column i of U holds row i of Uᵀ), then U x = y by columns from the last.
     for i in 0..n {
-        let mut v = b[i];
-        for k in 0..i {
-            v -= h[(i, k)] * b[k];
-        }
-        b[i] = v / h[(i, i)];
+        let ci = &h[i * n..i * n + i + 1];
+        b[i] = (b[i] - dot(&ci[..i], &b[..i])) / ci[i];
     }
     for i in (0..n).rev() {
-        let mut v = b[i];
-        for k in i + 1..n {
-            v -= h[(k, i)] * b[k];
+        let ci = &h[i * n..i * n + i + 1];
+        let x = b[i] / ci[i];
+        b[i] = x;
+        for (bk, u) in b[..i].iter_mut().zip(&ci[..i]) {
+            *bk -= u * x;
         }
-        b[i] = v / h[(i, i)];
     }
     true
 }
