@@ -22,6 +22,7 @@ use exodyn_spatial::{Mat3, Vec3};
 use nalgebra::{DMatrix, DVector, Vector3};
 
 use crate::KineticsError;
+use crate::tree_ldl::tree_ldl_solve_in_place;
 
 /// Settings of the solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -113,6 +114,10 @@ pub struct MarkerIk {
     segment_dofs: Vec<Vec<usize>>,
     /// Per DOF: the segment its joint moves.
     dof_segment: Vec<usize>,
+    /// Per DOF: its parent DOF on the tree, `λ(k) < k` (Eq. IK6).
+    dof_parent: Vec<Option<usize>>,
+    /// Per marker: its position in its segment's frame [m].
+    marker_local: Vec<Vec3>,
     /// Per DOF: its unit motion in world coordinates about the reference point (scratch).
     dof_motions: Vec<Motion>,
     /// Per segment: the weighted marker sums of its subtree (scratch, Eq. IK5).
@@ -237,12 +242,32 @@ impl MarkerIk {
             segment_dofs.push(dofs);
         }
         let marker_segment = frames.iter().map(|f| model.frames()[f.0].segment.0).collect(); // ok: ids from model.frame_id
+        let marker_local = frames.iter().map(|f| model.frames()[f.0].pose.trans).collect(); // ok: as above
+        // λ(k): the previous DOF of k's joint, else the last DOF of the nearest ancestor joint
+        // (the last of the parent segment's chain).
+        let mut dof_parent = vec![None; nv];
+        for (i, j) in model.joints().iter().enumerate() {
+            let above = parent[i].and_then(|p| segment_dofs[p].last().copied());
+            for k in j.v_offset..j.v_offset + j.nv {
+                if let Some(d) = dof_parent.get_mut(k) {
+                    *d = if k > j.v_offset { Some(k - 1) } else { above };
+                }
+            }
+        }
+        if dof_parent.iter().enumerate().any(|(k, p)| p.is_some_and(|p| p >= k)) {
+            return Err(KineticsError::InvalidInput {
+                what: format!("model {}: a DOF comes before its parent DOF", model.name()),
+                hint: "compiled models number DOFs parents first; rebuild the model".into(),
+            });
+        }
         Ok(MarkerIk {
             positions: vec![Vector3::zeros(); frames.len()],
             marker_segment,
             parent,
             segment_dofs,
             dof_segment,
+            dof_parent,
+            marker_local,
             dof_motions: vec![Motion::zero(); nv],
             sums: vec![MarkerSums::ZERO; n],
             frames,
@@ -354,19 +379,24 @@ impl MarkerIk {
 
     /// Marker errors at the configuration whose positions are in the workspace.
     /// The model marker positions are kept in `positions`.
-    fn marker_cost(
-        &mut self,
-        model: &Model,
-        targets: &[Vector3<f64>],
-    ) -> Result<MarkerCost, KineticsError> {
+    fn marker_cost(&mut self, targets: &[Vector3<f64>]) -> Result<MarkerCost, KineticsError> {
         let mut m = MarkerCost { weighted: 0.0, squared: 0.0, max: 0.0, used: 0 };
-        for (((f, w), x), pos) in
-            self.frames.iter().zip(&self.weights).zip(targets).zip(&mut self.positions)
+        let poses = self.ws.pose_world();
+        for ((((&seg, local), w), x), pos) in self
+            .marker_segment
+            .iter()
+            .zip(&self.marker_local)
+            .zip(&self.weights)
+            .zip(targets)
+            .zip(&mut self.positions)
         {
             if !x.iter().all(|v| v.is_finite()) {
                 continue;
             }
-            let p = frame_pose(model, &self.ws, *f).map_err(dyn_err)?.trans;
+            let Some(pose) = poses.get(seg) else {
+                return Err(dyn_err(DynamicsError::BadId { what: "segment", id: seg }));
+            };
+            let p = pose.transform_point(local);
             *pos = p;
             let e = (p - x).norm();
             m.weighted += w * e * e;
@@ -396,7 +426,7 @@ impl MarkerIk {
         targets: &[Vector3<f64>],
     ) -> Result<(f64, MarkerCost), KineticsError> {
         fk_positions(model, &mut self.ws, q).map_err(dyn_err)?;
-        let m = self.marker_cost(model, targets)?;
+        let m = self.marker_cost(targets)?;
         Ok((m.weighted + self.task_cost(q), m))
     }
 
@@ -471,8 +501,8 @@ impl MarkerIk {
                 head[p].add(&tail[0]); // ok: p < i checked in new()
             }
         }
-        self.jtj.fill(0.0);
         let jtj = self.jtj.as_mut_slice();
+        jtj.fill(0.0);
         for (b, (cb, &seg)) in self.dof_motions.iter().zip(&self.dof_segment).enumerate() {
             let sums = &self.sums[seg]; // ok: segment indices of the model
             self.jtr[b] = cb.ang.dot(&sums.f_ang) + cb.lin.dot(&sums.f_lin);
@@ -556,7 +586,8 @@ impl MarkerIk {
                         self.step[k] = 0.0;
                     }
                 }
-                if !cholesky_solve_in_place(&mut self.h, &mut self.step) {
+                if !tree_ldl_solve_in_place(self.h.as_mut_slice(), &self.dof_parent, &mut self.step)
+                {
                     lambda *= 10.0;
                     continue;
                 }
@@ -628,71 +659,5 @@ impl MarkerIk {
             *o = frame_pose(model, &self.ws, *f).map_err(dyn_err)?.trans;
         }
         Ok(())
-    }
-}
-
-/// Solves `H x = b` for a symmetric positive-definite `H` in place: the upper triangle of `H`
-/// (column-major) is overwritten by the upper Cholesky factor `U` (H = UᵀU, read from the upper
-/// triangle only) and `b` by `x` (`Uᵀ y = b`, then `U x = y`). Every inner product runs down
-/// a contiguous column. Returns false when `H` is not positive definite (a pivot ≤ 0 or not
-/// finite).
-fn cholesky_solve_in_place(h: &mut DMatrix<f64>, b: &mut [f64]) -> bool {
-    let n = b.len();
-    if h.nrows() != n || h.ncols() != n {
-        return false;
-    }
-    let h = h.as_mut_slice();
-    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
-    for j in 0..n {
-        let (done, rest) = h.split_at_mut(j * n);
-        let col = &mut rest[..n];
-        // U_ij = (H_ij − Σ_{k<i} U_ki U_kj) / U_ii for i < j, then the pivot.
-        for i in 0..j {
-            let ci = &done[i * n..i * n + i + 1];
-            let v = col[i] - dot(&ci[..i], &col[..i]);
-            col[i] = v / ci[i];
-        }
-        let d = col[j] - dot(&col[..j], &col[..j]);
-        if !(d.is_finite() && d > 0.0) {
-            return false;
-        }
-        col[j] = d.sqrt();
-    }
-    // Uᵀ y = b (column i of U holds row i of Uᵀ), then U x = y by columns from the last.
-    for i in 0..n {
-        let ci = &h[i * n..i * n + i + 1];
-        b[i] = (b[i] - dot(&ci[..i], &b[..i])) / ci[i];
-    }
-    for i in (0..n).rev() {
-        let ci = &h[i * n..i * n + i + 1];
-        let x = b[i] / ci[i];
-        b[i] = x;
-        for (bk, u) in b[..i].iter_mut().zip(&ci[..i]) {
-            *bk -= u * x;
-        }
-    }
-    true
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn in_place_cholesky_solve_equals_nalgebra() {
-        // A symmetric positive-definite 5×5 (AᵀA + I) and a right-hand side.
-        let a = DMatrix::from_fn(5, 5, |i, j| ((i * 7 + j * 3) % 11) as f64 - 4.5);
-        let h = a.transpose() * &a + DMatrix::identity(5, 5);
-        let b = DVector::from_fn(5, |i, _| i as f64 - 1.5);
-        let want = h.clone().cholesky().map(|c| c.solve(&b)).unwrap(); // ok: SPD by construction
-        let mut l = h.clone();
-        let mut x: Vec<f64> = b.iter().copied().collect();
-        assert!(cholesky_solve_in_place(&mut l, &mut x));
-        for (x, w) in x.iter().zip(want.iter()) {
-            assert!((x - w).abs() < 1e-12 * w.abs().max(1.0), "{x} vs {w}");
-        }
-        // Not positive definite: refused.
-        let mut bad = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
-        assert!(!cholesky_solve_in_place(&mut bad, &mut [1.0, 1.0]));
     }
 }

@@ -29,5 +29,6 @@ pub mod segment_frame;
 pub mod segment_kinematics;
 pub mod setup_xml;
 pub mod synthetic;
+mod tree_ldl;
 
 pub use error::KineticsError;
