@@ -10,14 +10,21 @@
 //!
 //! - (IK6a) for `k = n−1 … 0`, for each ancestor `i` of `k`: `a = H_ki / H_kk`,
 //!   `H_ij −= a H_kj` for `j = i, λ(i), …`, then `H_ki = a`; `D_k = H_kk`.
+//!   (Stored by rows, `H_ij` for `j ≤ i` contiguous, so the `j` loop is a dense `axpy` over
+//!   `j ≤ i` whose terms off the chain are exact zeros.)
 //! - (IK6b) `Lᵀ z = b` (from the leaves: `b_i −= L_ki b_k` for the ancestors `i` of `k`),
 //!   `w = D⁻¹ z`, `L x = w` (from the root: `x_k = w_k − Σ_i L_ki x_i`).
 
-/// Factors `h` (n × n, column-major, only the entries `H_ij` with `j` an ancestor of or equal
-/// to `i` are read: the lower triangle on the tree) in place into `L` (strictly below the
-/// diagonal on the tree) and `D` (diagonal), then overwrites `b` by the solution of `H x = b`.
+/// Factors `h` (n × n, symmetric, zero off the tree; column-major, of which only the upper
+/// triangle is read: column `k` above the diagonal holds row `k` of the lower triangle, `H_kj`
+/// for `j < k`, contiguous) in place into `L` (strictly below the diagonal, stored there) and
+/// `D` (the diagonal), then overwrites `b` by the solution of `H x = b`.
 /// `parent[k]`: `λ(k)`, which must be `< k`. Returns false when `H` is not positive definite
 /// (a pivot ≤ 0 or not finite) or the sizes disagree.
+///
+/// The update of row `i` runs over all `j ≤ i`, not only `i`'s ancestors: for `j ≤ i` with `i`
+/// an ancestor of `k`, `H_kj ≠ 0` only when `j` is an ancestor of `i` too (the ancestors of `k`
+/// are a chain), so the extra terms are exact zeros and the loop is a contiguous `axpy`.
 pub(crate) fn tree_ldl_solve_in_place(
     h: &mut [f64],
     parent: &[Option<usize>],
@@ -30,47 +37,45 @@ pub(crate) fn tree_ldl_solve_in_place(
     {
         return false;
     }
-    let at = |i: usize, j: usize| i + j * n; // H_ij, column-major
     for k in (0..n).rev() {
-        let d = h[at(k, k)];
+        // Rows i < k lie before k·n; row k is h[k·n .. k·n + k + 1].
+        let (above, rest) = h.split_at_mut(k * n);
+        let row_k = &mut rest[..=k];
+        let d = row_k[k];
         if !(d.is_finite() && d > 0.0) {
             return false;
         }
         let mut i = parent[k];
         while let Some(ii) = i {
-            let a = h[at(k, ii)] / d;
+            let a = row_k[ii] / d;
             if a != 0.0 {
-                let mut j = Some(ii);
-                while let Some(jj) = j {
-                    h[at(ii, jj)] -= a * h[at(k, jj)];
-                    j = parent[jj];
+                let row_i = &mut above[ii * n..=ii * n + ii];
+                for (x, y) in row_i.iter_mut().zip(&row_k[..=ii]) {
+                    *x -= a * y;
                 }
             }
-            h[at(k, ii)] = a;
+            row_k[ii] = a;
             i = parent[ii];
         }
     }
-    // Lᵀ z = b from the leaves.
+    // Lᵀ z = b from the leaves: b_j −= L_kj z_k for j < k.
     for k in (0..n).rev() {
-        let bk = b[k];
-        let mut i = parent[k];
-        while let Some(ii) = i {
-            b[ii] -= h[at(k, ii)] * bk;
-            i = parent[ii];
+        let (head, tail) = b.split_at_mut(k);
+        let z = tail[0];
+        if z != 0.0 {
+            for (x, l) in head.iter_mut().zip(&h[k * n..k * n + k]) {
+                *x -= l * z;
+            }
         }
     }
     for (k, v) in b.iter_mut().enumerate() {
-        *v /= h[at(k, k)];
+        *v /= h[k * n + k];
     }
-    // L x = w from the root.
+    // L x = w from the root: x_k = w_k − Σ_{j<k} L_kj x_j.
     for k in 0..n {
-        let mut v = b[k];
-        let mut i = parent[k];
-        while let Some(ii) = i {
-            v -= h[at(k, ii)] * b[ii];
-            i = parent[ii];
-        }
-        b[k] = v;
+        let (head, tail) = b.split_at_mut(k);
+        let s: f64 = head.iter().zip(&h[k * n..k * n + k]).map(|(x, l)| x * l).sum();
+        tail[0] -= s;
     }
     true
 }
