@@ -152,6 +152,16 @@ fn ik_with_the_setup_is_at_least_as_good_as_opensims_and_close_to_it() {
         }
     }
     println!("cost ratio exodyn / OpenSim per frame: {best_ratio:.9} … {worst_ratio:.9}");
+    // The stopping rule (`opensim_options`: relative decrease below 1e-10) and the warm start
+    // take 440 iterations on the 73 frames (6.03 per frame), 11 at most (docs/performance.md "IK solver
+    // speed-ups (session 3)"); more would mean a slower solver or a changed stopping rule.
+    let iterations: usize = r.iterations.iter().sum();
+    let most = r.iterations.iter().copied().max().unwrap_or(0);
+    println!(
+        "iterations per frame: mean {:.2}, max {most}",
+        iterations as f64 / r.time.len() as f64
+    );
+    assert!(iterations <= 450 && most <= 11, "{iterations} iterations, at most {most} per frame");
     let n = r.time.len() as f64;
     let mean_rms = r.rms.iter().sum::<f64>() / n;
     let worst_max = r.max.iter().fold(0.0f64, |a, b| a.max(*b));
