@@ -89,6 +89,7 @@ pub struct MarkerIk {
     frames: Vec<FrameId>,
     weights: Vec<f64>,
     ws: Workspace,
+    /// `JᵀWJ`, upper triangle only (what the tree solve reads; the lower triangle stays 0).
     jtj: DMatrix<f64>,
     jtr: DVector<f64>,
     /// Damped normal matrix, overwritten by its Cholesky factor each trial step.
@@ -510,11 +511,12 @@ impl MarkerIk {
                 continue; // no marker moved by b
             }
             let f = sums.apply(cb);
-            for &a in &self.segment_dofs[seg] {
+            // The chain is ascending: its DOFs up to b are b's ancestors and b's joint's DOFs
+            // before it (upper triangle, row a ≤ column b).
+            let col = &mut jtj[b * nv..(b + 1) * nv];
+            for &a in self.segment_dofs[seg].iter().take_while(|&&a| a <= b) {
                 let ca = &self.dof_motions[a]; // ok: a < nv
-                let v = ca.ang.dot(&f.ang) + ca.lin.dot(&f.lin);
-                jtj[a + b * nv] = v;
-                jtj[b + a * nv] = v;
+                col[a] = ca.ang.dot(&f.ang) + ca.lin.dot(&f.lin); // ok: a ≤ b < nv
             }
         }
         // Coordinate tasks (Eq. IK2): residual q_c − q_c,ref, Jacobian the unit row e_c.
@@ -568,9 +570,10 @@ impl MarkerIk {
             let mut accepted = false;
             let mut decrease = 0.0;
             for _ in 0..30 {
-                self.h.copy_from(&self.jtj);
-                for a in 0..nv {
-                    self.h[(a, a)] += lambda * self.jtj[(a, a)] + 1e-12;
+                let (h, jtj) = (self.h.as_mut_slice(), self.jtj.as_slice());
+                h.copy_from_slice(jtj);
+                for d in (0..nv).map(|a| a * (nv + 1)) {
+                    h[d] += lambda * jtj[d] + 1e-12; // ok: d < nv²
                 }
                 for (s, g) in self.step.iter_mut().zip(self.jtr.iter()) {
                     *s = -g;
