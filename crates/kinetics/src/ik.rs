@@ -1,6 +1,7 @@
 //! Least-squares inverse kinematics over a whole model: Levenberg–Marquardt on weighted marker
 //! errors with the engine's analytic point Jacobians, warm-started from the previous frame
-//! (theory Eqs. I1–I3):
+//! (theory Eqs. I1–I3; the normal equations formed and solved on the kinematic tree,
+//! docs/theory/opensim-ik.md Eqs. IK5–IK6):
 //!
 //! `min_q Σ_m w_m |p_m(q) − x_m|²`, `(JᵀWJ + λ diag(JᵀWJ) + μ I) δ = −JᵀW r`, `q ← q ⊕ δ`
 //!
@@ -92,7 +93,7 @@ pub struct MarkerIk {
     /// `JᵀWJ`, upper triangle only (what the tree solve reads; the lower triangle stays 0).
     jtj: DMatrix<f64>,
     jtr: DVector<f64>,
-    /// Damped normal matrix, overwritten by its Cholesky factor each trial step.
+    /// Damped normal matrix, overwritten by its tree `LᵀDL` factor each trial step (Eq. IK6).
     h: DMatrix<f64>,
     q_trial: Vec<f64>,
     step: Vec<f64>,
@@ -248,7 +249,8 @@ impl MarkerIk {
         // (the last of the parent segment's chain).
         let mut dof_parent = vec![None; nv];
         for (i, j) in model.joints().iter().enumerate() {
-            let above = parent[i].and_then(|p| segment_dofs[p].last().copied());
+            let above =
+                parent.get(i).copied().flatten().and_then(|p| segment_dofs[p].last().copied()); // ok: p < i
             for k in j.v_offset..j.v_offset + j.nv {
                 if let Some(d) = dof_parent.get_mut(k) {
                     *d = if k > j.v_offset { Some(k - 1) } else { above };
