@@ -666,3 +666,68 @@ impl MarkerIk {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use exodyn_dynamics::frame_jacobian;
+
+    /// The tree-built normal equations (Eq. IK5) against `Σ w_m J_mᵀ J_m` and `Σ w_m J_mᵀ r_m`
+    /// summed marker by marker from the engine's frame Jacobians, on the 3-D lower-body preset
+    /// (free, spherical and hinge joints) at a bent pose, with one marker missing and a
+    /// coordinate task.
+    #[test]
+    fn tree_normal_equations_equal_the_marker_by_marker_sums() {
+        let model = crate::presets::lower_body_3d().compile().unwrap(); // ok: test
+        let names = crate::presets::lower_body_3d_markers();
+        let weights: Vec<f64> = (0..names.len()).map(|k| 0.5 + 0.1 * k as f64).collect();
+        let mut ik = MarkerIk::new(&model, &names, &weights).unwrap(); // ok: test
+        let knee_joint = &model.joints()[model.joint_id("knee_r").unwrap().0]; // ok: test
+        let knee = DofId(knee_joint.v_offset);
+        ik.add_coordinate_task(&model, knee, 3.0, 0.2).unwrap(); // ok: test
+        let nv = model.nv();
+        let mut q = model.neutral_q();
+        let v: Vec<f64> = (0..nv).map(|k| 0.3 * ((k as f64) * 1.7).sin()).collect();
+        let q0 = q.clone();
+        integrate_configuration(&model, &q0, &v, 1.0, &mut q).unwrap(); // ok: test
+        let mut targets = vec![Vector3::zeros(); names.len()];
+        ik.marker_positions(&model, &q, &mut targets).unwrap(); // ok: test
+        for (k, t) in targets.iter_mut().enumerate() {
+            *t += Vector3::new(0.01 * (k as f64).cos(), -0.02, 0.005 * k as f64);
+        }
+        targets[3] = Vector3::repeat(f64::NAN);
+        ik.evaluate(&model, &q, &targets).unwrap(); // ok: test
+        ik.normal_equations(&model, &q, &targets).unwrap(); // ok: test
+        // Marker by marker.
+        let mut ws = Workspace::new(&model);
+        fk_positions(&model, &mut ws, &q).unwrap(); // ok: test
+        let mut h = DMatrix::<f64>::zeros(nv, nv);
+        let mut g = DVector::<f64>::zeros(nv);
+        for ((f, w), x) in ik.frames.iter().zip(&weights).zip(&targets) {
+            if !x.iter().all(|v| v.is_finite()) {
+                continue;
+            }
+            let p = frame_pose(&model, &ws, *f).unwrap().trans; // ok: test
+            let j = frame_jacobian(&model, &mut ws, *f).unwrap().rows(3, 3).into_owned(); // ok: test
+            h += j.transpose() * &j * *w;
+            g += j.transpose() * (p - x) * *w;
+        }
+        let t = &ik.tasks[0];
+        h[(t.dof, t.dof)] += t.weight;
+        g[t.dof] += t.weight * (q[t.q] - t.target);
+        let scale = h.amax();
+        for b in 0..nv {
+            assert!(
+                (ik.jtr[b] - g[b]).abs() < 1e-12 * g.amax(),
+                "g[{b}]: {} vs {}",
+                ik.jtr[b],
+                g[b]
+            );
+            for a in 0..=b {
+                let d = (ik.jtj[(a, b)] - h[(a, b)]).abs();
+                assert!(d < 1e-12 * scale, "H[{a},{b}]: {} vs {}", ik.jtj[(a, b)], h[(a, b)]);
+            }
+        }
+        assert!(h.amax() > 0.0 && g.amax() > 0.0);
+    }
+}
