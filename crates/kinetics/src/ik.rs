@@ -1,6 +1,7 @@
 //! Least-squares inverse kinematics over a whole model: Levenberg–Marquardt on weighted marker
 //! errors with the engine's analytic point Jacobians, warm-started from the previous frame
-//! (theory Eqs. I1–I3):
+//! (theory Eqs. I1–I3; the normal equations formed and solved on the kinematic tree,
+//! docs/theory/opensim-ik.md Eqs. IK5–IK6):
 //!
 //! `min_q Σ_m w_m |p_m(q) − x_m|²`, `(JᵀWJ + λ diag(JᵀWJ) + μ I) δ = −JᵀW r`, `q ← q ⊕ δ`
 //!
@@ -14,13 +15,15 @@
 //! model and a setup by [`crate::osim_ik`]).
 
 use exodyn_dynamics::{
-    DynamicsError, Workspace, fk_positions, frame_pose, integrate_configuration, point_jacobian,
+    DynamicsError, Motion, Workspace, dof_motions_world, fk_positions, frame_pose,
+    integrate_configuration,
 };
-use exodyn_model::{DofId, FrameId, Model, SegmentId};
-use exodyn_spatial::Vec3;
+use exodyn_model::{DofId, FrameId, Model};
+use exodyn_spatial::{Mat3, Vec3};
 use nalgebra::{DMatrix, DVector, Vector3};
 
 use crate::KineticsError;
+use crate::tree_ldl::tree_ldl_solve_in_place;
 
 /// Settings of the solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,9 +90,10 @@ pub struct MarkerIk {
     frames: Vec<FrameId>,
     weights: Vec<f64>,
     ws: Workspace,
+    /// `JᵀWJ`, upper triangle only (what the tree solve reads; the lower triangle stays 0).
     jtj: DMatrix<f64>,
     jtr: DVector<f64>,
-    /// Damped normal matrix, overwritten by its Cholesky factor each trial step.
+    /// Damped normal matrix, overwritten by its tree `LᵀDL` factor each trial step (Eq. IK6).
     h: DMatrix<f64>,
     q_trial: Vec<f64>,
     step: Vec<f64>,
@@ -102,18 +106,65 @@ pub struct MarkerIk {
     tasks: Vec<CoordinateTask>,
     /// Per DOF, per iteration: held (locked, or at a bound the gradient pushes past).
     held: Vec<bool>,
-    /// Per marker: the DOFs that move it (its segment's and its ancestors' joints), ascending;
-    /// the other Jacobian columns are zero.
-    chain_dofs: Vec<Vec<usize>>,
-    /// Per marker chain: its three linear Jacobian rows, gathered (scratch).
-    rows: Vec<[f64; 3]>,
-    /// Segments carrying markers, once each.
-    marker_segments: Vec<SegmentId>,
-    /// Per marker: its slot in `marker_segments`.
-    segment_slot: Vec<usize>,
-    /// Per marker segment, per DOF: the angular and linear Jacobian columns of the segment
-    /// origin, `[ω; v_o]` (scratch, one `point_jacobian` per segment instead of per marker).
-    origin_columns: Vec<[f64; 6]>,
+    /// Per marker: its world position at the configuration last evaluated [m].
+    positions: Vec<Vector3<f64>>,
+    /// Per marker: its segment's index.
+    marker_segment: Vec<usize>,
+    /// Per segment: its parent's index (segments are ordered parents first).
+    parent: Vec<Option<usize>>,
+    /// Per segment: the DOFs of its joint and of its ancestors' joints (the DOFs that move it).
+    segment_dofs: Vec<Vec<usize>>,
+    /// Per DOF: the segment its joint moves.
+    dof_segment: Vec<usize>,
+    /// Per DOF: its parent DOF on the tree, `λ(k) < k` (Eq. IK6).
+    dof_parent: Vec<Option<usize>>,
+    /// Per marker: its position in its segment's frame [m].
+    marker_local: Vec<Vec3>,
+    /// Per DOF: its unit motion in world coordinates about the reference point (scratch).
+    dof_motions: Vec<Motion>,
+    /// Per segment: the weighted marker sums of its subtree (scratch, Eq. IK5).
+    sums: Vec<MarkerSums>,
+}
+
+/// Weighted sums over a set of markers at positions `p` (relative to a reference point) with
+/// residuals `r` (docs/theory/opensim-ik.md Eq. IK5): `m = Σ w`, `h = Σ w p`, `P = Σ w p pᵀ`,
+/// `f_ang = Σ w p × r`, `f_lin = Σ w r`. The markers' Gauss–Newton blocks `Σ w J_pᵀ J_p` form a
+/// point-mass spatial inertia `(m, h, P)`, their gradient the force `(f_ang, f_lin)`.
+#[derive(Debug, Clone, Copy)]
+struct MarkerSums {
+    m: f64,
+    h: Vec3,
+    p: Mat3,
+    f_ang: Vec3,
+    f_lin: Vec3,
+}
+
+impl MarkerSums {
+    const ZERO: MarkerSums = MarkerSums {
+        m: 0.0,
+        h: Vec3::new(0.0, 0.0, 0.0),
+        p: Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        f_ang: Vec3::new(0.0, 0.0, 0.0),
+        f_lin: Vec3::new(0.0, 0.0, 0.0),
+    };
+
+    fn add(&mut self, o: &MarkerSums) {
+        self.m += o.m;
+        self.h += o.h;
+        self.p += o.p;
+        self.f_ang += o.f_ang;
+        self.f_lin += o.f_lin;
+    }
+
+    /// `Σ w J_pᵀ J_p c` for the motion `c = (ω, v)`: with `u = v + ω × p` the markers'
+    /// velocities, `(Σ w p × u, Σ w u) = (h × v + tr(P) ω − P ω, m v + ω × h)`.
+    fn apply(&self, c: &Motion) -> Motion {
+        let tr = self.p.trace();
+        Motion::new(
+            self.h.cross(&c.lin) + c.ang * tr - self.p * c.ang,
+            c.lin * self.m + c.ang.cross(&self.h),
+        )
+    }
 }
 
 fn dyn_err(e: DynamicsError) -> KineticsError {
@@ -170,42 +221,58 @@ impl MarkerIk {
                 }
             }
         }
-        let chain_dofs = frames
-            .iter()
-            .map(|f| {
-                let mut dofs = Vec::new();
-                let mut seg = model.frames().get(f.0).map(|fr| fr.segment);
-                while let Some(sj) = seg {
-                    if let Some(j) = model.joints().get(sj.0) {
-                        dofs.extend(j.v_offset..j.v_offset + j.nv);
-                    }
-                    seg = model.segments().get(sj.0).and_then(|s| s.parent);
+        let n = model.n_segments();
+        let parent: Vec<Option<usize>> =
+            model.segments().iter().map(|seg| seg.parent.map(|p| p.0)).collect();
+        if parent.iter().enumerate().any(|(i, p)| p.is_some_and(|p| p >= i)) {
+            return Err(KineticsError::InvalidInput {
+                what: format!("model {}: a segment comes before its parent", model.name()),
+                hint: "compiled models list parents first; rebuild the model".into(),
+            });
+        }
+        let mut dof_segment = vec![0; nv];
+        let mut segment_dofs: Vec<Vec<usize>> = Vec::with_capacity(n);
+        for (i, j) in model.joints().iter().enumerate() {
+            let mut dofs: Vec<usize> =
+                parent.get(i).copied().flatten().map_or(Vec::new(), |p| segment_dofs[p].clone());
+            for k in j.v_offset..j.v_offset + j.nv {
+                if let Some(d) = dof_segment.get_mut(k) {
+                    *d = i;
                 }
-                dofs.sort_unstable();
-                dofs
-            })
-            .collect();
-        let mut marker_segments: Vec<SegmentId> = Vec::new();
-        let segment_slot = frames
-            .iter()
-            .map(|f| {
-                let seg = model.frames()[f.0].segment; // ok: ids from model.frame_id
-                match marker_segments.iter().position(|s| *s == seg) {
-                    Some(k) => k,
-                    None => {
-                        marker_segments.push(seg);
-                        marker_segments.len() - 1
-                    }
+                dofs.push(k);
+            }
+            segment_dofs.push(dofs);
+        }
+        let marker_segment = frames.iter().map(|f| model.frames()[f.0].segment.0).collect(); // ok: ids from model.frame_id
+        let marker_local = frames.iter().map(|f| model.frames()[f.0].pose.trans).collect(); // ok: as above
+        // λ(k): the previous DOF of k's joint, else the last DOF of the nearest ancestor joint
+        // (the last of the parent segment's chain).
+        let mut dof_parent = vec![None; nv];
+        for (i, j) in model.joints().iter().enumerate() {
+            let above =
+                parent.get(i).copied().flatten().and_then(|p| segment_dofs[p].last().copied()); // ok: p < i
+            for k in j.v_offset..j.v_offset + j.nv {
+                if let Some(d) = dof_parent.get_mut(k) {
+                    *d = if k > j.v_offset { Some(k - 1) } else { above };
                 }
-            })
-            .collect();
-        let origin_columns = vec![[0.0; 6]; marker_segments.len() * nv];
+            }
+        }
+        if dof_parent.iter().enumerate().any(|(k, p)| p.is_some_and(|p| p >= k)) {
+            return Err(KineticsError::InvalidInput {
+                what: format!("model {}: a DOF comes before its parent DOF", model.name()),
+                hint: "compiled models number DOFs parents first; rebuild the model".into(),
+            });
+        }
         Ok(MarkerIk {
-            marker_segments,
-            segment_slot,
-            origin_columns,
-            chain_dofs,
-            rows: vec![[0.0; 3]; nv],
+            positions: vec![Vector3::zeros(); frames.len()],
+            marker_segment,
+            parent,
+            segment_dofs,
+            dof_segment,
+            dof_parent,
+            marker_local,
+            dof_motions: vec![Motion::zero(); nv],
+            sums: vec![MarkerSums::ZERO; n],
             frames,
             weights: weights.to_vec(),
             ws: Workspace::new(model),
@@ -314,17 +381,26 @@ impl MarkerIk {
     }
 
     /// Marker errors at the configuration whose positions are in the workspace.
-    fn marker_cost(
-        &self,
-        model: &Model,
-        targets: &[Vector3<f64>],
-    ) -> Result<MarkerCost, KineticsError> {
+    /// The model marker positions are kept in `positions`.
+    fn marker_cost(&mut self, targets: &[Vector3<f64>]) -> Result<MarkerCost, KineticsError> {
         let mut m = MarkerCost { weighted: 0.0, squared: 0.0, max: 0.0, used: 0 };
-        for ((f, w), x) in self.frames.iter().zip(&self.weights).zip(targets) {
+        let poses = self.ws.pose_world();
+        for ((((&seg, local), w), x), pos) in self
+            .marker_segment
+            .iter()
+            .zip(&self.marker_local)
+            .zip(&self.weights)
+            .zip(targets)
+            .zip(&mut self.positions)
+        {
             if !x.iter().all(|v| v.is_finite()) {
                 continue;
             }
-            let p = frame_pose(model, &self.ws, *f).map_err(dyn_err)?.trans;
+            let Some(pose) = poses.get(seg) else {
+                return Err(dyn_err(DynamicsError::BadId { what: "segment", id: seg }));
+            };
+            let p = pose.transform_point(local);
+            *pos = p;
             let e = (p - x).norm();
             m.weighted += w * e * e;
             m.squared += e * e;
@@ -353,7 +429,7 @@ impl MarkerIk {
         targets: &[Vector3<f64>],
     ) -> Result<(f64, MarkerCost), KineticsError> {
         fk_positions(model, &mut self.ws, q).map_err(dyn_err)?;
-        let m = self.marker_cost(model, targets)?;
+        let m = self.marker_cost(targets)?;
         Ok((m.weighted + self.task_cost(q), m))
     }
 
@@ -388,6 +464,71 @@ impl MarkerIk {
         Ok(())
     }
 
+    /// `JᵀWJ` and `JᵀW r` of the marker and coordinate tasks (Eqs. IK2, IK5) into `jtj`, `jtr`,
+    /// from the workspace's positions and `positions` at `q`. Per segment, the weighted sums of
+    /// the markers of its subtree (one backward pass); then per DOF `b` moving segment `i`,
+    /// `F_b = M_i c_b` and `H_ab = c_a · F_b` for every DOF `a` of `i`'s chain, `g_b = c_b · f_i`
+    /// (`c` the DOF's world motion about the reference point). `H_ab = 0` off the chains.
+    fn normal_equations(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        targets: &[Vector3<f64>],
+    ) -> Result<(), KineticsError> {
+        let nv = self.step.len();
+        dof_motions_world(model, &self.ws, &mut self.dof_motions).map_err(dyn_err)?;
+        // Reference point: the root segment's origin (small lever arms, no cancellation).
+        let o = self.ws.pose_world().first().map_or(Vec3::zeros(), |x| x.trans);
+        for c in &mut self.dof_motions {
+            c.lin += c.ang.cross(&o);
+        }
+        self.sums.fill(MarkerSums::ZERO);
+        for (((&seg, w), x), pos) in
+            self.marker_segment.iter().zip(&self.weights).zip(targets).zip(&self.positions)
+        {
+            if !x.iter().all(|v| v.is_finite()) {
+                continue;
+            }
+            let (p, r) = (pos - o, pos - x);
+            if let Some(s) = self.sums.get_mut(seg) {
+                s.m += w;
+                s.h += p * *w;
+                s.p += (p * *w) * p.transpose();
+                s.f_ang += p.cross(&r) * *w;
+                s.f_lin += r * *w;
+            }
+        }
+        for i in (1..self.sums.len()).rev() {
+            if let Some(p) = self.parent[i] {
+                let (head, tail) = self.sums.split_at_mut(i);
+                head[p].add(&tail[0]); // ok: p < i checked in new()
+            }
+        }
+        let jtj = self.jtj.as_mut_slice();
+        jtj.fill(0.0);
+        for (b, (cb, &seg)) in self.dof_motions.iter().zip(&self.dof_segment).enumerate() {
+            let sums = &self.sums[seg]; // ok: segment indices of the model
+            self.jtr[b] = cb.ang.dot(&sums.f_ang) + cb.lin.dot(&sums.f_lin);
+            if sums.m == 0.0 {
+                continue; // no marker moved by b
+            }
+            let f = sums.apply(cb);
+            // The chain is ascending: its DOFs up to b are b's ancestors and b's joint's DOFs
+            // before it (upper triangle, row a ≤ column b).
+            let col = &mut jtj[b * nv..(b + 1) * nv];
+            for &a in self.segment_dofs[seg].iter().take_while(|&&a| a <= b) {
+                let ca = &self.dof_motions[a]; // ok: a < nv
+                col[a] = ca.ang.dot(&f.ang) + ca.lin.dot(&f.lin); // ok: a ≤ b < nv
+            }
+        }
+        // Coordinate tasks (Eq. IK2): residual q_c − q_c,ref, Jacobian the unit row e_c.
+        for t in &self.tasks {
+            self.jtj[(t.dof, t.dof)] += t.weight;
+            self.jtr[t.dof] += t.weight * (q[t.q] - t.target); // ok: indices checked on add
+        }
+        Ok(())
+    }
+
     /// Solves one frame: `q` (warm start in, solution out), `targets` the measured marker
     /// positions [m] in the order given to [`MarkerIk::new`] (NaN: missing).
     pub fn solve(
@@ -400,7 +541,7 @@ impl MarkerIk {
         self.check(model, q, targets)?;
         let nv = model.nv();
         self.make_feasible(q);
-        let (mut cost, m) = self.evaluate(model, q, targets)?;
+        let (mut cost, mut m) = self.evaluate(model, q, targets)?;
         let free = self.locked.iter().filter(|l| l.is_none()).count();
         let need = free.min(6).saturating_sub(self.tasks.len());
         if m.used * 3 < need {
@@ -411,72 +552,12 @@ impl MarkerIk {
         let mut ws_at_q = true; // evaluate() just ran at q
         while iterations < opts.max_iterations {
             iterations += 1;
-            // Normal equations at q (the workspace holds q's positions unless the last trial
-            // step was rejected).
+            // Normal equations at q (the workspace and `positions` hold q's unless the last
+            // trial step was rejected).
             if !ws_at_q {
-                fk_positions(model, &mut self.ws, q).map_err(dyn_err)?;
+                self.evaluate(model, q, targets)?;
             }
-            self.jtj.fill(0.0);
-            self.jtr.fill(0.0);
-            // Segment-origin Jacobians, once per marker segment.
-            for (k, seg) in self.marker_segments.iter().enumerate() {
-                let j =
-                    point_jacobian(model, &mut self.ws, *seg, &Vec3::zeros()).map_err(dyn_err)?;
-                let cols = &mut self.origin_columns[k * nv..(k + 1) * nv];
-                for (a, c) in cols.iter_mut().enumerate() {
-                    *c = [j[(0, a)], j[(1, a)], j[(2, a)], j[(3, a)], j[(4, a)], j[(5, a)]];
-                }
-            }
-            for ((((f, w), x), dofs), &slot) in self
-                .frames
-                .iter()
-                .zip(&self.weights)
-                .zip(targets)
-                .zip(&self.chain_dofs)
-                .zip(&self.segment_slot)
-            {
-                if !x.iter().all(|v| v.is_finite()) {
-                    continue;
-                }
-                let frame = &model.frames()[f.0]; // ok: ids from model.frame_id
-                let origin = self.ws.pose_world()[frame.segment.0].trans; // ok: model's segment
-                let p = frame_pose(model, &self.ws, *f).map_err(dyn_err)?.trans;
-                let r = p - x;
-                let d = p - origin;
-                // Marker columns from the origin's: v_p = v_o + ω × (p − o).
-                let cols = &self.origin_columns[slot * nv..(slot + 1) * nv];
-                for (row, &a) in self.rows.iter_mut().zip(dofs) {
-                    let c = &cols[a]; // ok: a < nv
-                    *row = [
-                        c[3] + c[1] * d.z - c[2] * d.y,
-                        c[4] + c[2] * d.x - c[0] * d.z,
-                        c[5] + c[0] * d.y - c[1] * d.x,
-                    ];
-                }
-                // JᵀWJ (upper triangle, column-major storage: (a, b) at a + b·nv) and JᵀW r
-                // over the marker's chain.
-                let rows = &self.rows[..dofs.len().min(self.rows.len())];
-                let jtj = self.jtj.as_mut_slice();
-                for (ia, (ja, &a)) in rows.iter().zip(dofs).enumerate() {
-                    let wa = [w * ja[0], w * ja[1], w * ja[2]];
-                    self.jtr[a] += wa[0] * r.x + wa[1] * r.y + wa[2] * r.z;
-                    for (jb, &b) in rows[ia..].iter().zip(&dofs[ia..]) {
-                        if let Some(h) = jtj.get_mut(a + b * nv) {
-                            *h += wa[0] * jb[0] + wa[1] * jb[1] + wa[2] * jb[2];
-                        }
-                    }
-                }
-            }
-            // Coordinate tasks (Eq. IK2): residual q_c − q_c,ref, Jacobian the unit row e_c.
-            for t in &self.tasks {
-                self.jtj[(t.dof, t.dof)] += t.weight;
-                self.jtr[t.dof] += t.weight * (q[t.q] - t.target); // ok: indices checked on add
-            }
-            for a in 0..nv {
-                for b in 0..a {
-                    self.jtj[(a, b)] = self.jtj[(b, a)];
-                }
-            }
+            self.normal_equations(model, q, targets)?;
             // Active set (Eq. IK3): locked DOFs, and clamped DOFs at a bound the descent
             // direction −g would cross.
             for k in 0..nv {
@@ -491,9 +572,10 @@ impl MarkerIk {
             let mut accepted = false;
             let mut decrease = 0.0;
             for _ in 0..30 {
-                self.h.copy_from(&self.jtj);
-                for a in 0..nv {
-                    self.h[(a, a)] += lambda * self.jtj[(a, a)] + 1e-12;
+                let (h, jtj) = (self.h.as_mut_slice(), self.jtj.as_slice());
+                h.copy_from_slice(jtj);
+                for d in (0..nv).map(|a| a * (nv + 1)) {
+                    h[d] += lambda * jtj[d] + 1e-12; // ok: d < nv²
                 }
                 for (s, g) in self.step.iter_mut().zip(self.jtr.iter()) {
                     *s = -g;
@@ -509,7 +591,8 @@ impl MarkerIk {
                         self.step[k] = 0.0;
                     }
                 }
-                if !cholesky_solve_in_place(&mut self.h, &mut self.step) {
+                if !tree_ldl_solve_in_place(self.h.as_mut_slice(), &self.dof_parent, &mut self.step)
+                {
                     lambda *= 10.0;
                     continue;
                 }
@@ -528,10 +611,11 @@ impl MarkerIk {
                 let trial = std::mem::take(&mut self.q_trial);
                 let c_new = self.evaluate(model, &trial, targets);
                 self.q_trial = trial;
-                let (c_new, _) = c_new?;
+                let (c_new, m_new) = c_new?;
                 ws_at_q = c_new <= cost;
                 if ws_at_q {
                     q.copy_from_slice(&self.q_trial);
+                    m = m_new;
                     decrease = cost - c_new;
                     cost = c_new;
                     lambda = (lambda / 3.0).max(1e-12);
@@ -548,7 +632,9 @@ impl MarkerIk {
                 break;
             }
         }
-        let (cost, m) = self.evaluate(model, q, targets)?;
+        if !ws_at_q {
+            (cost, m) = self.evaluate(model, q, targets)?;
+        }
         let wsum: f64 = self
             .weights
             .iter()
@@ -581,69 +667,67 @@ impl MarkerIk {
     }
 }
 
-/// Solves `H x = b` for a symmetric positive-definite `H` in place: `H` is overwritten by its
-/// lower Cholesky factor `L` (H = L Lᵀ) and `b` by `x` (forward then back substitution).
-/// Returns false when `H` is not positive definite (a pivot ≤ 0 or not finite).
-fn cholesky_solve_in_place(h: &mut DMatrix<f64>, b: &mut [f64]) -> bool {
-    let n = b.len();
-    if h.nrows() != n || h.ncols() != n {
-        return false;
-    }
-    for j in 0..n {
-        let mut d = h[(j, j)];
-        for k in 0..j {
-            d -= h[(j, k)] * h[(j, k)];
-        }
-        if !(d.is_finite() && d > 0.0) {
-            return false;
-        }
-        let d = d.sqrt();
-        h[(j, j)] = d;
-        for i in j + 1..n {
-            let mut v = h[(i, j)];
-            for k in 0..j {
-                v -= h[(i, k)] * h[(j, k)];
-            }
-            h[(i, j)] = v / d;
-        }
-    }
-    // L y = b, then Lᵀ x = y.
-    for i in 0..n {
-        let mut v = b[i];
-        for k in 0..i {
-            v -= h[(i, k)] * b[k];
-        }
-        b[i] = v / h[(i, i)];
-    }
-    for i in (0..n).rev() {
-        let mut v = b[i];
-        for k in i + 1..n {
-            v -= h[(k, i)] * b[k];
-        }
-        b[i] = v / h[(i, i)];
-    }
-    true
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use exodyn_dynamics::frame_jacobian;
 
+    /// The tree-built normal equations (Eq. IK5) against `Σ w_m J_mᵀ J_m` and `Σ w_m J_mᵀ r_m`
+    /// summed marker by marker from the engine's frame Jacobians, on the 3-D lower-body preset
+    /// (free, spherical and hinge joints) at a bent pose, with one marker missing and a
+    /// coordinate task.
     #[test]
-    fn in_place_cholesky_solve_equals_nalgebra() {
-        // A symmetric positive-definite 5×5 (AᵀA + I) and a right-hand side.
-        let a = DMatrix::from_fn(5, 5, |i, j| ((i * 7 + j * 3) % 11) as f64 - 4.5);
-        let h = a.transpose() * &a + DMatrix::identity(5, 5);
-        let b = DVector::from_fn(5, |i, _| i as f64 - 1.5);
-        let want = h.clone().cholesky().map(|c| c.solve(&b)).unwrap(); // ok: SPD by construction
-        let mut l = h.clone();
-        let mut x: Vec<f64> = b.iter().copied().collect();
-        assert!(cholesky_solve_in_place(&mut l, &mut x));
-        for (x, w) in x.iter().zip(want.iter()) {
-            assert!((x - w).abs() < 1e-12 * w.abs().max(1.0), "{x} vs {w}");
+    fn tree_normal_equations_equal_the_marker_by_marker_sums() {
+        let model = crate::presets::lower_body_3d().compile().unwrap(); // ok: test
+        let names = crate::presets::lower_body_3d_markers();
+        let weights: Vec<f64> = (0..names.len()).map(|k| 0.5 + 0.1 * k as f64).collect();
+        let mut ik = MarkerIk::new(&model, &names, &weights).unwrap(); // ok: test
+        let knee_joint = &model.joints()[model.joint_id("knee_r").unwrap().0]; // ok: test
+        let knee = DofId(knee_joint.v_offset);
+        ik.add_coordinate_task(&model, knee, 3.0, 0.2).unwrap(); // ok: test
+        let nv = model.nv();
+        let mut q = model.neutral_q();
+        let v: Vec<f64> = (0..nv).map(|k| 0.3 * ((k as f64) * 1.7).sin()).collect();
+        let q0 = q.clone();
+        integrate_configuration(&model, &q0, &v, 1.0, &mut q).unwrap(); // ok: test
+        let mut targets = vec![Vector3::zeros(); names.len()];
+        ik.marker_positions(&model, &q, &mut targets).unwrap(); // ok: test
+        for (k, t) in targets.iter_mut().enumerate() {
+            *t += Vector3::new(0.01 * (k as f64).cos(), -0.02, 0.005 * k as f64);
         }
-        // Not positive definite: refused.
-        let mut bad = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
-        assert!(!cholesky_solve_in_place(&mut bad, &mut [1.0, 1.0]));
+        targets[3] = Vector3::repeat(f64::NAN);
+        ik.evaluate(&model, &q, &targets).unwrap(); // ok: test
+        ik.normal_equations(&model, &q, &targets).unwrap(); // ok: test
+        // Marker by marker.
+        let mut ws = Workspace::new(&model);
+        fk_positions(&model, &mut ws, &q).unwrap(); // ok: test
+        let mut h = DMatrix::<f64>::zeros(nv, nv);
+        let mut g = DVector::<f64>::zeros(nv);
+        for ((f, w), x) in ik.frames.iter().zip(&weights).zip(&targets) {
+            if !x.iter().all(|v| v.is_finite()) {
+                continue;
+            }
+            let p = frame_pose(&model, &ws, *f).unwrap().trans; // ok: test
+            let j = frame_jacobian(&model, &mut ws, *f).unwrap().rows(3, 3).into_owned(); // ok: test
+            h += j.transpose() * &j * *w;
+            g += j.transpose() * (p - x) * *w;
+        }
+        let t = &ik.tasks[0];
+        h[(t.dof, t.dof)] += t.weight;
+        g[t.dof] += t.weight * (q[t.q] - t.target);
+        let scale = h.amax();
+        for b in 0..nv {
+            assert!(
+                (ik.jtr[b] - g[b]).abs() < 1e-12 * g.amax(),
+                "g[{b}]: {} vs {}",
+                ik.jtr[b],
+                g[b]
+            );
+            for a in 0..=b {
+                let d = (ik.jtj[(a, b)] - h[(a, b)]).abs();
+                assert!(d < 1e-12 * scale, "H[{a},{b}]: {} vs {}", ik.jtj[(a, b)], h[(a, b)]);
+            }
+        }
+        assert!(h.amax() > 0.0 && g.amax() > 0.0);
     }
 }
