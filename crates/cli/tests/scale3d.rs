@@ -94,35 +94,27 @@ fn a_static_trial_missing_a_marker_is_rejected() {
     let text = std::fs::read_to_string(&walk).unwrap();
     let stat = d.join("static_without_rkne.trc");
     std::fs::write(&stat, text.replacen("\tRKNE\t", "\tRXXX\t", 1)).unwrap();
-    let out = tmp("missing");
-    let r = exodyn()
-        .arg("analyze")
-        .arg(&walk)
-        .arg("--grf")
-        .arg(d.join("synthetic_walk_grf.mot"))
-        .args(["--model", "lower_body_3d", "--mass", "70", "--height", "1.75", "--static"])
-        .arg(&stat)
-        .arg("-o")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let analyze_with_static = |stat: &std::path::Path, out: &std::path::Path| {
+        exodyn()
+            .arg("analyze")
+            .arg(&walk)
+            .arg("--grf")
+            .arg(d.join("synthetic_walk_grf.mot"))
+            .args(["--model", "lower_body_3d", "--mass", "70", "--height", "1.75", "--static"])
+            .arg(stat)
+            .arg("-o")
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    let r = analyze_with_static(&stat, &tmp("missing"));
     let err = String::from_utf8_lossy(&r.stderr);
     assert_eq!(r.status.code(), Some(1), "{err}");
     assert!(err.contains("RKNE") && err.contains("static"), "{err}");
 
     // The same trial as its own static one is accepted.
     let out = tmp("self-static");
-    let r = exodyn()
-        .arg("analyze")
-        .arg(&walk)
-        .arg("--grf")
-        .arg(d.join("synthetic_walk_grf.mot"))
-        .args(["--model", "lower_body_3d", "--mass", "70", "--height", "1.75", "--static"])
-        .arg(&walk)
-        .arg("-o")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let r = analyze_with_static(&walk, &out);
     assert_eq!(r.status.code(), Some(0), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(mean_ik_rms(&out) < 1e-4);
     // The subject's model is written and reads back as a model file with the body mass.
