@@ -1,5 +1,4 @@
-//! Output writing. `report` consumes results; it never recomputes them. (SVG plots and the
-//! HTML report are not built yet.)
+//! Output writing and reports. `report` consumes results; it never recomputes them.
 //!
 //! - [`write_atomic`]: every output file is written to a temporary name and renamed, so an
 //!   interrupted run never leaves a half-written file under the real name (CONVENTIONS.md).
@@ -7,11 +6,18 @@
 //!   parallel, renamed only once all are on disk.
 //! - [`Provenance`]: the header every output carries (exodyn version, command line, input files
 //!   with their SHA-256, units, filter settings, sign conventions).
+//! - [`svg`]: a dependency-free SVG line-plot writer (axes, ±SD bands, legend, markers).
+//! - [`html`]: a self-contained HTML page (inline CSS and SVG, no scripts, no network).
+//! - [`gait_report`]: the gait report of an `exodyn analyze` folder (cycles.csv, summary.json).
 
 pub mod atomic;
+pub mod gait_report;
+pub mod html;
 pub mod output_set;
 pub mod provenance;
+pub mod svg;
 
 pub use atomic::{WriteError, write_atomic};
+pub use gait_report::{GaitReportInputs, ReportError, gait_report};
 pub use output_set::OutputSet;
 pub use provenance::Provenance;

@@ -5,7 +5,8 @@ use std::path::Path;
 
 /// Provenance of one output file. Render with [`Provenance::sto_lines`] for STO/MOT headers,
 /// or [`Provenance::to_json`] for a CSV's JSON sidecar.
-#[derive(Debug, Clone, Default, serde::Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct Provenance {
     /// exodyn version (`CARGO_PKG_VERSION`).
     pub exodyn_version: String,
