@@ -83,6 +83,11 @@ const SUBCOMMANDS: &[Sub] = &[
         "End-to-end gait analysis: events, spatio-temporal, angles, moments, powers, cycles (sagittal, 3-D preset or .osim)"
     ),
     sub!(
+        "report",
+        report,
+        "HTML gait report (SVG curves, spatio-temporal table) of an analyze folder"
+    ),
+    sub!(
         "anfis",
         anfis,
         "ANFIS surrogates: train, predict, show, export (Takagi–Sugeno, hybrid learning)"

@@ -10,7 +10,7 @@
 use std::fmt::Write;
 
 /// Margins of the plot area inside the SVG [px]: left, right, top, bottom.
-pub const MARGIN: [f64; 4] = [58.0, 12.0, 30.0, 40.0];
+pub const MARGIN: [f64; 4] = [58.0, 12.0, 36.0, 40.0];
 
 /// One curve of a plot.
 #[derive(Debug, Clone, PartialEq)]
@@ -225,7 +225,7 @@ pub fn line_plot(plot: &Plot) -> String {
     let _ = writeln!(s, "<title>{}</title>", escape(&plot.title));
     let _ = writeln!(
         s,
-        r#"<text x="{}" y="16" font-size="13" font-weight="bold">{}</text>"#,
+        r#"<text x="{}" y="13" font-size="13" font-weight="bold">{}</text>"#,
         px(l),
         escape(&plot.title)
     );
@@ -340,7 +340,8 @@ pub fn line_plot(plot: &Plot) -> String {
         );
     }
     // vertical markers inside the x range
-    for m in &plot.markers {
+    // (labels stacked, so that two sides' foot offs a few % apart stay readable)
+    for (k, m) in plot.markers.iter().enumerate() {
         if !(m.x.is_finite() && m.x >= f.x.0 && m.x <= f.x.1) {
             continue;
         }
@@ -352,19 +353,19 @@ pub fn line_plot(plot: &Plot) -> String {
             px(b),
             escape(&m.color),
             px(f.px(m.x) + 2.0),
-            px(t + 10.0),
+            px(t + 10.0 + 10.0 * (k % 8) as f64),
             escape(&m.color),
             escape(&m.label)
         );
     }
-    // legend: top margin, right-aligned, one swatch and label per series (≈6 px per character)
+    // legend: second row of the top margin, right-aligned, one swatch and label per series (≈6 px per character)
     let mut x = r;
     for ser in plot.series.iter().rev() {
         let width = 6.0 * ser.label.chars().count() as f64 + 24.0;
         x -= width;
         let _ = writeln!(
             s,
-            r#"<line x1="{}" y1="22" x2="{}" y2="22" stroke="{}" stroke-width="2"{}/><text x="{}" y="26">{}</text>"#,
+            r#"<line x1="{}" y1="25" x2="{}" y2="25" stroke="{}" stroke-width="2"{}/><text x="{}" y="29">{}</text>"#,
             px(x),
             px(x + 14.0),
             escape(&ser.color),
@@ -426,15 +427,15 @@ mod tests {
         assert_eq!(yt, vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
         let svg = line_plot(&p);
         let pts = path_points(&svg);
-        // area: x 58..358, y 30..200
-        let want = [('M', 58.0, 200.0), ('L', 208.0, 30.0), ('L', 358.0, 115.0)];
+        // area: x 58..358, y 36..200
+        let want = [('M', 58.0, 200.0), ('L', 208.0, 36.0), ('L', 358.0, 118.0)];
         assert_eq!(pts.len(), 3);
         for (g, w) in pts.iter().zip(want) {
             assert_eq!(g.0, w.0);
             assert!((g.1 - w.1).abs() < 0.006 && (g.2 - w.2).abs() < 0.006, "{g:?} vs {w:?}");
         }
         // the foot-off marker at 60 % is at x = 58 + 0.6·300 = 238
-        assert!(svg.contains(r#"<line x1="238.00" y1="30.00" x2="238.00" y2="200.00""#));
+        assert!(svg.contains(r#"<line x1="238.00" y1="36.00" x2="238.00" y2="200.00""#));
     }
 
     #[test]

@@ -94,6 +94,9 @@ pub struct Args {
     /// Replace existing output files.
     #[arg(long)]
     pub force: bool,
+    /// Also write report.html (as `exodyn report DIR` does).
+    #[arg(long)]
+    pub report: bool,
 }
 
 /// Labels tried for each landmark, left side (`L` replaced by `R` for the right).
@@ -743,7 +746,7 @@ pub(super) fn write_outputs(
         cycle_summary.push(serde_json::json!({ "side": side.name(), "variable": name, "unit": unit, "cycles": curves.len(), "max_of_mean": peak, "min_of_mean": trough }));
     }
     if !cycle_summary.is_empty() {
-        out.add(args.output.join("cycles.csv"), csv)?;
+        out.add(args.output.join("cycles.csv"), csv.clone())?;
         out.add(args.output.join("cycles.csv.json"), prov.to_json())?;
         written.push("cycles.csv".into());
     } else {
@@ -759,8 +762,22 @@ pub(super) fn write_outputs(
         "curves": cycle_summary,
         "messages": messages,
     });
-    out.add(args.output.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
+    let summary = serde_json::to_string_pretty(&summary)?;
+    if args.report {
+        let cycles = (!cycle_summary.is_empty()).then_some(csv.as_str());
+        let mut inputs =
+            vec![(args.output.join("summary.json").display().to_string(), summary.as_bytes())];
+        inputs.extend(
+            cycles.map(|c| (args.output.join("cycles.csv").display().to_string(), c.as_bytes())),
+        );
+        let html = super::report::page(&args.output, cycles, &summary, None, &inputs)?;
+        out.add(args.output.join("report.html"), html)?;
+    }
+    out.add(args.output.join("summary.json"), summary)?;
     written.push("summary.json".into());
+    if args.report {
+        written.push("report.html".into());
+    }
     out.commit()?;
 
     print!("{}", gait::summary_text(&GaitReport { warnings: Vec::new(), ..report.clone() }));

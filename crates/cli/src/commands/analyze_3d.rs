@@ -912,6 +912,7 @@ pub fn demo_part(dir: &std::path::Path) -> anyhow::Result<String> {
         events: None,
         output: out.clone(),
         force: true,
+        report: false,
     })?;
     let kin = exodyn_mocap::io::read_table(&out.join("kinematics.sto"))?;
     let mom = exodyn_mocap::io::read_table(&out.join("moments.sto"))?;

@@ -23,6 +23,7 @@ pub mod linkage_synth;
 pub mod model;
 pub mod optimize;
 pub mod osim_input;
+pub mod report;
 pub mod rsm;
 pub mod scale;
 pub mod toml_input;
