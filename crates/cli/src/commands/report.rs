@@ -134,9 +134,14 @@ pub fn demo_part(dir: &Path) -> anyhow::Result<String> {
     let html = page(&analysis, cycles.as_deref(), &summary, None, &inputs)?;
     let path = analysis.join("report.html");
     exodyn_report::write_atomic(&path, html.as_bytes(), true)?;
+    let panels = html.matches("<svg").count();
     Ok(format!(
-        "gait report of the synthetic analysis: {} panel(s), {} bytes: {}",
-        html.matches("<svg").count(),
+        "gait report of the synthetic analysis: {panels} panel(s){}, {} bytes: {}",
+        if cycles.is_none() {
+            " (the synthetic walk has no complete cycle: the table, notes and provenance only)"
+        } else {
+            ""
+        },
         html.len(),
         path.display()
     ))
