@@ -47,6 +47,8 @@ pub struct Curve {
     pub mean: Vec<f64>,
     /// Standard deviation [unit].
     pub sd: Vec<f64>,
+    /// Number of cycles averaged (column `n_cycles` of `cycles.csv`, its first row), if given.
+    pub n_cycles: Option<usize>,
 }
 
 /// The panel a variable belongs to: its name without the side token (`l` or `r` between
@@ -85,7 +87,7 @@ pub fn read_curves(text: &str, file: &str) -> Result<Vec<Curve>, ReportError> {
             format!("header {header:?} lacks one of the columns variable, percent, mean, sd"),
         ));
     };
-    let (iside, iunit) = (col("side"), col("unit"));
+    let (iside, iunit, icycles) = (col("side"), col("unit"), col("n_cycles"));
     let mut out: Vec<Curve> = Vec::new();
     for (k, l) in lines {
         let line = k + 1;
@@ -117,6 +119,7 @@ pub fn read_curves(text: &str, file: &str) -> Result<Vec<Curve>, ReportError> {
                     percent: Vec::new(),
                     mean: Vec::new(),
                     sd: Vec::new(),
+                    n_cycles: get(icycles).parse().ok(),
                 });
                 out.len() - 1
             }
@@ -263,10 +266,16 @@ pub fn gait_report(inp: &GaitReportInputs) -> Result<String, ReportError> {
                 });
             }
         }
+        let mut sides: Vec<&str> = Vec::new();
         for c in curves.iter().filter(|c| panel_key(&c.variable) == *key) {
             unit.clone_from(&c.unit);
+            sides.push(&c.side);
             series.push(Series {
-                label: c.side.clone(),
+                label: match c.n_cycles {
+                    Some(1) => format!("{} (1 cycle)", c.side),
+                    Some(n) => format!("{} ({n} cycles)", c.side),
+                    None => c.side.clone(),
+                },
                 color: if c.side == "Right" { RIGHT } else { LEFT }.into(),
                 x: c.percent.clone(),
                 y: c.mean.clone(),
@@ -276,7 +285,7 @@ pub fn gait_report(inp: &GaitReportInputs) -> Result<String, ReportError> {
         }
         let markers = stance
             .iter()
-            .filter(|(side, _)| series.iter().any(|s| s.label == *side))
+            .filter(|(side, _)| sides.contains(&side.as_str()))
             .map(|(side, p)| Marker {
                 x: *p,
                 label: format!("FO {}", side.chars().next().unwrap_or('?')),
@@ -377,6 +386,8 @@ Left,hip_l_power,W/kg,0,0.1,0.0,2\nLeft,hip_l_power,W/kg,100,0.2,0.0,2\n";
         // table columns in the order Left, Right, Both; Right has no cadence
         assert!(html.contains("<th>Left (mean ± SD, n)</th><th>Both (mean ± SD, n)</th>"));
         assert!(html.contains("FO L") && html.contains("a note") && html.contains("walk.c3d"));
+        // the legend says how many cycles each mean is over; no right foot off in the summary
+        assert!(html.contains(">Left (2 cycles)</text>") && !html.contains("FO R"));
         assert!(html.contains("trial walk.c3d; subject 70 kg, 1.75 m"));
     }
 
