@@ -434,6 +434,28 @@ Left,hip_l_power,W/kg,0,0.1,0.0,2\nLeft,hip_l_power,W/kg,100,0.2,0.0,2\n";
     }
 
     #[test]
+    fn truncated_inputs_are_errors_or_pages_never_panics() {
+        let prov = Provenance::default();
+        let norm = "variable,percent,mean,sd\nknee_flexion,0,3,2\nknee_flexion,100,3,2\n";
+        for cut in (0..CYCLES.len()).filter(|&k| CYCLES.is_char_boundary(k)) {
+            let _ = gait_report(&inputs(Some(&CYCLES[..cut]), Some((norm, "n.csv")), &prov));
+        }
+        for cut in (0..SUMMARY.len()).filter(|&k| SUMMARY.is_char_boundary(k)) {
+            let inp = GaitReportInputs {
+                summary_json: &SUMMARY[..cut],
+                ..inputs(Some(CYCLES), None, &prov)
+            };
+            if let Ok(html) = gait_report(&inp) {
+                well_formed(&html).unwrap();
+            }
+        }
+        // a summary of the wrong shape is an error naming the file
+        let e =
+            gait_report(&GaitReportInputs { summary_json: "[1,2]", ..inputs(None, None, &prov) });
+        assert!(e.unwrap_err().to_string().starts_with("summary.json: no `spatiotemporal`"));
+    }
+
+    #[test]
     fn panel_key_drops_the_side() {
         assert_eq!(panel_key("knee_flexion_l"), "knee_flexion");
         assert_eq!(panel_key("ankle_dorsiflexion_r_moment"), "ankle_dorsiflexion_moment");

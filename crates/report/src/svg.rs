@@ -78,7 +78,9 @@ pub fn escape(text: &str) -> String {
 
 /// A pixel coordinate with two decimals; -0.00 printed as 0.00 so output does not depend on
 /// the sign of a rounding residue.
+/// Non-finite or far-off values (data outside a fallback range) are clamped to ±10⁶ px.
 fn px(v: f64) -> String {
+    let v = if v.is_nan() { 0.0 } else { v.clamp(-1e6, 1e6) };
     let r = (v * 100.0).round() / 100.0;
     if r == 0.0 { "0.00".into() } else { format!("{r:.2}") }
 }
@@ -103,8 +105,12 @@ fn tick_step(span: f64, n: f64) -> f64 {
 /// Axis range and ticks covering `[lo, hi]` (finite or not): widened to multiples of a round
 /// step; a flat range is widened by ±1 (or ±10 % of its value); no data gives `0..1`.
 pub fn axis(lo: f64, hi: f64) -> (f64, f64, Vec<f64>) {
-    let (mut lo, mut hi) =
-        if lo.is_finite() && hi.is_finite() && lo <= hi { (lo, hi) } else { (0.0, 1.0) };
+    let (mut lo, mut hi) = if lo.is_finite() && hi.is_finite() && lo <= hi && (hi - lo).is_finite()
+    {
+        (lo, hi)
+    } else {
+        (0.0, 1.0)
+    };
     if hi - lo <= f64::EPSILON * hi.abs().max(lo.abs()).max(1e-300) {
         let d = if lo.abs() > 0.0 { 0.1 * lo.abs() } else { 1.0 };
         lo -= d;
@@ -510,6 +516,19 @@ mod tests {
         let (f, _, _) = frame(&zero);
         assert_eq!((f.y.0, f.y.1), (-1.0, 1.0));
         assert!(!line_plot(&plot(Vec::new())).contains("NaN"));
+    }
+
+    #[test]
+    fn extreme_values_give_valid_numbers() {
+        for v in [1e308, -1e308, f64::INFINITY, 1e-300] {
+            let svg = line_plot(&plot(vec![line(
+                vec![0.0, 50.0, 100.0],
+                vec![-v, 0.0, v],
+                Some(vec![v; 3]),
+            )]));
+            assert!(!svg.contains("NaN") && !svg.contains("inf"), "{v}");
+            assert!(svg.matches("<line").count() < 100);
+        }
     }
 
     #[test]
