@@ -19,5 +19,5 @@ pub mod svg;
 
 pub use atomic::{WriteError, write_atomic};
 pub use gait_report::{GaitReportInputs, ReportError, gait_report};
-pub use output_set::OutputSet;
+pub use output_set::{OutputSet, write_with_sidecar};
 pub use provenance::Provenance;

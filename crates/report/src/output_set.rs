@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::Provenance;
 use crate::atomic::{WriteError, write_temporary};
 
 /// Outputs collected during a run and written by [`OutputSet::commit`].
@@ -101,4 +102,20 @@ impl OutputSet {
         }
         Ok(out)
     }
+}
+
+/// Writes a file and its provenance sidecar `<path>.json` as one [`OutputSet`] (both or
+/// neither); returns the sidecar's path.
+pub fn write_with_sidecar(
+    path: &Path,
+    bytes: impl Into<Vec<u8>>,
+    prov: &Provenance,
+    force: bool,
+) -> Result<PathBuf, WriteError> {
+    let sidecar = PathBuf::from(format!("{}.json", path.display()));
+    let mut set = OutputSet::new(force);
+    set.add(path, bytes)?;
+    set.add(&sidecar, prov.to_json())?;
+    set.commit()?;
+    Ok(sidecar)
 }

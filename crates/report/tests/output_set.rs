@@ -70,3 +70,20 @@ fn one_unwritable_file_leaves_every_file_as_it_was() {
     assert_eq!(leftovers(&dir), 0);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_file_and_its_sidecar_are_written_together() {
+    let dir = scratch("sidecar");
+    let path = dir.join("table.csv");
+    let prov = exodyn_report::Provenance::for_this_run().unit("force", "N");
+    let side = exodyn_report::write_with_sidecar(&path, "a,b\n1,2\n", &prov, false).unwrap();
+    assert_eq!(side, dir.join("table.csv.json"));
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "a,b\n1,2\n");
+    assert_eq!(std::fs::read_to_string(&side).unwrap(), prov.to_json());
+    // an existing sidecar alone refuses the pair, before either is written
+    std::fs::remove_file(&path).unwrap();
+    let err = exodyn_report::write_with_sidecar(&path, "new", &prov, false).unwrap_err();
+    assert!(matches!(err, WriteError::Exists(ref p) if p == &side), "{err}");
+    assert!(!path.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

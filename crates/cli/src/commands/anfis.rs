@@ -395,14 +395,12 @@ fn run_predict(a: PredictArgs) -> anyhow::Result<()> {
         out.push_str(&cells.join(","));
         out.push('\n');
     }
-    write_atomic(&a.output, out.as_bytes(), a.force)?;
     let mut prov = Provenance::for_this_run()
         .unit(model.output(), "unit of the model's training output")
         .convention("prediction column named after the model's output; inputs copied unchanged");
     prov.add_input(&a.model)?;
     prov.add_input(&a.data)?;
-    let side = PathBuf::from(format!("{}.json", a.output.display()));
-    write_atomic(&side, prov.to_json().as_bytes(), a.force)?;
+    let side = exodyn_report::write_with_sidecar(&a.output, out, &prov, a.force)?;
     println!("predicted '{}' for {rows} rows (range {lo:.6} … {hi:.6})", model.output());
     println!("wrote {} and {}", a.output.display(), side.display());
     Ok(())

@@ -353,16 +353,15 @@ pub fn run(args: Args) -> Result<()> {
             write_table(&args.output, &table, &extra)?
         }
     };
-    write_atomic(&args.output, &bytes, args.force)?;
     if matches!(out_fmt, Format::Csv | Format::Trc | Format::C3d) {
-        let side = PathBuf::from(format!("{}.json", args.output.display()));
-        write_atomic(&side, prov.to_json().as_bytes(), args.force)?;
+        let side = exodyn_report::write_with_sidecar(&args.output, bytes, &prov, args.force)?;
         summary.push(format!(
             "wrote {} and its provenance {}",
             args.output.display(),
             side.display()
         ));
     } else {
+        write_atomic(&args.output, &bytes, args.force)?;
         summary.push(format!("wrote {} (provenance in its header)", args.output.display()));
     }
     println!("{}", summary.join("\n"));

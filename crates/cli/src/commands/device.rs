@@ -16,7 +16,7 @@ use exodyn_device::prosthesis::{KneeActuatorGeometry, plan};
 use exodyn_device::uncertainty::uncertainty_bands;
 use exodyn_mocap::Table;
 use exodyn_model::SegmentId;
-use exodyn_report::{Provenance, write_atomic};
+use exodyn_report::Provenance;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -314,9 +314,7 @@ fn write_with_sidecar(
     prov: &Provenance,
     force: bool,
 ) -> anyhow::Result<()> {
-    write_atomic(path, csv.as_bytes(), force)?;
-    let sidecar = PathBuf::from(format!("{}.json", path.display()));
-    write_atomic(&sidecar, prov.to_json().as_bytes(), force)?;
+    exodyn_report::write_with_sidecar(path, csv, prov, force)?;
     Ok(())
 }
 

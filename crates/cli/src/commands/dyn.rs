@@ -310,9 +310,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if model_path.exists() {
         prov.add_input(model_path)?;
     }
-    write_atomic(&args.output, out.as_bytes(), args.force)?;
-    let sidecar = PathBuf::from(format!("{}.json", args.output.display()));
-    write_atomic(&sidecar, prov.to_json().as_bytes(), args.force)?;
+    exodyn_report::write_with_sidecar(&args.output, out, &prov, args.force)?;
 
     println!(
         "exodyn dyn {}: model {} ({} DOFs, {} segments), {} rows from {} -> {}",

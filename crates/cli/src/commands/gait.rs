@@ -336,9 +336,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let doc = serde_json::json!({ "provenance": prov, "gait": report });
         write_atomic(&args.output, serde_json::to_string_pretty(&doc)?.as_bytes(), args.force)?;
     } else {
-        write_atomic(&args.output, csv_rows(&report).as_bytes(), args.force)?;
-        let sidecar = PathBuf::from(format!("{}.json", args.output.display()));
-        write_atomic(&sidecar, prov.to_json().as_bytes(), args.force)?;
+        exodyn_report::write_with_sidecar(&args.output, csv_rows(&report), &prov, args.force)?;
     }
     print!("{}", summary_text(&report));
     println!("wrote {}", args.output.display());

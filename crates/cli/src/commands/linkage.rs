@@ -212,12 +212,7 @@ fn write_csv_with_sidecar(
     prov: &Provenance,
     force: bool,
 ) -> anyhow::Result<()> {
-    let side = PathBuf::from(format!("{}.json", path.display()));
-    if side.exists() && !force {
-        bail!("{} already exists; pass --force to overwrite it", side.display());
-    }
-    write_atomic(path, text.as_bytes(), force)?;
-    write_atomic(&side, prov.to_json().as_bytes(), force)?;
+    exodyn_report::write_with_sidecar(path, text, prov, force)?;
     Ok(())
 }
 

@@ -25,7 +25,7 @@ use exodyn_model::ModelSpec;
 use exodyn_model::format::toml::write as write_toml;
 use exodyn_model::osim;
 use exodyn_model::scale::{ScaleOptions, scale_model};
-use exodyn_report::{Provenance, write_atomic};
+use exodyn_report::{OutputSet, Provenance};
 
 use crate::exit::UsageError;
 
@@ -200,11 +200,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let _ = writeln!(model_text, "# {line}");
     }
     model_text.push_str(&write_toml(&scaled));
-    write_atomic(&args.output, model_text.as_bytes(), args.force)?;
+    // the model, its factor table with sidecar and the static pose: written together
+    let mut out = OutputSet::new(args.force);
+    out.add(&args.output, model_text)?;
     let table = args.output.with_extension("scale.csv");
-    write_atomic(&table, factor_table(&factors, &setup).as_bytes(), args.force)?;
-    let side = PathBuf::from(format!("{}.json", table.display()));
-    write_atomic(&side, prov.to_json().as_bytes(), args.force)?;
+    out.add(&table, factor_table(&factors, &setup))?;
+    out.add(PathBuf::from(format!("{}.json", table.display())), prov.to_json())?;
 
     let mut wrote = format!("{} and {} (+ .json)", args.output.display(), table.display());
     if let Some((sp, _, _, _)) = &placement {
@@ -216,10 +217,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         t.time.push(mp.time_range[0]);
         t.data.extend(sp.coordinates.iter().map(|(_, v)| *v));
         let path = args.output.with_extension("static.sto");
-        write_atomic(&path, write_sto(&t, &prov.sto_lines())?.as_bytes(), args.force)?;
+        out.add(&path, write_sto(&t, &prov.sto_lines())?)?;
         wrote =
             format!("{}, {}, {} (+ .json)", args.output.display(), path.display(), table.display());
     }
+    out.commit()?;
     print!("{}", summary(&setup, &generic.spec, &scaled, &factors, &scaled_posed, mass));
     match &placement {
         Some((sp, moved, removed, (a, b))) => {
