@@ -112,7 +112,10 @@ pub fn write_with_sidecar(
     prov: &Provenance,
     force: bool,
 ) -> Result<PathBuf, WriteError> {
-    let sidecar = PathBuf::from(format!("{}.json", path.display()));
+    // appended to the OS string: a path that is not UTF-8 keeps its bytes
+    let mut name = path.as_os_str().to_os_string();
+    name.push(".json");
+    let sidecar = PathBuf::from(name);
     let mut set = OutputSet::new(force);
     set.add(path, bytes)?;
     set.add(&sidecar, prov.to_json())?;

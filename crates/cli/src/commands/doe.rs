@@ -2,8 +2,7 @@
 //! for an FE tool to fill in (one row per run, a column per factor, empty output columns).
 
 use crate::exit::UsageError;
-use anyhow::Context;
-use exodyn_report::{Provenance, write_atomic};
+use exodyn_report::Provenance;
 use exodyn_surrogate::doe::{self, Alpha, CcdKind, Design, Factor};
 use std::path::PathBuf;
 
@@ -160,7 +159,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         common.bounds.iter().map(|b| parse_bound(b)).collect::<Result<_, _>>()?;
     exodyn_surrogate::doe::validate_factors(&factors).map_err(|e| UsageError(e.to_string()))?;
     let csv = design.to_csv(&factors, &common.outputs, common.coded);
-    write_atomic(&common.output, csv.as_bytes(), common.force)?;
     let mut prov = Provenance::for_this_run()
         .unit(
             "factors",
@@ -178,9 +176,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for f in &factors {
         prov = prov.setting(&format!("bounds.{}", f.name), format!("{}:{}", f.low, f.high));
     }
-    let side = sidecar(&common.output);
-    write_atomic(&side, prov.to_json().as_bytes(), common.force)
-        .with_context(|| "writing the provenance sidecar")?;
+    let side = exodyn_report::write_with_sidecar(&common.output, csv, &prov, common.force)?;
     let mut text =
         format!("{}: {} runs, {} factors\n", design.description, design.len(), factors.len());
     if design.points.iter().flatten().any(|z| z.abs() > 1.0 + 1e-12) {
@@ -195,11 +191,4 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 pub fn print_out(text: &str) {
     use std::io::Write;
     let _ = std::io::stdout().write_all(text.as_bytes());
-}
-
-/// `<file>.json` beside an output file.
-pub fn sidecar(path: &std::path::Path) -> PathBuf {
-    let mut s = path.as_os_str().to_os_string();
-    s.push(".json");
-    PathBuf::from(s)
 }

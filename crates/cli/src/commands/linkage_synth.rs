@@ -209,12 +209,7 @@ pub fn run(a: SynthArgs) -> anyhow::Result<()> {
         }
         p
     };
-    let side = PathBuf::from(format!("{}.json", a.output.display()));
-    if side.exists() && !a.force {
-        bail!("{} already exists; pass --force to overwrite it", side.display());
-    }
-    write_atomic(&a.output, csv.as_bytes(), a.force)?;
-    write_atomic(&side, prov.to_json().as_bytes(), a.force)?;
+    exodyn_report::write_with_sidecar(&a.output, csv, &prov, a.force)?;
     if let Some(p) = &a.save_mechanism {
         let spec = seed003_leg(&r.geometry, LegMasses::default())
             .context("the fitted leg does not assemble at crank angle 0")?;

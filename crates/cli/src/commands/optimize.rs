@@ -9,7 +9,7 @@ use exodyn_optim::{
     Goal, Importance, Nsga2Settings, ObjectiveKind, Population, Problem, Variable,
     enumerate_levels, grid_size, nsga2, select_candidates,
 };
-use exodyn_report::{Provenance, write_atomic};
+use exodyn_report::Provenance;
 use exodyn_surrogate::doe::{DesignRegion, fmt_num};
 use exodyn_surrogate::rsm::{ModelFile, SurrogateModel};
 use std::fmt::Write as _;
@@ -564,7 +564,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let study = Study::from_args(&file, &args)?;
     let out = search(&file, &study)?;
     super::doe::print_out(&summary(&file, &study, &out));
-    write_atomic(&args.output, candidates_csv(&file, &out).as_bytes(), args.force)?;
     let mut prov = Provenance::for_this_run()
         .unit("inputs and outputs", "units of the data the surrogates were fitted on")
         .setting("mode", out.mode)
@@ -587,8 +586,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     prov.add_input_bytes(&args.surrogate.display().to_string(), text.as_bytes());
-    let side = super::doe::sidecar(&args.output);
-    write_atomic(&side, prov.to_json().as_bytes(), args.force)?;
+    let side = exodyn_report::write_with_sidecar(
+        &args.output,
+        candidates_csv(&file, &out),
+        &prov,
+        args.force,
+    )?;
     super::doe::print_out(&format!(
         "wrote {} ({} candidates) and {}\n",
         args.output.display(),
