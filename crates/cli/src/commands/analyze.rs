@@ -600,7 +600,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     .with_length("Foot", mean_len(&ankle.1, &toe.1))
                     .and_then(|s| s.with_length("Leg", mean_len(&knee.1, &ankle.1)))
                     .and_then(|s| s.with_length("Thigh", mean_len(&hip, &knee.1)))
-                    .with_context(|| format!("{} leg: segment lengths from the markers", side.name()))?;
+                    .with_context(|| {
+                        format!(
+                            "{} leg: segment lengths from the markers of {}",
+                            side.name(),
+                            args.trial.display()
+                        )
+                    })?;
                 let seg = |name: &str| -> anyhow::Result<PlanarSegment> {
                     let b = subject.scale(BspTable::DempsterWinter, name)?;
                     Ok(PlanarSegment { mass: b.mass, com_fraction: b.com_from_proximal / b.length, inertia: b.inertia_com[0].unwrap_or(0.0) })

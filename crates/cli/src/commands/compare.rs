@@ -93,8 +93,10 @@ fn aligned(
     let has_gaps = xa.iter().chain(&xb).any(|v| !v.is_finite());
     match norm {
         Some(_) if has_gaps => bail!(
-            "column {col:?} has gaps (NaN); a cycle cannot be normalised across them; fill them \
-             first (exodyn convert --fill-gaps N)"
+            "column {col:?} has gaps (NaN) in {} or {}; a cycle cannot be normalised across \
+             them; fill them first (exodyn convert --fill-gaps N)",
+            pa.display(),
+            pb.display()
         ),
         Some(n) => Ok((normalize_cycle(&xa, n)?, normalize_cycle(&xb, n)?)),
         None => {
@@ -109,14 +111,21 @@ fn aligned(
                     .map(|(p, q)| (*p, *q))
                     .unzip();
                 if ka.is_empty() {
-                    bail!("column {col:?} has no sample present in both files");
+                    bail!(
+                        "column {col:?} has no sample present in both {} and {}",
+                        pa.display(),
+                        pb.display()
+                    );
                 }
                 return Ok((ka, kb));
             }
             if has_gaps {
                 bail!(
-                    "column {col:?} has gaps (NaN) and the files' times differ, so B cannot be \
-                     interpolated across them; fill them first (exodyn convert --fill-gaps N)"
+                    "column {col:?} has gaps (NaN) in {} or {} and the files' times differ, so \
+                     B cannot be interpolated across them; fill them first (exodyn convert \
+                     --fill-gaps N)",
+                    pa.display(),
+                    pb.display()
                 );
             }
             // B at A's times inside the overlap.
@@ -126,7 +135,10 @@ fn aligned(
                 (0..a.time.len()).filter(|&i| a.time[i] >= b0 && a.time[i] <= b1).collect();
             if idx.len() < 2 {
                 bail!(
-                    "the files' time ranges do not overlap; use --normalize-cycles to compare shapes"
+                    "the time ranges of {} and {} do not overlap; use --normalize-cycles to \
+                     compare shapes",
+                    pa.display(),
+                    pb.display()
                 );
             }
             let t: Vec<f64> = idx.iter().map(|&i| a.time[i]).collect();

@@ -308,7 +308,10 @@ pub fn run(args: Args) -> Result<()> {
                 meta.as_ref(),
                 source.as_ref().filter(|_| keep_source),
                 &extra,
-            )?
+            )
+            .with_context(|| {
+                format!("converting {} to {}", args.input.display(), args.output.display())
+            })?
         }
         Input::Table(mut table) => {
             if args.markers.is_some() || args.units.is_some() {

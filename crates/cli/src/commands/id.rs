@@ -149,7 +149,21 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         loads_lowpass_hz: args.loads_lowpass_hz,
     };
     let loads = loads_table.as_ref().map(|t| LoadData { forces: &bound, table: t });
-    let r = coordinate_inverse_dynamics(&osim, &model, &coords, loads, &settings)?;
+    let r = coordinate_inverse_dynamics(&osim, &model, &coords, loads, &settings).with_context(
+        || match &args.external_loads {
+            Some(xml) => format!(
+                "inverse dynamics of {} on {} with the loads of {}",
+                model_path.display(),
+                args.coordinates.display(),
+                xml.display()
+            ),
+            None => format!(
+                "inverse dynamics of {} on {}",
+                model_path.display(),
+                args.coordinates.display()
+            ),
+        },
+    )?;
     let elapsed = started.elapsed();
 
     let mut table = Table::new("Inverse Dynamics Generalized Forces", r.labels.clone(), false);

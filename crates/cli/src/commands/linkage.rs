@@ -141,6 +141,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
 }
 
+/// Assembles the mechanism; an error names the mechanism file it came from.
+fn build(input: &Input, spec: &MechanismSpec) -> anyhow::Result<Mechanism> {
+    let m = spec.build();
+    match &input.mechanism {
+        Some(path) => m.with_context(|| format!("mechanism file {}", path.display())),
+        None => Ok(m?),
+    }
+}
+
 /// Loads the mechanism spec named by `input`, with its provenance entry.
 pub fn load_spec(input: &Input, prov: &mut Provenance) -> anyhow::Result<MechanismSpec> {
     let spec = match (&input.mechanism, &input.preset) {
@@ -235,7 +244,7 @@ fn speed_driven(mech: &Mechanism) -> anyhow::Result<()> {
 fn run_simulate(a: SimulateArgs) -> anyhow::Result<()> {
     let mut prov = Provenance::for_this_run();
     let spec = load_spec(&a.input, &mut prov)?;
-    let mech = spec.build()?;
+    let mech = build(&a.input, &spec)?;
     if !(a.dt > 0.0 && a.duration > 0.0 && a.duration / a.dt <= 1e7) {
         return Err(
             UsageError("--dt and --duration must be positive, at most 1e7 steps".into()).into()
@@ -299,7 +308,7 @@ fn run_simulate(a: SimulateArgs) -> anyhow::Result<()> {
 fn run_solve(a: SolveArgs) -> anyhow::Result<()> {
     let mut prov = Provenance::for_this_run();
     let spec = load_spec(&a.input, &mut prov)?;
-    let mech = spec.build()?;
+    let mech = build(&a.input, &spec)?;
     speed_driven(&mech)?;
     let s = sweep(&mech, a.input.steps, false)?;
     let mut text = String::from("crank_angle,time");
@@ -462,7 +471,7 @@ fn run_loads(a: LoadsArgs) -> anyhow::Result<()> {
             UsageError("--body-mass and --height are used only with --mannequin".into()).into()
         );
     }
-    let mech = spec.build()?;
+    let mech = build(&a.input, &spec)?;
     speed_driven(&mech)?;
     let s = sweep(&mech, a.input.steps, true)?;
     let mut text = String::from("crank_angle,time,drive_torque,drive_power");
