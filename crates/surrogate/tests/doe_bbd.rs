@@ -21,3 +21,12 @@ fn counts_and_orthogonality() {
     }
     assert!(box_behnken(2, 1).is_err());
 }
+
+/// A huge centre-point count is an error naming the limit, not an allocation abort.
+#[test]
+fn huge_center_count_is_an_error_not_an_abort() {
+    let max = exodyn_surrogate::doe::MAX_CENTER_POINTS;
+    let e = box_behnken(3, usize::MAX).unwrap_err();
+    assert!(e.to_string().contains("centre points is too many"), "{e}");
+    assert_eq!(box_behnken(3, max).unwrap().len(), 12 + max);
+}

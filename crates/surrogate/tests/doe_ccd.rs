@@ -41,3 +41,15 @@ fn orthogonal_alpha_makes_quadratic_columns_orthogonal() {
     let s: f64 = d.points.iter().map(|p| (p[0] * p[0] - m) * (p[1] * p[1] - m)).sum();
     assert!(s.abs() < 1e-10, "{s}");
 }
+
+/// A huge centre-point count (`exodyn doe ccd --center 4000000000` aborted allocating 96 GB) is
+/// an error naming the limit; the limit itself is accepted.
+#[test]
+fn huge_center_count_is_an_error_not_an_abort() {
+    let max = exodyn_surrogate::doe::MAX_CENTER_POINTS;
+    let e = central_composite(2, CcdKind::Circumscribed, Alpha::Rotatable, None, 4_000_000_000)
+        .unwrap_err();
+    assert!(e.to_string().contains("4000000000 centre points is too many"), "{e}");
+    let d = central_composite(2, CcdKind::Circumscribed, Alpha::Rotatable, None, max).unwrap();
+    assert_eq!(d.len(), 4 + 4 + max);
+}

@@ -13,6 +13,7 @@ pub fn box_behnken(k: usize, n_center: usize) -> Result<Design, DoeError> {
             what: "a Box–Behnken design needs at least 3 factors".into(),
         });
     }
+    super::check_center_points(n_center)?;
     let mut points = Vec::new();
     for i in 0..k {
         for j in (i + 1)..k {

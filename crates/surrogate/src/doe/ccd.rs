@@ -48,6 +48,7 @@ pub fn central_composite(
             what: "a central composite design needs at least 2 factors".into(),
         });
     }
+    super::check_center_points(n_center)?;
     let gens: Vec<String> = match generators {
         Some(g) => g.to_vec(),
         None if k <= 4 => Vec::new(),

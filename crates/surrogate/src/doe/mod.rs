@@ -19,6 +19,23 @@ pub use hull::in_convex_hull;
 pub use lhs::maximin_lhs;
 pub use region::DesignRegion;
 
+/// The most centre points a CCD or Box–Behnken design takes (replicates of the centre beyond a
+/// few dozen add nothing to the fit; this bounds the allocation a mistyped count asks for).
+pub const MAX_CENTER_POINTS: usize = 10_000;
+
+/// Rejects a centre-point count above [`MAX_CENTER_POINTS`].
+fn check_center_points(n_center: usize) -> Result<(), DoeError> {
+    if n_center > MAX_CENTER_POINTS {
+        return Err(DoeError::BadSetting {
+            what: format!(
+                "{n_center} centre points is too many (limit {MAX_CENTER_POINTS}; a few are enough \
+                 to estimate pure error)"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// One factor: a name and its bounds in natural units (coded −1 ↔ `low`, +1 ↔ `high`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Factor {
