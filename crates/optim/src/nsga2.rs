@@ -16,6 +16,10 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
+/// The largest population NSGA-II takes: it bounds the allocation a mistyped size asks for
+/// (pymoo's examples use 40–500; a million members is already hours of evaluations).
+pub const MAX_POP_SIZE: usize = 1_000_000;
+
 /// Settings of an NSGA-II run. The defaults are pymoo 0.6's NSGA2 defaults (SBX η = 15 with
 /// probability 0.9 and per-variable probability ½; polynomial mutation η = 20 with per-variable
 /// probability 1/n) with population 100 and 200 generations.
@@ -64,6 +68,9 @@ impl Nsga2Settings {
         };
         if self.pop_size < 4 {
             return bad("pop_size", self.pop_size as f64, "use at least 4");
+        }
+        if self.pop_size > MAX_POP_SIZE {
+            return bad("pop_size", self.pop_size as f64, "use at most 1000000 (MAX_POP_SIZE)");
         }
         let prob = |p: f64| (0.0..=1.0).contains(&p);
         if !prob(self.crossover_probability) {

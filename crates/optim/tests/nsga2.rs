@@ -63,3 +63,16 @@ fn bad_settings_are_errors() {
     let s = Nsga2Settings { crossover_probability: 1.5, ..Default::default() };
     assert!(nsga2(&Zdt1::new(5), &s).is_err());
 }
+
+/// A huge population (`exodyn linkage synth --population 4000000000` aborted allocating 480 GB)
+/// is a BadSetting error before anything is allocated.
+#[test]
+fn huge_population_is_an_error_not_an_abort() {
+    let s = Nsga2Settings { pop_size: 4_000_000_000, generations: 1, ..Default::default() };
+    match nsga2(&Zdt1::new(5), &s) {
+        Err(OptimError::BadSetting { name, value, .. }) => {
+            assert_eq!((name, value.as_str()), ("pop_size", "4000000000"));
+        }
+        other => panic!("expected BadSetting, got {other:?}"),
+    }
+}
