@@ -12,6 +12,10 @@ use rand_chacha::ChaCha8Rng;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Runs made by the sweeps of this process (printed with each test's result).
+static RUNS: AtomicUsize = AtomicUsize::new(0);
 
 const EXAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
 
@@ -110,6 +114,7 @@ fn table_variants(src: &str) -> Vec<Variant> {
     let tcol = if lines[..first].iter().any(|l| l.starts_with("Frame#")) { 1 } else { 0 };
     let bytes = src.as_bytes();
     let mut v: Vec<Variant> = vec![
+        ("valid".into(), src.as_bytes().to_vec()),
         ("empty".into(), Vec::new()),
         ("garbage".into(), garbage(1, 600)),
         ("only-header".into(), bytes[..header_bytes].to_vec()),
@@ -230,8 +235,11 @@ fn table_variants(src: &str) -> Vec<Variant> {
 
 /// Damaged variants of a C3D file: truncations, header words, parameter records, byte flips.
 fn c3d_variants(src: &[u8]) -> Vec<Variant> {
-    let mut v: Vec<Variant> =
-        vec![("empty".into(), Vec::new()), ("garbage".into(), garbage(2, 2048))];
+    let mut v: Vec<Variant> = vec![
+        ("valid".into(), src.to_vec()),
+        ("empty".into(), Vec::new()),
+        ("garbage".into(), garbage(2, 2048)),
+    ];
     let param_start = 512 * (src[0].max(1) as usize - 1);
     for cut in [1, 100, 511, 512, param_start + 40, param_start + 700, src.len() / 2, src.len() - 3]
     {
@@ -286,8 +294,11 @@ fn c3d_variants(src: &[u8]) -> Vec<Variant> {
 
 /// Text edits: (name, from, to) applied to the first match, plus truncations and empty.
 fn text_variants(src: &str, edits: &[(&str, &str, &str)]) -> Vec<Variant> {
-    let mut v: Vec<Variant> =
-        vec![("empty".into(), Vec::new()), ("garbage".into(), garbage(4, 300))];
+    let mut v: Vec<Variant> = vec![
+        ("valid".into(), src.as_bytes().to_vec()),
+        ("empty".into(), Vec::new()),
+        ("garbage".into(), garbage(4, 300)),
+    ];
     for cut in [1, src.len() / 3, src.len() / 2, src.len() * 9 / 10] {
         let mut c = cut.min(src.len());
         while !src.is_char_boundary(c) {
@@ -377,6 +388,7 @@ fn sweep(
             cmd.current_dir(c);
         }
         let r = cmd.output().unwrap();
+        RUNS.fetch_add(1, Ordering::Relaxed);
         let err = String::from_utf8_lossy(&r.stderr);
         // Rejected data (exit 1) names the damaged file, or, for an error across files (a model
         // marker missing from the trial), another input file of the run.
@@ -384,6 +396,8 @@ fn sweep(
             .chain(argv.iter().map(PathBuf::from).filter(|p| p.is_file()))
             .any(|p| err.contains(p.file_name().unwrap().to_str().unwrap()));
         let fail = match r.status.code() {
+            // The undamaged file must run, or the sweep would test only the argument parser.
+            c if name == "valid" && c != Some(0) => Some(format!("valid input exits {c:?}")),
             Some(0) => None,
             Some(1 | 2) if err.contains("panicked") => Some("panicked".to_string()),
             Some(1) if !names_input => Some("error names no input file".into()),
@@ -404,6 +418,7 @@ fn read(p: &Path) -> String {
 }
 
 fn check(bad: Vec<String>) {
+    eprintln!("{} runs so far", RUNS.load(Ordering::Relaxed));
     assert!(bad.is_empty(), "{} failing runs:\n{}", bad.len(), bad.join("\n"));
 }
 
@@ -466,13 +481,19 @@ fn motion_files_never_panic() {
         None,
     ));
     bad.extend(sweep("gait-trc", "trc", &walk, &["gait", "{}", "-o", "{out}.csv"], None));
-    bad.extend(sweep(
-        "gait-c3d",
-        "c3d",
-        &c3d,
-        &["gait", "{}", "--events", "zeni", "-o", "{out}.json"],
-        None,
-    ));
+    // A walking trial in C3D (the demo's stance trial has no heel markers for gait events).
+    if let Some(walk1) =
+        exodyn_testdata::require("c3d-org-samples/sample_00/Motion Analysis Corporation/Walk1.c3d")
+    {
+        let w1 = c3d_variants(&std::fs::read(walk1).unwrap());
+        bad.extend(sweep(
+            "gait-c3d",
+            "c3d",
+            &w1,
+            &["gait", "{}", "--events", "zeni", "-o", "{out}.json"],
+            None,
+        ));
+    }
     bad.extend(sweep(
         "analyze-trc",
         "trc",
@@ -612,20 +633,14 @@ fn model_files_never_panic() {
         ],
         None,
     ));
-    bad.extend(sweep(
-        "ik-osim",
-        "osim",
-        &osim_v,
-        &["ik", w, "--model", "{}", "-o", "{out}.mot"],
-        None,
-    ));
-    bad.extend(sweep(
-        "analyze-toml",
-        "toml",
-        &toml_v,
-        &["analyze", w, "--model", "{}", "--mass", "70", "--height", "1.75", "-o", "{out}"],
-        None,
-    ));
+    // States of knee_custom's two coordinates for dyn.
+    let states = tmp("knee-states").join("knee.csv");
+    std::fs::write(
+        &states,
+        "time,q:hip_flexion,q:knee_angle,v:hip_flexion,v:knee_angle,a:hip_flexion,a:knee_angle\n\
+         0,0.1,0.2,0,0,0,0\n0.01,0.11,0.21,1,1,0,0\n0.02,0.12,0.22,1,1,0,0\n",
+    )
+    .unwrap();
     bad.extend(sweep(
         "dyn-toml",
         "toml",
@@ -636,7 +651,7 @@ fn model_files_never_panic() {
             "--model",
             "{}",
             "--input",
-            &format!("{EXAMPLES}/swing_states.csv"),
+            states.to_str().unwrap(),
             "--output",
             "{out}.csv",
         ],
@@ -650,6 +665,27 @@ fn model_files_never_panic() {
         "toml",
         &scaled_v,
         &["ik", w, "--model", "{}", "-o", "{out}.mot"],
+        None,
+    ));
+    let grf = d.join("synthetic_walk_grf.mot");
+    bad.extend(sweep(
+        "analyze-toml",
+        "toml",
+        &scaled_v,
+        &[
+            "analyze",
+            w,
+            "--grf",
+            grf.to_str().unwrap(),
+            "--model",
+            "{}",
+            "--mass",
+            "70",
+            "--height",
+            "1.75",
+            "-o",
+            "{out}",
+        ],
         None,
     ));
     // OpenSim's gait2354: external loads XML and the spline functions of its knee.
@@ -710,22 +746,32 @@ fn model_files_never_panic() {
             None,
         ));
         let big = read(&osim);
-        let gait_v: Vec<Variant> = [
-            ("spline-short-y", "<y>", "<y>1 "),
-            ("spline-nan", "<x>", "<x>NaN "),
-            ("unknown-function", "<SimmSpline", "<FourierSeries"),
-            ("linear-one-coef", "<coefficients>", "<coefficients>1 2 3 "),
-        ]
-        .iter()
-        .filter(|(_, f, _)| big.contains(f))
-        .map(|(n, f, t)| (n.to_string(), big.replacen(f, t, 1).into_bytes()))
-        .collect();
+        let mut gait_v: Vec<Variant> = vec![("valid".into(), big.clone().into_bytes())];
+        gait_v.extend(
+            [
+                ("spline-short-y", "<y>", "<y>1 "),
+                ("spline-nan", "<x>", "<x>NaN "),
+                ("unknown-function", "<SimmSpline", "<FourierSeries"),
+                ("linear-one-coef", "<coefficients>", "<coefficients>1 2 3 "),
+            ]
+            .iter()
+            .filter(|(_, f, _)| big.contains(f))
+            .map(|(n, f, t)| (n.to_string(), big.replacen(f, t, 1).into_bytes())),
+        );
         bad.extend(sweep("model-gait2354", "osim", &gait_v, &["model", "show", "{}"], None));
         bad.extend(sweep(
             "id-gait2354",
             "osim",
             &gait_v,
             &["id", "--model", "{}", "--coordinates", i, "-o", "{out}.sto"],
+            None,
+        ));
+        let trial = data.join("subject01_walk1.trc");
+        bad.extend(sweep(
+            "ik-gait2354",
+            "osim",
+            &gait_v,
+            &["ik", trial.to_str().unwrap(), "--model", "{}", "-o", "{out}.mot"],
             None,
         ));
         let _ = std::fs::remove_dir_all(&dir);
@@ -1131,6 +1177,145 @@ fn linkage_report_scale_never_panic() {
             ],
             None,
         ));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    check(bad);
+}
+
+/// Huge or non-finite numbers in the arguments: an error (exit 1 or 2), never an abort
+/// allocating what the count asks for (`doe ccd --center 4000000000` and `linkage synth
+/// --population 4000000000` aborted with "memory allocation of … bytes failed", exit 134).
+#[test]
+fn huge_arguments_never_abort() {
+    let d = demo();
+    let ex = Path::new(EXAMPLES);
+    let dir = tmp("args");
+    let o = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let walk = d.join("synthetic_walk.trc").to_str().unwrap().to_string();
+    let grf = d.join("synthetic_walk_grf.mot").to_str().unwrap().to_string();
+    let swing = ex.join("swing_states.csv").to_str().unwrap().to_string();
+    let design = ex.join("seed003/design_points.csv").to_str().unwrap().to_string();
+    let rsm = o("rsm.json");
+    let r = exodyn()
+        .args(["rsm", "fit", "--data", &design, "--inputs", "P1,P5", "--outputs", "P9"])
+        .args(["--model", "linear", "-o", &rsm])
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(0), "{}", String::from_utf8_lossy(&r.stderr));
+    let huge = "4000000000";
+    let runs: Vec<Vec<String>> = [
+        vec!["doe", "ccd", "--center", huge, "--bounds", "A=0:1", "--bounds", "B=0:1"],
+        vec![
+            "doe", "bbd", "--center", huge, "--bounds", "A=0:1", "--bounds", "B=0:1", "--bounds",
+            "C=0:1",
+        ],
+        vec!["doe", "lhs", "--runs", huge, "--bounds", "A=0:1"],
+        vec!["doe", "ccd", "--alpha", "nan", "--bounds", "A=0:1", "--bounds", "B=0:1"],
+        vec!["doe", "factorial", "--bounds", "A=1:0", "--bounds", "B=0:nan"],
+        vec![
+            "optimize",
+            "--surrogate",
+            &rsm,
+            "--minimize",
+            "P9",
+            "--bounds",
+            "P1=27:33",
+            "--bounds",
+            "P5=4.5:5.5",
+            "--pop",
+            huge,
+            "--generations",
+            "1",
+        ],
+        vec![
+            "optimize",
+            "--surrogate",
+            &rsm,
+            "--minimize",
+            "P9",
+            "--bounds",
+            "P1=27:33",
+            "--bounds",
+            "P5=4.5:5.5",
+            "--candidates",
+            huge,
+        ],
+        vec!["linkage", "solve", "--preset", "seed003-leg", "--steps", huge],
+        vec![
+            "linkage",
+            "simulate",
+            "--preset",
+            "seed003-leg",
+            "--torque",
+            "0.5",
+            "--duration",
+            "1e308",
+        ],
+        vec![
+            "linkage",
+            "simulate",
+            "--preset",
+            "seed003-leg",
+            "--torque",
+            "nan",
+            "--duration",
+            "0.1",
+        ],
+        vec!["convert", &walk, "--filter-hz", "1e-300"],
+        vec!["convert", &walk, "--fill-gaps", huge],
+        vec!["compare", &grf, &grf, "--normalize-cycles", huge],
+        vec!["analyze", &walk, "--grf", &grf, "--mass", "inf", "--height", "1.75"],
+        vec![
+            "analyze",
+            &walk,
+            "--grf",
+            &grf,
+            "--mass",
+            "70",
+            "--height",
+            "1.75",
+            "--lowpass-hz",
+            "1e308",
+        ],
+        vec!["dyn", "rnea", "--model", "sample:seven_segment_swing", "--input", &swing],
+    ]
+    .iter()
+    .map(|a| a.iter().map(|s| s.to_string()).collect())
+    .collect();
+    let mut bad = Vec::new();
+    let targets = exodyn_testdata::require("winter/csv/A2.Filtered_Marker_Kinematics.csv");
+    let synth: Vec<Vec<String>> = targets
+        .iter()
+        .map(|t| {
+            [
+                "linkage",
+                "synth",
+                "--target",
+                t.to_str().unwrap(),
+                "--scale",
+                "0.35",
+                "--generations",
+                "1",
+                "--population",
+                huge,
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+        })
+        .collect();
+    for (k, args) in runs.iter().chain(&synth).enumerate() {
+        let out = o(&format!("out{k}.csv"));
+        let r = exodyn().args(args).args(["-o", &out]).output().unwrap();
+        let err = String::from_utf8_lossy(&r.stderr);
+        if !matches!(r.status.code(), Some(0..=2)) || err.contains("panicked") {
+            bad.push(format!(
+                "exodyn {}: exit {:?} {}",
+                args.join(" "),
+                r.status.code(),
+                err.lines().next().unwrap_or("")
+            ));
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
     check(bad);
