@@ -65,6 +65,45 @@ pub enum SignalError {
         /// 0-based index of the first sample not after its predecessor.
         index: usize,
     },
+    /// Resampling uneven times at their smallest step would make far more samples than the
+    /// signal has (one tiny step, or one time far from the others).
+    #[error(
+        "{what}: the smallest time step {dt_min} s over {span} s would resample {samples} samples \
+         into more than {limit}; check the time column for a wrong or nearly repeated time"
+    )]
+    TooUneven {
+        /// The operation.
+        what: &'static str,
+        /// Smallest step [s].
+        dt_min: f64,
+        /// First to last time [s].
+        span: f64,
+        /// Samples of the signal.
+        samples: usize,
+        /// Most samples the resampled signal may have.
+        limit: usize,
+    },
+}
+
+/// At most this many times the samples of a signal when uneven times are resampled at their
+/// smallest step (OpenSim's `Storage::resample`); bounds the allocation a bad time asks for.
+pub const MAX_RESAMPLE_FACTOR: usize = 100;
+
+/// Samples on the grid `t₀, t₀ + dt_min, …` up to `span` (`floor(span/dt_min + slack) + 1`),
+/// or [`SignalError::TooUneven`] if more than [`MAX_RESAMPLE_FACTOR`]·`samples` + 1000.
+pub fn resample_count(
+    what: &'static str,
+    span: f64,
+    dt_min: f64,
+    samples: usize,
+    slack: f64,
+) -> Result<usize> {
+    let limit = MAX_RESAMPLE_FACTOR.saturating_mul(samples).saturating_add(1000);
+    let steps = span / dt_min + slack;
+    if !(steps.is_finite() && steps >= 0.0 && steps < limit as f64) {
+        return Err(SignalError::TooUneven { what, dt_min, span, samples, limit });
+    }
+    Ok(steps.floor() as usize + 1)
 }
 
 /// Result alias of this crate.

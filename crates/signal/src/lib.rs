@@ -26,7 +26,7 @@ pub use butterworth::{BandType, Biquad, Sos, butterworth};
 pub use cubic_spline::{CubicSpline, EndCondition};
 pub use cycles::{CyclePeaks, DEFAULT_CYCLE_POINTS, cycle_period_from_peaks, normalize_cycle};
 pub use derivative::{central_difference, second_difference};
-pub use error::{Result, SignalError};
+pub use error::{MAX_RESAMPLE_FACTOR, Result, SignalError, resample_count};
 pub use filtfilt::{ZeroLag, double_pass_correction, filtfilt};
 pub use gap_fill::{DEFAULT_MAX_GAP, Gap, GapReport, fill_gaps};
 pub use gcv_spline::{GcvBasis, GcvSpline, SplineWeights};

@@ -147,7 +147,13 @@ pub fn opensim_storage_lowpass(
     let dt_avg = (t[m - 1] - t[0]) / (m - 1) as f64;
     if dt_avg - dt_min > f64::EPSILON {
         let spline = crate::smoothing_spline::SmoothingSpline::interpolate(&t, &y, 3)?;
-        let count = (1.0 + (t[m - 1] - t[0]) / dt_min).floor() as usize;
+        let count = crate::error::resample_count(
+            "OpenSim IIR filter (uneven times)",
+            t[m - 1] - t[0],
+            dt_min,
+            m,
+            0.0,
+        )?;
         let t0 = t[0];
         let tn: Vec<f64> = (0..count).map(|i| t0 + i as f64 * dt_min).collect();
         y = tn.iter().map(|&ti| spline.eval(ti, 0)).collect();
@@ -174,6 +180,22 @@ pub fn opensim_padded_times(t0: f64, dt: f64, n: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A time far from the others (it asked for ~2e9 resampled samples, 16 GB, and aborted the
+    /// process) is a TooUneven error; a repeated time is NotIncreasing.
+    #[test]
+    fn far_time_is_an_error_not_an_allocation_overflow() {
+        let mut t: Vec<f64> = (0..50).map(|i| i as f64 * 0.01).collect();
+        let x: Vec<f64> = t.iter().map(|v| v.sin()).collect();
+        t[49] = 1e7;
+        let e = opensim_storage_lowpass(&t, &x, 6.0).unwrap_err();
+        assert!(matches!(e, SignalError::TooUneven { samples: 100, .. }), "{e}");
+        t[49] = t[48];
+        assert!(matches!(
+            opensim_storage_lowpass(&t, &x, 6.0),
+            Err(SignalError::NotIncreasing { index: 49, .. })
+        ));
+    }
 
     #[test]
     fn coefficients_have_unit_dc_gain_and_minus_6db_double_pass() {
