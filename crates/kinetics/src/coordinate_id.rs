@@ -436,8 +436,15 @@ fn opensim_kinematics(
         let dtmin = grid.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
         let avg = (grid[m - 1] - grid[0]) / (m - 1) as f64;
         if avg - dtmin > f64::EPSILON * avg {
-            let steps = ((grid[m - 1] - grid[0]) / dtmin + 1e-9).floor() as usize;
-            let new_grid: Vec<f64> = (0..=steps).map(|i| grid[0] + i as f64 * dtmin).collect();
+            let count = exodyn_signal::resample_count(
+                "coordinates (uneven times)",
+                grid[m - 1] - grid[0],
+                dtmin,
+                m,
+                1e-9,
+            )
+            .map_err(sig("coordinate time stamps"))?;
+            let new_grid: Vec<f64> = (0..count).map(|i| grid[0] + i as f64 * dtmin).collect();
             for d in data.iter_mut().flatten() {
                 *d = new_grid.iter().map(|&t| linear_at(&grid, d, t)).collect();
             }

@@ -138,3 +138,29 @@ fn too_few_frames_and_empty_window_are_errors() {
         Err(CoordinateIdError::Signal { .. })
     ));
 }
+
+/// One time far from the others (last time 1e20 s; `exodyn id --opensim-compat --lowpass-hz 6`
+/// panicked with "capacity overflow" resampling at the smallest step) is a Signal error naming
+/// the coordinates' time stamps, as is a repeated time.
+#[test]
+fn far_or_repeated_time_is_an_error_not_a_panic() {
+    let m = pendulum();
+    let model = m.spec.compile().unwrap();
+    let s = CoordinateIdSettings {
+        lowpass_hz: Some(6.0),
+        mode: DerivativeMode::OpenSimCompat,
+        ..Default::default()
+    };
+    let coords = trajectory(100.0, 1.0, false);
+    for (k, t) in [(coords.time.len() - 1, 1e20), (coords.time.len() - 1, 4294967296.0)] {
+        let mut far = coords.clone();
+        far.time[k] = t;
+        let e = coordinate_inverse_dynamics(&m, &model, &far, None, &s).unwrap_err();
+        assert!(e.to_string().contains("coordinate time stamps"), "{e}");
+        assert!(e.to_string().contains("would resample"), "{e}");
+    }
+    // A slightly uneven grid (one step 1 % short) still resamples and runs.
+    let mut uneven = coords.clone();
+    uneven.time[50] -= 0.0001;
+    assert!(coordinate_inverse_dynamics(&m, &model, &uneven, None, &s).is_ok());
+}
