@@ -206,6 +206,12 @@ fn table_variants(src: &str) -> Vec<Variant> {
             })
         }),
     ));
+    // One time far after the others (a resampling at the smallest step would need 1e22 rows).
+    let last = *rows.last().unwrap();
+    v.push((
+        "far-time".into(),
+        edit(&|i, l| Some(if i == last { set_field(l, tcol, "1e20") } else { l.into() })),
+    ));
     let t3 = fields(lines[r3])[tcol].to_string();
     let t4 = fields(lines[r4])[tcol].to_string();
     v.push((
@@ -764,6 +770,28 @@ fn model_files_never_panic() {
             "osim",
             &gait_v,
             &["id", "--model", "{}", "--coordinates", i, "-o", "{out}.sto"],
+            None,
+        ));
+        // OpenSim's derivative mode (padding, IIR filter, resampling of uneven times).
+        let ik_v = table_variants(&read(&ik));
+        bad.extend(sweep(
+            "id-compat",
+            "mot",
+            &ik_v,
+            &[
+                "id",
+                "--model",
+                o,
+                "--coordinates",
+                "{}",
+                "--external-loads",
+                xml.to_str().unwrap(),
+                "--opensim-compat",
+                "--lowpass-hz",
+                "6",
+                "-o",
+                "{out}.sto",
+            ],
             None,
         ));
         let trial = data.join("subject01_walk1.trc");
