@@ -119,7 +119,12 @@ fn doe_ccd_reproduces_the_seed003_design_and_writes_provenance() {
         "-o",
         dir.join("y.csv").to_str().unwrap(),
     ]);
-    assert_eq!(bad.status.code(), Some(1));
+    // a design refuses only command-line values (generators, centre points): usage, exit 2
+    assert_eq!(bad.status.code(), Some(2));
+    let huge = with_bounds(vec!["doe", "ccd", "--center", "4000000000", "-o", "z.csv"]);
+    let bad = run(&huge);
+    assert_eq!(bad.status.code(), Some(2), "{}", String::from_utf8_lossy(&bad.stderr));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("centre points"));
 }
 
 #[test]

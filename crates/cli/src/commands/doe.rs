@@ -111,6 +111,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let factors: Vec<Factor> =
         common.bounds.iter().map(|b| parse_bound(b)).collect::<Result<_, _>>()?;
     exodyn_surrogate::doe::validate_factors(&factors).map_err(|e| UsageError(e.to_string()))?;
+    // the designs see only command-line values: what they refuse is a usage error (exit 2)
+    let usage = |e: exodyn_surrogate::doe::DoeError| UsageError(e.to_string());
     let (common, design, settings): (Common, Design, Vec<(&str, String)>) = match args.design {
         DesignArgs::Ccd { common, kind, alpha, generators, center } => {
             let k = common.bounds.len();
@@ -135,7 +137,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     ))
                 })?),
             };
-            let d = doe::central_composite(k, kind_v, alpha_v, generators.as_deref(), center)?;
+            let d = doe::central_composite(k, kind_v, alpha_v, generators.as_deref(), center)
+                .map_err(usage)?;
             (
                 common,
                 d,
@@ -143,15 +146,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             )
         }
         DesignArgs::Bbd { common, center } => {
-            let d = doe::box_behnken(common.bounds.len(), center)?;
+            let d = doe::box_behnken(common.bounds.len(), center).map_err(usage)?;
             (common, d, vec![("center_points", center.to_string())])
         }
         DesignArgs::Factorial { common, generators } => {
-            let d = doe::fractional_factorial(common.bounds.len(), &generators)?;
+            let d = doe::fractional_factorial(common.bounds.len(), &generators).map_err(usage)?;
             (common, d, vec![("generators", generators.join(" "))])
         }
         DesignArgs::Lhs { common, runs, seed, iterations } => {
-            let d = doe::maximin_lhs(runs, common.bounds.len(), seed, iterations)?;
+            let d = doe::maximin_lhs(runs, common.bounds.len(), seed, iterations).map_err(usage)?;
             (common, d, vec![("seed", seed.to_string()), ("iterations", iterations.to_string())])
         }
     };
