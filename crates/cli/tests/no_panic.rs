@@ -1344,6 +1344,13 @@ fn huge_arguments_never_abort() {
                 err.lines().next().unwrap_or("")
             ));
         }
+        // a count above a design's or NSGA-II's limit is a bad argument: usage, exit 2
+        let limited = ["--center", "--pop", "--population"];
+        if args.windows(2).any(|w| limited.contains(&w[0].as_str()) && w[1] == huge)
+            && r.status.code() != Some(2)
+        {
+            bad.push(format!("exodyn {}: exit {:?}, not 2", args.join(" "), r.status.code()));
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
     check(bad);

@@ -143,8 +143,13 @@ pub fn run(a: SynthArgs) -> anyhow::Result<()> {
     if !(a.bounds > 0.0 && a.bounds < 0.9) {
         return Err(UsageError("--bounds must be in (0, 0.9)".into()).into());
     }
-    if a.population < 4 || a.steps < 8 || a.steps > 100_000 {
-        return Err(UsageError("--population ≥ 4 and --steps in 8…100000".into()).into());
+    let populations = 4..=exodyn_optim::nsga2::MAX_POP_SIZE;
+    if !populations.contains(&a.population) || a.steps < 8 || a.steps > 100_000 {
+        return Err(UsageError(format!(
+            "--population in 4…{} and --steps in 8…100000",
+            exodyn_optim::nsga2::MAX_POP_SIZE
+        ))
+        .into());
     }
     let raw = read_target(&a.target)?;
     let reach = raw.iter().fold(0.0_f64, |m, p| m.max(p.norm()));

@@ -263,8 +263,12 @@ impl Study {
             .map(|c| parse_constraint(file, c))
             .collect::<Result<Vec<_>, _>>()?;
         let variables = variables(file, &a.bounds, &a.levels)?;
-        if a.pop < 4 {
-            return Err(UsageError(format!("--pop {}: use a population of at least 4", a.pop)));
+        if !(4..=exodyn_optim::nsga2::MAX_POP_SIZE).contains(&a.pop) {
+            return Err(UsageError(format!(
+                "--pop {}: use a population of 4 to {}",
+                a.pop,
+                exodyn_optim::nsga2::MAX_POP_SIZE
+            )));
         }
         if !(a.interval > 0.0 && a.interval < 1.0) {
             return Err(UsageError(format!(
