@@ -27,7 +27,7 @@ use exodyn_gait::trial_analysis::{GaitOptions, GaitReport, marker_trajectory};
 use exodyn_kinetics::configuration_rates::configuration_rates;
 use exodyn_kinetics::ik_tasks::IkSetup;
 use exodyn_kinetics::model_dynamics::{ExternalLoad, ModelInverseDynamics};
-use exodyn_kinetics::osim_ik::{OsimIk, opensim_options};
+use exodyn_kinetics::osim_ik::opensim_options;
 use exodyn_model::osim::{MotionType, OsimCoordinate, OsimModel};
 use exodyn_model::{JointModel, Model, SegmentId};
 use exodyn_report::{OutputSet, Provenance};
@@ -35,6 +35,7 @@ use nalgebra::Vector3;
 
 use super::analyze::{Args, Column, PlateGrf, Quantity, foot_loads, write_outputs, write_sto_file};
 use super::analyze_3d::lab_to_model;
+use super::osim_input::bind_osim_ik;
 use super::toml_input::{TomlModel, read_toml_model};
 
 /// Foot segment pairs (left, right) tried in order when `--feet` is not given.
@@ -244,18 +245,7 @@ pub(super) fn run(
 
     // 1. IK: OpenSim's problem on the filtered markers, every frame of the trial.
     let mut problem =
-        OsimIk::new(&osim, &model, setup.as_ref(), &|m| labels.iter().any(|l| l == m))
-            .with_context(|| {
-                format!("binding {} to {}", model_path.display(), args.trial.display())
-            })?;
-    if problem.markers.len() < 3 {
-        anyhow::bail!(
-            "{}: only {} of the model's tracked markers are in the trial (hint: check the marker names of {} and of the IK setup against the trial's labels)",
-            args.trial.display(),
-            problem.markers.len(),
-            model_path.display()
-        );
-    }
+        bind_osim_ik(&osim, &model, setup.as_ref(), &labels, model_path, &args.trial)?;
     let coordinates = match (
         setup.as_ref().and_then(|s| s.coordinate_file.as_ref()),
         problem.from_file.is_empty(),

@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use exodyn_kinetics::ik::{IkOptions, MarkerIk};
 use exodyn_kinetics::ik_tasks::IkSetup;
-use exodyn_kinetics::osim_ik::{OsimIk, marker_column, opensim_options};
+use exodyn_kinetics::osim_ik::opensim_options;
 use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
 use exodyn_model::osim::MotionType;
 use exodyn_model::{JointModel, Model};
@@ -29,7 +29,7 @@ use exodyn_report::{OutputSet, Provenance, write_atomic};
 use nalgebra::Vector3;
 
 use super::analyze_3d::initial_pelvis;
-use super::osim_input::read_model_beside;
+use super::osim_input::{bind_osim_ik, read_model_beside};
 use super::toml_input::{is_toml, read_toml_model};
 use crate::commands::gait::read_any_trial;
 use crate::exit::UsageError;
@@ -340,17 +340,7 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
     }
     let labels = trial.markers.labels.clone();
     let mut problem =
-        OsimIk::new(&osim, &model, setup.as_ref(), &|n| marker_column(&labels, n).is_some())
-            .with_context(|| {
-                format!("binding {} to {}", model_path.display(), args.trial.display())
-            })?;
-    if problem.markers.len() < 3 {
-        anyhow::bail!(
-            "{}: only {} of the tracked markers are in the trial (hint: check the marker names of the model and the setup against the trial's labels)",
-            args.trial.display(),
-            problem.markers.len()
-        );
-    }
+        bind_osim_ik(&osim, &model, setup.as_ref(), &labels, &model_path, &args.trial)?;
     let coordinates_file =
         args.coordinates.clone().or_else(|| setup.as_ref().and_then(|s| s.coordinate_file.clone()));
     let coordinates = match (&coordinates_file, problem.from_file.is_empty()) {

@@ -5,6 +5,8 @@
 use std::path::Path;
 
 use anyhow::Context;
+use exodyn_kinetics::ik_tasks::IkSetup;
+use exodyn_kinetics::osim_ik::{OsimIk, marker_column};
 use exodyn_model::Model;
 use exodyn_model::osim::OsimModel;
 
@@ -40,4 +42,28 @@ pub fn read_model_beside<T>(
     });
     let (osim, model) = model?;
     Ok(((osim, model, (shown, digest)), rest?))
+}
+
+/// OpenSim's IK problem on `model` for a trial with marker `labels` (exact names, or after a
+/// `Subject:` prefix, as the solver matches them); refused when fewer than 3 of the tracked
+/// markers are in the trial (the pose is not determined).
+pub fn bind_osim_ik(
+    osim: &OsimModel,
+    model: &Model,
+    setup: Option<&IkSetup>,
+    labels: &[String],
+    model_path: &Path,
+    trial_path: &Path,
+) -> anyhow::Result<OsimIk> {
+    let problem = OsimIk::new(osim, model, setup, &|n| marker_column(labels, n).is_some())
+        .with_context(|| format!("binding {} to {}", model_path.display(), trial_path.display()))?;
+    if problem.markers.len() < 3 {
+        anyhow::bail!(
+            "{}: only {} of the model's tracked markers are in the trial (hint: check the marker names of {} and of the IK setup against the trial's labels)",
+            trial_path.display(),
+            problem.markers.len(),
+            model_path.display()
+        );
+    }
+    Ok(problem)
 }
