@@ -5,91 +5,67 @@
 //! with its IK setup.
 //!
 //! The fixture `tests/fixtures/analyze_identity.sha256` holds the SHA-256 of every output file
-//! and of the run's stdout and stderr, captured with the CLI as it was before the move (commit
-//! "cli: fixture of analyze's output hashes before the move"). Before hashing, a text is
-//! normalised in exactly three ways, and nothing else is changed:
-//! - lines holding the command line (`command_line` in STO headers and JSON, `command line` in
-//!   report.html) are dropped: the binary's path is in it;
-//! - the test's output folder is replaced by `<OUT>` (stdout and report.html name it);
-//! - the shared data folder is replaced by `<DATA>` (provenance names the inputs).
+//! and of each run's stdout and stderr, as the CLI binary built before the move (at commit
+//! 256d070, the parent of the move) wrote them when run by this test
+//! (`EXODYN_IDENTITY_BIN=/path/to/that/exodyn EXODYN_WRITE_ANALYZE_HASHES=1 cargo test -p
+//! exodyn-cli --test analyze_identity`). Nothing is normalised or left out: every run's command
+//! line is made the same bytes wherever the repository and the data are, so that the outputs
+//! (whose provenance holds the command line, input paths and digests of files that hold them)
+//! are too. The binary is copied into a fixed working folder and run there as `./exodyn`, the
+//! shared data are reached through a symbolic link `data` in that folder, outputs go to
+//! `out/CASE`, and every path on the command line is relative.
 //!
-//! A deliberate change of analyze's outputs regenerates the fixture:
+//! A deliberate change of analyze's outputs regenerates the fixture with
 //! `EXODYN_WRITE_ANALYZE_HASHES=1 cargo test -p exodyn-cli --test analyze_identity`, and the
 //! commit says why the bytes changed.
+#![cfg(unix)]
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("exodyn-identity-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// The working folder: `exodyn` (the binary under test), `data` (→ the shared data), `out/`.
+fn workdir(data: &Path) -> PathBuf {
+    let w = Path::new(env!("CARGO_TARGET_TMPDIR")).join("analyze-identity");
+    let _ = std::fs::remove_dir_all(&w);
+    std::fs::create_dir_all(w.join("out")).unwrap();
+    let bin = std::env::var_os("EXODYN_IDENTITY_BIN")
+        .map_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_exodyn")), PathBuf::from);
+    std::fs::copy(&bin, w.join("exodyn")).unwrap();
+    std::os::unix::fs::symlink(data, w.join("data")).unwrap();
+    w
 }
 
-/// The text with the command-line lines dropped and each `(folder, name)` of `subs` replaced.
-fn normalise(text: &str, subs: &[(String, &str)]) -> String {
-    let mut s = String::with_capacity(text.len());
-    for line in text.split_inclusive('\n') {
-        if line.contains("command_line") || line.contains("command line") {
-            continue;
-        }
-        let mut line = line.to_string();
-        for (from, to) in subs {
-            line = line.replace(from.as_str(), to);
-        }
-        s.push_str(&line);
-    }
-    s
-}
-
-/// Runs `exodyn analyze` with `args` into a fresh folder; the hashes of its files (sorted by
-/// name), stdout and stderr, as `case/name sha256` lines. Also returns the folder.
-/// `subs`: further `(folder, name)` replacements beside `<OUT>` and `<DATA>`.
-fn run_case(
-    case: &str,
-    args: &[&std::ffi::OsStr],
-    data: &Path,
-    subs: &[(String, &str)],
-) -> (String, PathBuf) {
-    let out = tmp(case);
-    let r = Command::new(env!("CARGO_BIN_EXE_exodyn"))
+/// Runs `./exodyn analyze ARGS -o out/CASE` in `w`: `case/name sha256` lines of its files
+/// (sorted by name), stdout and stderr.
+fn run_case(w: &Path, case: &str, args: &[&str]) -> String {
+    let out = format!("out/{case}");
+    let r = Command::new("./exodyn")
+        .current_dir(w)
         .arg("analyze")
         .args(args)
-        .arg("-o")
-        .arg(&out)
+        .args(["-o", &out])
         .output()
         .unwrap();
     assert_eq!(r.status.code(), Some(0), "{case}: {}", String::from_utf8_lossy(&r.stderr));
-    let mut names: Vec<_> = std::fs::read_dir(&out)
+    let mut names: Vec<_> = std::fs::read_dir(w.join(&out))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
+    let hash = exodyn_report::provenance::sha256_hex;
     let mut lines = String::new();
-    let mut all_subs =
-        vec![(out.display().to_string(), "<OUT>"), (data.display().to_string(), "<DATA>")];
-    all_subs.extend(subs.iter().cloned());
-    let hash = |bytes: &[u8]| {
-        let text = String::from_utf8_lossy(bytes);
-        exodyn_report::provenance::sha256_hex(normalise(&text, &all_subs).as_bytes())
-    };
     for name in &names {
-        let bytes = std::fs::read(out.join(name)).unwrap();
+        let bytes = std::fs::read(w.join(&out).join(name)).unwrap();
         writeln!(lines, "{case}/{name} {}", hash(&bytes)).unwrap();
     }
     writeln!(lines, "{case}/<stdout> {}", hash(&r.stdout)).unwrap();
     writeln!(lines, "{case}/<stderr> {}", hash(&r.stderr)).unwrap();
-    (lines, out)
+    lines
 }
 
 #[test]
 fn analyze_output_is_byte_identical_to_before_the_move() {
-    let Some(data) = exodyn_testdata::data_dir() else {
-        eprintln!("skipped: shared data not found");
-        return;
-    };
     let need = [
         "c3d-org-samples/sample_00/Motion Analysis Corporation/Walk1.c3d",
         "opensim-gait2354/subject01_walk1.trc",
@@ -98,106 +74,74 @@ fn analyze_output_is_byte_identical_to_before_the_move() {
     if need.iter().any(|n| exodyn_testdata::require(n).is_none()) {
         return;
     }
-    let p = |rel: &str| data.join(rel).into_os_string();
-    let os = |s: &str| std::ffi::OsString::from(s);
-    let mut all = String::new();
-    let cases: Vec<(&str, Vec<std::ffi::OsString>)> = vec![
-        (
-            "sagittal_c3d",
-            vec![
-                p(need[0]),
-                os("--mass"),
-                os("70"),
-                os("--height"),
-                os("1.75"),
-                os("--report"),
-            ],
-        ),
-        (
-            "sagittal_trc_grf",
-            vec![
-                p(need[1]),
-                os("--grf"),
-                p("opensim-gait2354/subject01_walk1_grf.mot"),
-                os("--mass"),
-                os("72.6"),
-                os("--height"),
-                os("1.8"),
-                os("--heel"),
-                os("L.Heel,R.Heel"),
-                os("--toe"),
-                os("L.Toe.Tip,R.Toe.Tip"),
-                os("--pelvis"),
-                os("V.Sacral"),
-            ],
-        ),
-        (
-            "osim",
-            vec![
-                p(need[1]),
-                os("--grf"),
-                p("opensim-gait2354/subject01_walk1_grf.mot"),
-                os("--model"),
-                p("opensim-gait2354/OutputReference/subject01_simbody.osim"),
-                os("--ik-setup"),
-                p("opensim-gait2354/subject01_Setup_IK.xml"),
-                os("--mass"),
-                os("72.6"),
-                os("--height"),
-                os("1.8"),
-                os("--heel"),
-                os("L.Heel,R.Heel"),
-                os("--toe"),
-                os("L.Toe.Tip,R.Toe.Tip"),
-                os("--pelvis"),
-                os("V.Sacral"),
-            ],
-        ),
+    let data = exodyn_testdata::data_dir().unwrap();
+    let w = workdir(&data);
+    const GAIT2354: &[&str] = &[
+        "data/opensim-gait2354/subject01_walk1.trc",
+        "--grf",
+        "data/opensim-gait2354/subject01_walk1_grf.mot",
+        "--mass",
+        "72.6",
+        "--height",
+        "1.8",
+        "--heel",
+        "L.Heel,R.Heel",
+        "--toe",
+        "L.Toe.Tip,R.Toe.Tip",
+        "--pelvis",
+        "V.Sacral",
+    ];
+    const PIG: &str = "data/btkdata/Input/C3DSamples/PiG/PiG_Motion3_FF.c3d";
+    let walk1 = "data/c3d-org-samples/sample_00/Motion Analysis Corporation/Walk1.c3d";
+    let osim = [
+        GAIT2354,
+        &[
+            "--model",
+            "data/opensim-gait2354/OutputReference/subject01_simbody.osim",
+            "--ik-setup",
+            "data/opensim-gait2354/subject01_Setup_IK.xml",
+        ],
+    ]
+    .concat();
+    let cases: Vec<(&str, Vec<&str>)> = vec![
+        ("sagittal_c3d", vec![walk1, "--mass", "70", "--height", "1.75", "--report"]),
+        ("sagittal_trc_grf", GAIT2354.to_vec()),
+        ("osim", osim),
         (
             "lower_body_3d_static",
             vec![
-                p(need[2]),
-                os("--model"),
-                os("lower_body_3d"),
-                os("--mass"),
-                os("74"),
-                os("--height"),
-                os("1.76"),
-                os("--static"),
-                p("btkdata/Input/C3DSamples/PiG/PiG_Calibration3_FF.c3d"),
+                PIG,
+                "--model",
+                "lower_body_3d",
+                "--mass",
+                "74",
+                "--height",
+                "1.76",
+                "--static",
+                "data/btkdata/Input/C3DSamples/PiG/PiG_Calibration3_FF.c3d",
+            ],
+        ),
+        // The scaled preset of the previous run given back as a model file: the 3-D path with
+        // the model as given.
+        (
+            "lower_body_3d_given_toml",
+            vec![
+                PIG,
+                "--model",
+                "out/lower_body_3d_static/lower_body_3d_scaled.toml",
+                "--mass",
+                "74",
+                "--height",
+                "1.76",
             ],
         ),
     ];
-    let mut scaled = None;
+    let mut all = String::new();
     for (case, args) in &cases {
-        let args: Vec<&std::ffi::OsStr> = args.iter().map(|a| a.as_os_str()).collect();
-        let (lines, out) = run_case(case, &args, &data, &[]);
-        all.push_str(&lines);
-        if *case == "lower_body_3d_static" {
-            scaled = Some(out.join("lower_body_3d_scaled.toml"));
-        }
+        all.push_str(&run_case(&w, case, args));
     }
-    // The scaled preset given back as a model file: the 3-D path with the model as given (its
-    // folder, which differs per run, normalised to `<MODEL>`).
-    let model_dir = tmp("given_model");
-    let model = model_dir.join("subject.toml");
-    std::fs::copy(scaled.unwrap(), &model).unwrap();
-    let (lines, _) = run_case(
-        "lower_body_3d_given_toml",
-        &[
-            p(need[2]).as_os_str(),
-            os("--model").as_os_str(),
-            model.as_os_str(),
-            os("--mass").as_os_str(),
-            os("74").as_os_str(),
-            os("--height").as_os_str(),
-            os("1.76").as_os_str(),
-        ],
-        &data,
-        &[(model_dir.display().to_string(), "<MODEL>")],
-    );
-    all.push_str(&lines);
-    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/analyze_identity.sha256");
+    let fixture =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/analyze_identity.sha256");
     if std::env::var_os("EXODYN_WRITE_ANALYZE_HASHES").is_some() {
         std::fs::create_dir_all(fixture.parent().unwrap()).unwrap();
         std::fs::write(&fixture, &all).unwrap();
