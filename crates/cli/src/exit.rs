@@ -2,9 +2,8 @@
 
 /// An error in how the command was called (exit code 2), found after argument parsing,
 /// e.g. two options that exclude each other. Data errors are any other `anyhow::Error` (exit 1).
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct UsageError(pub String);
+/// The pipeline's own, so that its refusals of options are usage errors here too.
+pub use exodyn_pipeline::UsageError;
 
 /// Prints the error chain of a failed command to stderr and returns the exit code.
 pub fn code(result: anyhow::Result<()>) -> i32 {

@@ -1,32 +1,16 @@
-//! `exodyn analyze TRIAL --mass KG --height M -o DIR`: the end-to-end gait analysis that needs
-//! no generalized-coordinate model: gait events and spatio-temporal parameters
-//! (`exodyn gait`), hip joint centres by regression, the sagittal leg model of
-//! `exodyn_kinetics::sagittal` (Winter-like: pelvis, thigh, shank, foot) for joint angles and,
-//! where force plates are assigned to a foot, internal joint moments, powers and reactions;
-//! per-cycle curves normalised to 101 points with mean ± SD; a JSON summary.
-//!
-//! What cannot be done is said and skipped: without plates (or with plates assigned to no
-//! foot) the kinetics are left out with a message; without the leg markers, the kinematics.
+//! `exodyn analyze TRIAL --mass KG --height M -o DIR`: the end-to-end gait analysis of
+//! `exodyn_pipeline::analyze` (events, spatio-temporal parameters, joint angles, moments and
+//! powers over the sagittal, 3-D preset or model-file path, per-cycle curves, a JSON summary).
+//! This file parses the command line, calls the pipeline, writes its files (and, with
+//! `--report`, the HTML report of `exodyn report`) and prints the summary.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
-use exodyn_gait::plate_events::Assignment;
-use exodyn_gait::trial_analysis::{GaitReport, marker_trajectory};
-use exodyn_gait::{FootEvents, Side};
-use exodyn_kinetics::joint_centres::{HipRegression, Pelvis, hip_centres};
-use exodyn_kinetics::newton_euler::Wrench;
-use exodyn_kinetics::presets::lower_body_3d_topology;
-use exodyn_kinetics::sagittal::{LegPoints, PlanarSegment, Plane, SagittalLeg, sagittal_leg};
-use exodyn_model::JointModel;
-use exodyn_model::anthropometry::{BspTable, Subject};
-use exodyn_report::{OutputSet, Provenance};
-use exodyn_signal::{ZeroLag, normalize_cycle};
-use nalgebra::Vector3;
+use exodyn_gait::trial_analysis::GaitReport;
+use exodyn_pipeline::analyze::{AnalyzeOptions, analyze};
 
-use super::toml_input::{is_toml, read_toml_model};
 use crate::commands::gait;
-use crate::exit::UsageError;
 
 /// Arguments of `exodyn analyze`.
 #[derive(clap::Args)]
@@ -99,700 +83,61 @@ pub struct Args {
     pub report: bool,
 }
 
-/// Labels tried for each landmark, left side (`L` replaced by `R` for the right).
-const KNEE: &[&str] = &["LKNE", "LLFC", "L.Knee.Lat", "LKnee"];
-const ANKLE: &[&str] = &["LANK", "LLMA", "L.Ankle.Lat", "LAnkle"];
-const ASIS: &[&str] = &["LASI", "L.ASIS", "LASIS"];
-const POSTERIOR: &[&[&str]] = &[&["SACR"], &["VSAC"], &["V.Sacral"], &["LPSI", "RPSI"]];
-
-fn side_labels(left: &[&str], side: Side) -> Vec<String> {
-    left.iter()
-        .map(|l| match side {
-            Side::Left => l.to_string(),
-            Side::Right => {
-                let mut s = l.to_string();
-                if let Some(i) = s.find('L') {
-                    s.replace_range(i..i + 1, "R");
-                }
-                s
-            }
-        })
-        .collect()
-}
-
-/// Ground reaction on the body per plate: rate, force [N], moment about the lab origin [N·m],
-/// filtered alike at the marker cut-off.
-pub(super) struct PlateGrf {
-    pub(super) number: usize,
-    pub(super) rate: f64,
-    pub(super) force: Vec<[f64; 3]>,
-    pub(super) moment: Vec<[f64; 3]>,
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-
-/// Force on the body and its moment about the lab origin; below the COP threshold the COP is
-/// undefined and the (small) force is taken as acting at the plate centre.
-fn plate_grfs(
-    trial: &exodyn_mocap::Trial,
-    grf: Option<&Path>,
-    vertical: usize,
-    lowpass: f64,
-) -> anyhow::Result<Vec<PlateGrf>> {
-    let mut out = Vec::new();
-    if let Some(path) = grf {
-        let t = exodyn_mocap::io::read_table(path)
-            .with_context(|| format!("reading {}", path.display()))?;
-        let n = t.n_rows();
-        anyhow::ensure!(n >= 2, "{}: fewer than 2 rows", path.display());
-        let rate = (n - 1) as f64 / (t.time[n - 1] - t.time[0]);
-        for c in &t.columns {
-            let Some(prefix) = c.strip_suffix("vx") else { continue };
-            let get = |s: &str| t.column_by_name(&format!("{prefix}{s}"));
-            let (Some(vx), Some(vy), Some(vz), Some(px), Some(py), Some(pz)) =
-                (get("vx"), get("vy"), get("vz"), get("px"), get("py"), get("pz"))
-            else {
-                continue;
-            };
-            let torque = |a: &str| {
-                t.column_by_name(&format!("{}torque_{a}", prefix.trim_end_matches("force_")))
-                    .unwrap_or_else(|| vec![0.0; n])
-            };
-            let (tx, ty, tz) = (torque("x"), torque("y"), torque("z"));
-            let force: Vec<[f64; 3]> = (0..n).map(|i| [vx[i], vy[i], vz[i]]).collect();
-            let moment = (0..n)
-                .map(|i| {
-                    let m = cross([px[i], py[i], pz[i]], force[i]);
-                    let free = [tx[i], ty[i], tz[i]];
-                    let m = [m[0] + free[0], m[1] + free[1], m[2] + free[2]];
-                    if m.iter().all(|v| v.is_finite()) { m } else { [0.0; 3] }
-                })
-                .collect();
-            out.push(PlateGrf { number: out.len() + 1, rate, force, moment });
-        }
-    } else if !trial.force_plates.is_empty() {
-        let opts = exodyn_mocap::forceplate::PlateOptions::default();
-        let (loads, _) = exodyn_mocap::forceplate::all_plate_loads(trial, &opts)?;
-        for (k, l) in loads.iter().enumerate() {
-            // Moment about the lab origin: M_centre + c × F. The ground reaction on the body
-            // must push up; files and plate types disagree on the sign of the measured load,
-            // so the sign is chosen from the data (the vertical force summed over the trial).
-            let sum_vertical: f64 =
-                l.force_n.iter().map(|f| f[vertical]).filter(|v| v.is_finite()).sum();
-            let sign = if sum_vertical < 0.0 { -1.0 } else { 1.0 };
-            let force: Vec<[f64; 3]> = l.force_n.iter().map(|f| f.map(|v| sign * v)).collect();
-            let moment = (0..force.len())
-                .map(|i| {
-                    let cf = cross(l.centre_m, l.force_n[i]);
-                    let mc = l.moment_nm[i];
-                    let m =
-                        [sign * (mc[0] + cf[0]), sign * (mc[1] + cf[1]), sign * (mc[2] + cf[2])];
-                    if m.iter().all(|v| v.is_finite()) { m } else { [0.0; 3] }
-                })
-                .collect();
-            out.push(PlateGrf { number: k + 1, rate: l.rate_hz, force, moment });
+impl Args {
+    /// The pipeline's options.
+    fn options(&self) -> AnalyzeOptions {
+        AnalyzeOptions {
+            trial: self.trial.clone(),
+            mass: self.mass,
+            height: self.height,
+            model: self.model.clone(),
+            ik_setup: self.ik_setup.clone(),
+            feet: self.feet.clone(),
+            heel: self.heel.clone(),
+            toe: self.toe.clone(),
+            pelvis: self.pelvis.clone(),
+            static_trial: self.static_trial.clone(),
+            grf: self.grf.clone(),
+            hip: self.hip.clone(),
+            leg_length: self.leg_length,
+            lowpass_hz: self.lowpass_hz,
+            events: self.events.clone(),
         }
     }
-    // Same zero-lag low-pass as the markers (Bisseling & Hof 2006).
-    for p in out.iter_mut() {
-        if let Ok(mut filt) = ZeroLag::lowpass(4, lowpass, p.rate) {
-            for series in [&mut p.force, &mut p.moment] {
-                for a in 0..3 {
-                    let mut x: Vec<f64> =
-                        series.iter().map(|v| if v[a].is_finite() { v[a] } else { 0.0 }).collect();
-                    if filt.filter_in_place(&mut x).is_ok() {
-                        for (v, y) in series.iter_mut().zip(x) {
-                            v[a] = y;
-                        }
-                    }
-                }
-            }
-        }
-    }
-    Ok(out)
-}
-
-/// Stance (true), swing (false) or unknown (None) of a foot at time `t`, from its events.
-pub(super) fn phase(ev: &FootEvents, t: f64) -> Option<bool> {
-    let last_strike = ev.foot_strikes.iter().copied().filter(|s| *s <= t).fold(f64::NAN, f64::max);
-    let last_off = ev.foot_offs.iter().copied().filter(|s| *s <= t).fold(f64::NAN, f64::max);
-    match (last_strike.is_finite(), last_off.is_finite()) {
-        (true, true) => Some(last_strike > last_off),
-        (true, false) => Some(true),
-        (false, true) => Some(false),
-        (false, false) => None,
-    }
-}
-
-/// Ground reaction on each foot (0 left, 1 right) per frame, `None` where unknown. Every
-/// sample of a plate's (filtered) load goes to the foot of the plate's contact nearest in time
-/// (inside its strike–off window, or the closest window), so the low-pass filter's spread of
-/// the load before a strike and after an off stays on that foot, as an OpenSim ExternalLoads
-/// file applies a plate's whole signal to one body. A foot's load is known inside its own
-/// contacts and in its swing; unknown in stance off the plates and, for both feet, inside an
-/// unassigned contact (whose spread is dropped).
-pub(super) fn foot_loads(
-    report: &GaitReport,
-    plates: &[PlateGrf],
-    n: usize,
-    rate: f64,
-) -> [Vec<Option<Wrench>>; 2] {
-    let mut out = [Vec::with_capacity(n), Vec::with_capacity(n)];
-    for f in 0..n {
-        let t = f as f64 / rate;
-        let mut w = [Wrench::default(), Wrench::default()];
-        let (mut inside, mut unknown) = ([false; 2], false);
-        for p in plates {
-            // distance in time from t to each contact window of this plate; the nearest wins
-            let nearest = report
-                .plate_contacts
-                .iter()
-                .filter(|c| c.plate == p.number)
-                .map(|c| {
-                    let (a, b) =
-                        (c.strike_s.unwrap_or(f64::NEG_INFINITY), c.off_s.unwrap_or(f64::INFINITY));
-                    ((a - t).max(t - b).max(0.0), c)
-                })
-                .min_by(|x, y| x.0.total_cmp(&y.0));
-            let Some((distance, c)) = nearest else { continue };
-            let s = match &c.assignment {
-                Assignment::Foot(Side::Left) => 0,
-                Assignment::Foot(Side::Right) => 1,
-                Assignment::Unassigned(_) => {
-                    unknown |= distance == 0.0;
-                    continue;
-                }
-            };
-            let k = ((t * p.rate).round() as usize).min(p.force.len().saturating_sub(1));
-            if let (Some(fo), Some(mo)) = (p.force.get(k), p.moment.get(k)) {
-                w[s].force += Vector3::new(fo[0], fo[1], fo[2]);
-                w[s].moment += Vector3::new(mo[0], mo[1], mo[2]);
-            }
-            inside[s] |= distance == 0.0;
-        }
-        for (s, ev) in [&report.left, &report.right].into_iter().enumerate() {
-            let known = !unknown && (inside[s] || phase(ev, t) == Some(false));
-            out[s].push(known.then_some(w[s]));
-        }
-    }
-    out
-}
-
-/// What a time series is: its file and the unit of its per-cycle curve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Quantity {
-    /// Joint angle [deg] (`kinematics.sto`, cycles in deg).
-    Angle,
-    /// Joint moment [N m] (`moments.sto`, cycles in N m/kg).
-    Moment,
-    /// Joint power [W] (`powers.sto`, cycles in W/kg).
-    Power,
-}
-
-/// One output time series of one leg, a value per trial frame (NaN where unknown).
-pub(super) struct Column {
-    pub side: Side,
-    pub name: String,
-    pub quantity: Quantity,
-    pub values: Vec<f64>,
-}
-
-/// Columns of one leg of the sagittal model.
-fn leg_columns(leg: &SagittalLeg, side: Side) -> Vec<Column> {
-    let suffix = if side == Side::Left { "l" } else { "r" };
-    let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
-    let col = |name: String, quantity, values| Column { side, name, quantity, values };
-    vec![
-        col(format!("pelvic_tilt_{suffix}"), Quantity::Angle, deg(&leg.pelvic_tilt)),
-        col(format!("hip_flexion_{suffix}"), Quantity::Angle, deg(&leg.hip_flexion)),
-        col(format!("knee_flexion_{suffix}"), Quantity::Angle, deg(&leg.knee_flexion)),
-        col(format!("ankle_dorsiflexion_{suffix}"), Quantity::Angle, deg(&leg.ankle_dorsiflexion)),
-        col(format!("hip_flexion_{suffix}_moment"), Quantity::Moment, leg.hip_moment.clone()),
-        col(format!("knee_flexion_{suffix}_moment"), Quantity::Moment, leg.knee_moment.clone()),
-        col(
-            format!("ankle_dorsiflexion_{suffix}_moment"),
-            Quantity::Moment,
-            leg.ankle_moment.clone(),
-        ),
-        col(format!("hip_{suffix}_power"), Quantity::Power, leg.hip_power.clone()),
-        col(format!("knee_{suffix}_power"), Quantity::Power, leg.knee_power.clone()),
-        col(format!("ankle_{suffix}_power"), Quantity::Power, leg.ankle_power.clone()),
-    ]
-}
-
-#[allow(clippy::too_many_arguments)] // one call site per file kind; a struct would only rename them
-pub(super) fn write_sto_file(
-    path: &Path,
-    name: &str,
-    in_degrees: bool,
-    cols: &[(String, Vec<f64>)],
-    rate: f64,
-    t0: f64,
-    prov: &Provenance,
-    out: &mut OutputSet,
-) -> anyhow::Result<()> {
-    let mut table =
-        exodyn_mocap::Table::new(name, cols.iter().map(|c| c.0.clone()).collect(), in_degrees);
-    let n = cols.first().map_or(0, |c| c.1.len());
-    let mut row = vec![0.0; cols.len()];
-    for f in 0..n {
-        for (v, c) in row.iter_mut().zip(cols) {
-            *v = c.1[f];
-        }
-        table.push_row(t0 + f as f64 / rate, &row)?;
-    }
-    let text = exodyn_mocap::write_sto(&table, &prov.sto_lines())?;
-    out.add(path, text)?;
-    Ok(())
 }
 
 /// Runs `exodyn analyze`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    if !(args.mass.is_finite() && args.mass > 0.0) {
-        return Err(UsageError(format!("--mass {}: give the body mass in kg", args.mass)).into());
+    let a = analyze(&args.options())?;
+    for w in &a.read_warnings {
+        eprintln!("warning: {w}");
     }
-    if !(args.height.is_finite() && args.height > 0.3 && args.height < 3.0) {
-        return Err(UsageError(format!(
-            "--height {}: give the body height in metres",
-            args.height
-        ))
-        .into());
-    }
-    let model_file = Path::new(&args.model)
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("osim") || e.eq_ignore_ascii_case("toml"));
-    if !model_file && (args.ik_setup.is_some() || args.feet.is_some()) {
-        return Err(UsageError(
-            "--ik-setup and --feet need a model file (--model M.osim or M.toml)".into(),
-        )
-        .into());
-    }
-    if !model_file && args.model != "sagittal" && args.model != "lower_body_3d" {
-        return Err(UsageError(format!(
-            "--model {}: `sagittal` (Winter-like leg model), `lower_body_3d` (multibody IK and inverse dynamics) or a model file (.osim, .toml)",
-            args.model
-        ))
-        .into());
-    }
-    if args.static_trial.is_some() && args.model != "lower_body_3d" {
-        return Err(UsageError("--static needs --model lower_body_3d".into()).into());
-    }
-    if !(args.lowpass_hz.is_finite() && args.lowpass_hz > 0.0) {
-        return Err(UsageError("--lowpass-hz must be positive".into()).into());
-    }
-    let hip_method = match args.hip.as_str() {
-        "harrington" => HipRegression::Harrington,
-        "bell" => HipRegression::Bell,
-        "davis" => {
-            let Some(l) = args.leg_length else {
-                return Err(UsageError("--hip davis needs --leg-length".into()).into());
-            };
-            HipRegression::Davis { leg_length: l, marker_radius: 0.007 }
-        }
-        other => return Err(UsageError(format!("--hip {other}: harrington, bell or davis")).into()),
-    };
-    // A model file is read (and its feet found) before anything is written. A .toml model with
-    // the lower_body_3d topology takes the 3-D path as given; other models the model-file path.
-    let toml =
-        if is_toml(&args.model) { Some(read_toml_model(Path::new(&args.model))?) } else { None };
-    let (given_3d, toml) = match toml {
-        Some(t) => match lower_body_3d_topology(&t.model) {
-            Ok(()) => (Some(t), None),
-            Err(why) => {
-                let ball = t
-                    .model
-                    .joints()
-                    .iter()
-                    .find(|j| matches!(j.model, JointModel::Free | JointModel::Spherical));
-                if let Some(j) = ball {
-                    anyhow::bail!(
-                        "{}: joint {} is free or spherical, but the model is not the lower_body_3d topology ({why}); analyze takes ball-jointed models only with the lower_body_3d segments and joints (pelvis free; thigh, shank, foot per side on spherical hips, hinge knees about -z, universal ankles) (hint: use the lower_body_3d_scaled.toml of `exodyn analyze --model lower_body_3d`, or a model with OpenSim-style scalar coordinates)",
-                        t.path.display(),
-                        j.name
-                    );
-                }
-                (None, Some(t))
-            }
-        },
-        None => (None, None),
-    };
-    if given_3d.is_some() && (args.ik_setup.is_some() || args.feet.is_some()) {
-        return Err(UsageError(format!(
-            "--model {}: a model with the lower_body_3d topology takes the 3-D path (its own marker frames at weight 1, loads on foot_l/foot_r): --ik-setup and --feet do not apply",
-            args.model
-        ))
-        .into());
-    }
-    let file_model = if model_file && given_3d.is_none() {
-        Some(super::analyze_model::load(&args, toml)?)
-    } else {
-        None
-    };
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
-
-    // 1. Events and spatio-temporal parameters.
-    let gargs = gait::Args {
-        trial: args.trial.clone(),
-        grf: args.grf.clone(),
-        heel: args.heel.clone(),
-        toe: args.toe.clone(),
-        pelvis: args.pelvis.clone(),
-        vertical: None,
-        lowpass_hz: args.lowpass_hz,
-        threshold_n: 20.0,
-        events: args.events.clone(),
-        calibrate_events: gait::OnOff::On,
-        output: args.output.join("gait.json"),
-        force: args.force,
-    };
-    let (report, opts, gait_prov, trial) = gait::analyze(&gargs)?;
-    let prov = if args.model == "lower_body_3d" || model_file {
-        gait_prov
-    } else {
-        gait_prov
-            .setting("model", "sagittal leg model (Winter-like): pelvis, thigh, shank, foot")
-            .setting("segment_parameters", "Dempster via Winter (2009) Table 4.1, lengths measured on the trial")
-            .setting("hip_joint_centre", &args.hip)
-            .setting("body_mass_kg", args.mass)
-            .setting("height_m", args.height)
-            .setting("plate_lowpass", format!("4th-order zero-lag Butterworth {} Hz (same as markers)", args.lowpass_hz))
-            .unit("angles", "deg")
-            .unit("moments", "N m")
-            .unit("powers", "W")
-            .convention("joint angles: hip flexion, knee flexion, ankle dorsiflexion positive (sagittal plane of progression); ankle relative to the heel-toe line")
-            .convention("moments: internal joint moments, flexion / dorsiflexion positive")
-    };
-    let doc = serde_json::json!({ "provenance": prov, "gait": report });
-    // every output of the run is written at its end, together (`OutputSet`)
-    let mut out = OutputSet::new(args.force);
-    out.add(args.output.join("gait.json"), serde_json::to_string_pretty(&doc)?)?;
-    let mut messages: Vec<String> = report.warnings.clone();
-    if args.model == "lower_body_3d" || model_file {
-        let have_plates = !trial.force_plates.is_empty() || args.grf.is_some();
-        let plates = if have_plates {
-            plate_grfs(&trial, args.grf.as_deref(), report.vertical_axis, args.lowpass_hz)?
-        } else {
-            Vec::new()
-        };
-        if let Some(m) = file_model {
-            return super::analyze_model::run(
-                m,
-                &args,
-                &report,
-                &opts,
-                prov,
-                &trial,
-                &plates,
-                have_plates,
-                messages,
-                out,
-            );
-        }
-        return super::analyze_3d::run(
-            &args,
-            &report,
-            &opts,
-            prov,
-            &trial,
-            &plates,
-            have_plates,
-            messages,
-            out,
-            given_3d,
-        );
-    }
-
-    // 2. Kinematics (and kinetics) of each leg.
-    let n = trial.markers.n_frames;
-    let rate = trial.rate_hz;
-    let plane = Plane { direction: report.direction, vertical: report.vertical_axis };
-    let mut gravity = [0.0; 3];
-    gravity[report.vertical_axis] = -9.80665;
-    let mut warn = Vec::new();
-    let mut get = |labels: Vec<String>| marker_trajectory(&trial, &labels, &opts, &mut warn);
-    let lasi = get(side_labels(ASIS, Side::Left))?;
-    let rasi = get(side_labels(ASIS, Side::Right))?;
-    let mut posterior = None;
-    for group in POSTERIOR {
-        let parts: Vec<_> =
-            group.iter().map(|l| get(vec![l.to_string()])).collect::<Result<_, _>>()?;
-        if parts.iter().all(|p| p.is_some()) {
-            let parts: Vec<Vec<[f64; 3]>> = parts.into_iter().flatten().map(|p| p.1).collect();
-            posterior = Some(
-                (0..n)
-                    .map(|f| {
-                        let mut m = [0.0; 3];
-                        for p in &parts {
-                            for a in 0..3 {
-                                m[a] += p[f][a] / parts.len() as f64;
-                            }
-                        }
-                        m
-                    })
-                    .collect::<Vec<_>>(),
-            );
-            break;
-        }
-    }
-    let mut legs: Vec<(Side, SagittalLeg, bool)> = Vec::new();
-    let have_plates = !trial.force_plates.is_empty() || args.grf.is_some();
-    let plates = if have_plates {
-        plate_grfs(&trial, args.grf.as_deref(), report.vertical_axis, args.lowpass_hz)?
-    } else {
-        Vec::new()
-    };
-    if !have_plates {
-        messages
-            .push("no force plates in the trial and no --grf: kinematics only, no kinetics".into());
-    } else if !report.plate_contacts.iter().any(|c| matches!(c.assignment, Assignment::Foot(_))) {
-        messages.push(
-            "no plate contact could be assigned to a foot: kinematics only, no kinetics".into(),
-        );
-    }
-    // Ground reaction on each foot per frame (None: unknown), for both legs.
-    let feet_grf = if have_plates {
-        foot_loads(&report, &plates, n, rate)
-    } else {
-        [vec![None; n], vec![None; n]]
-    };
-    match (&lasi, &rasi, &posterior) {
-        (Some(l), Some(r), Some(p)) => {
-            let hjc: Vec<_> = (0..n)
-                .map(|f| {
-                    let v = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
-                    hip_centres(hip_method, &Pelvis { right_asis: v(r.1[f]), left_asis: v(l.1[f]), posterior: v(p[f]) }).ok()
-                })
-                .collect();
-            let asis_mid: Vec<[f64; 3]> = (0..n).map(|f| [0, 1, 2].map(|a| 0.5 * (l.1[f][a] + r.1[f][a]))).collect();
-            for side in [Side::Left, Side::Right] {
-                let s = if side == Side::Left { 0 } else { 1 };
-                let need = |v: &[String]| v.to_vec();
-                let knee = get(need(&side_labels(KNEE, side)))?;
-                let ankle = get(need(&side_labels(ANKLE, side)))?;
-                let heel = get(opts.heel[s].clone())?;
-                let toe = get(opts.toe[s].clone())?;
-                let (Some(knee), Some(ankle), Some(heel), Some(toe)) = (knee, ankle, heel, toe) else {
-                    messages.push(format!("{} leg: knee, ankle, heel or toe marker missing (tried {:?} / {:?}): no joint kinematics", side.name(), side_labels(KNEE, side), side_labels(ANKLE, side)));
-                    continue;
-                };
-                let hip: Vec<[f64; 3]> = hjc
-                    .iter()
-                    .map(|h| h.map_or([f64::NAN; 3], |h| {
-                        let c = if side == Side::Left { h.left } else { h.right };
-                        [c.x, c.y, c.z]
-                    }))
-                    .collect();
-                let mean_len = |a: &[[f64; 3]], b: &[[f64; 3]]| {
-                    let (mut s, mut k) = (0.0, 0usize);
-                    for (p, q) in a.iter().zip(b) {
-                        let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
-                        if d.is_finite() {
-                            s += d;
-                            k += 1;
-                        }
-                    }
-                    if k > 0 { s / k as f64 } else { f64::NAN }
-                };
-                let subject = Subject::new(args.mass, args.height)?
-                    .with_length("Foot", mean_len(&ankle.1, &toe.1))
-                    .and_then(|s| s.with_length("Leg", mean_len(&knee.1, &ankle.1)))
-                    .and_then(|s| s.with_length("Thigh", mean_len(&hip, &knee.1)))
-                    .with_context(|| {
-                        format!(
-                            "{} leg: segment lengths from the markers of {}",
-                            side.name(),
-                            args.trial.display()
-                        )
-                    })?;
-                let seg = |name: &str| -> anyhow::Result<PlanarSegment> {
-                    let b = subject.scale(BspTable::DempsterWinter, name)?;
-                    Ok(PlanarSegment { mass: b.mass, com_fraction: b.com_from_proximal / b.length, inertia: b.inertia_com[0].unwrap_or(0.0) })
-                };
-                let grf = &feet_grf[s];
-                let pts = LegPoints { hip: &hip, knee: &knee.1, ankle: &ankle.1, heel: &heel.1, toe: &toe.1, asis: &asis_mid, sacrum: p };
-                let leg = sagittal_leg(&pts, &plane, [seg("Foot")?, seg("Leg")?, seg("Thigh")?], grf, rate, gravity)
-                    .with_context(|| format!("{} leg", side.name()))?;
-                let any_kinetics = leg.knee_moment.iter().any(|v| v.is_finite());
-                legs.push((side, leg, any_kinetics));
-            }
-        }
-        _ => messages.push("pelvis markers (LASI, RASI and SACR/VSAC or LPSI+RPSI) missing: no hip joint centres, no joint kinematics".into()),
-    }
-    messages.extend(warn);
-
-    let columns: Vec<Column> =
-        legs.into_iter().flat_map(|(side, leg, _)| leg_columns(&leg, side)).collect();
-    write_outputs(&args, &report, &prov, &trial, columns, Vec::new(), messages, out)
-}
-
-/// Steps 3 and 4 of `exodyn analyze`, for any model: the time-series files (`kinematics.sto`,
-/// `moments.sto`, `powers.sto`, and `extra` files already made), the per-cycle curves
-/// (`cycles.csv`, 101 points, mean ± SD: angles deg, moments N·m/kg, powers W/kg) and
-/// `summary.json`, added to `out`, which is then written; prints the summary.
-#[allow(clippy::too_many_arguments)] // the results of the run's steps, each used once
-pub(super) fn write_outputs(
-    args: &Args,
-    report: &GaitReport,
-    prov: &Provenance,
-    trial: &exodyn_mocap::Trial,
-    columns: Vec<Column>,
-    extra: Vec<String>,
-    mut messages: Vec<String>,
-    mut out: OutputSet,
-) -> anyhow::Result<()> {
-    let n = trial.markers.n_frames;
-    let rate = trial.rate_hz;
-    let t0 = exodyn_mocap::io::frame_time(trial, 0);
-    // A column used by both sides' cycles is in `columns` once per side, in the files once.
-    let pick = |q: Quantity| -> Vec<(String, Vec<f64>)> {
-        let mut out: Vec<(String, Vec<f64>)> = Vec::new();
-        for c in columns.iter().filter(|c| c.quantity == q) {
-            if !out.iter().any(|o| o.0 == c.name) {
-                out.push((c.name.clone(), c.values.clone()));
-            }
-        }
-        out
-    };
-    let (kin_cols, mom_cols, pow_cols) =
-        (pick(Quantity::Angle), pick(Quantity::Moment), pick(Quantity::Power));
-    let mut written = vec!["gait.json".to_string()];
-    written.extend(extra);
-    if !kin_cols.is_empty() {
-        write_sto_file(
-            &args.output.join("kinematics.sto"),
-            "Joint angles",
-            true,
-            &kin_cols,
-            rate,
-            t0,
-            prov,
-            &mut out,
-        )?;
-        written.push("kinematics.sto".into());
-    }
-    let kinetics = columns
-        .iter()
-        .any(|c| c.quantity == Quantity::Moment && c.values.iter().any(|v| v.is_finite()));
-    if kinetics {
-        write_sto_file(
-            &args.output.join("moments.sto"),
-            "Internal joint moments",
-            false,
-            &mom_cols,
-            rate,
-            t0,
-            prov,
-            &mut out,
-        )?;
-        write_sto_file(
-            &args.output.join("powers.sto"),
-            "Joint powers",
-            false,
-            &pow_cols,
-            rate,
-            t0,
-            prov,
-            &mut out,
-        )?;
-        written.push("moments.sto".into());
-        written.push("powers.sto".into());
-    }
-
-    // 4. Per-cycle curves, 101 points, mean ± SD (angles deg, moments N·m/kg, powers W/kg).
-    let mut csv = String::from("side,variable,unit,percent,mean,sd,n_cycles\n");
-    let mut cycle_summary = Vec::new();
-    for c in &columns {
-        let (scale, unit) = match c.quantity {
-            Quantity::Angle => (1.0, "deg"),
-            Quantity::Moment => (1.0 / args.mass, "N m/kg"),
-            Quantity::Power => (1.0 / args.mass, "W/kg"),
-        };
-        let (side, name, values) = (c.side, &c.name, &c.values);
-        let cycles: Vec<_> = report.cycles.iter().filter(|c| c.side == side).collect();
-        let mut curves = Vec::new();
-        for c in &cycles {
-            let (a, b) = (
-                (c.start * rate).round() as usize,
-                ((c.end * rate).round() as usize).min(n.saturating_sub(1)),
-            );
-            let Some(seg) = values.get(a..=b) else { continue };
-            if seg.len() < 3 || !seg.iter().all(|v| v.is_finite()) {
-                continue;
-            }
-            if let Ok(c) = normalize_cycle(seg, 101) {
-                curves.push(c);
-            }
-        }
-        if curves.is_empty() {
-            continue;
-        }
-        let k = curves.len() as f64;
-        let mut peak = f64::NEG_INFINITY;
-        let mut trough = f64::INFINITY;
-        for i in 0..101 {
-            let m = curves.iter().map(|c| c[i]).sum::<f64>() / k;
-            let sd = if curves.len() > 1 {
-                (curves.iter().map(|c| (c[i] - m).powi(2)).sum::<f64>() / (k - 1.0)).sqrt()
-            } else {
-                0.0
-            };
-            csv.push_str(&format!(
-                "{},{name},{unit},{i},{:.6},{:.6},{}\n",
-                side.name(),
-                m * scale,
-                sd * scale,
-                curves.len()
-            ));
-            peak = peak.max(m * scale);
-            trough = trough.min(m * scale);
-        }
-        cycle_summary.push(serde_json::json!({ "side": side.name(), "variable": name, "unit": unit, "cycles": curves.len(), "max_of_mean": peak, "min_of_mean": trough }));
-    }
-    if !cycle_summary.is_empty() {
-        out.add(args.output.join("cycles.csv"), csv.clone())?;
-        out.add(args.output.join("cycles.csv.json"), prov.to_json())?;
-        written.push("cycles.csv".into());
-    } else {
-        messages.push("no complete cycle with all values: no per-cycle curves".into());
-    }
-    let summary = serde_json::json!({
-        "provenance": prov,
-        "subject": { "mass_kg": args.mass, "height_m": args.height },
-        "files": written,
-        "kinematics": !kin_cols.is_empty(),
-        "kinetics": kinetics,
-        "spatiotemporal": report.summary,
-        "curves": cycle_summary,
-        "messages": messages,
-    });
-    let summary = serde_json::to_string_pretty(&summary)?;
+    let mut out = a.output_set(&args.output, args.force)?;
+    let mut written = a.listed.clone();
     if args.report {
-        let cycles = (!cycle_summary.is_empty()).then_some(csv.as_str());
+        let text = |name: &str| a.file(name).map(|f| f.text.as_str());
+        let summary = text("summary.json").context("the analysis made no summary.json")?;
+        let cycles = text("cycles.csv");
         let mut inputs =
             vec![(args.output.join("summary.json").display().to_string(), summary.as_bytes())];
         inputs.extend(
             cycles.map(|c| (args.output.join("cycles.csv").display().to_string(), c.as_bytes())),
         );
-        let html = super::report::page(&args.output, cycles, &summary, None, &inputs)?;
+        let html = super::report::page(&args.output, cycles, summary, None, &inputs)?;
         out.add(args.output.join("report.html"), html)?;
-    }
-    out.add(args.output.join("summary.json"), summary)?;
-    written.push("summary.json".into());
-    if args.report {
         written.push("report.html".into());
     }
     out.commit()?;
 
-    print!("{}", gait::summary_text(&GaitReport { warnings: Vec::new(), ..report.clone() }));
+    print!("{}", gait::summary_text(&GaitReport { warnings: Vec::new(), ..a.report.clone() }));
     println!(
         "kinematics: {}; kinetics: {}",
-        if kin_cols.is_empty() { "no" } else { "yes" },
-        if kinetics { "yes" } else { "no" }
+        if a.kinematics { "yes" } else { "no" },
+        if a.kinetics { "yes" } else { "no" }
     );
-    for m in &messages {
+    for m in &a.messages {
         println!("note: {m}");
     }
     println!("wrote {} in {}", written.join(", "), args.output.display());

@@ -19,7 +19,7 @@ const PARTS: &[Part] = &[
     ("dynamics", super::r#dyn::demo_part),
     ("signal processing and motion files", super::demo_signal::run),
     ("C3D and force plates", super::demo_c3d::run),
-    ("gait", super::analyze_3d::demo_part),
+    ("gait", exodyn_pipeline::demo_walk::demo_part),
     ("gait report", super::report::demo_part),
     ("opensim id", super::id::demo_part),
     ("subject scaling", super::scale::demo_part),

@@ -4,10 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
-use exodyn_gait::kinematic_method::KinematicMethod;
-use exodyn_gait::trial_analysis::{GaitOptions, GaitReport, PlateSignal, analyze_trial};
-use exodyn_report::{Provenance, write_atomic};
+use exodyn_gait::trial_analysis::GaitReport;
+use exodyn_pipeline::gait_step::{GaitStep, GaitStepOptions, gait_step};
+use exodyn_report::write_atomic;
 
 use crate::exit::UsageError;
 
@@ -67,191 +66,30 @@ pub enum OnOff {
     Off,
 }
 
-/// Plate signals from an OpenSim GRF table: one plate per prefix with `vx`…`pz` columns.
-fn plates_from_table(path: &Path, vertical: usize) -> anyhow::Result<Vec<PlateSignal>> {
-    let t = exodyn_mocap::io::read_table(path)
-        .with_context(|| format!("reading ground reactions {}", path.display()))?;
-    let n = t.n_rows();
-    if n < 2 {
-        bail!("{}: fewer than 2 rows of ground reactions", path.display());
-    }
-    let (t0, t1) = (t.time[0], t.time[n - 1]);
-    let rate = (n - 1) as f64 / (t1 - t0);
-    if !(rate.is_finite() && rate > 0.0) {
-        bail!("{}: time column does not increase ({t0} to {t1} s)", path.display());
-    }
-    let axis = ["x", "y", "z"][vertical];
-    let mut plates = Vec::new();
-    for c in &t.columns {
-        let Some(prefix) = c.strip_suffix("vx") else { continue };
-        let get = |s: &str| t.column_by_name(&format!("{prefix}{s}"));
-        let (Some(fv), Some(px), Some(py), Some(pz)) =
-            (get(&format!("v{axis}")), get("px"), get("py"), get("pz"))
-        else {
-            continue;
-        };
-        plates.push(PlateSignal {
-            number: plates.len() + 1,
-            rate_hz: rate,
-            fz: fv,
-            cop: (0..n).map(|i| [px[i], py[i], pz[i]]).collect(),
-        });
-    }
-    if plates.is_empty() {
-        bail!(
-            "{}: no force columns found (expected <prefix>vx, <prefix>v{axis}, <prefix>px, <prefix>py, <prefix>pz, as OpenSim writes them)",
-            path.display()
-        );
-    }
-    Ok(plates)
-}
-
-/// Reads a marker trial: C3D through the C3D reader, anything else through the text readers.
+/// Reads a marker trial through [`exodyn_pipeline::gait_step::read_any_trial`], printing the
+/// reader's warnings to stderr.
 pub fn read_any_trial(path: &Path) -> anyhow::Result<exodyn_mocap::Trial> {
-    let is_c3d = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
-    if is_c3d {
-        let f = exodyn_mocap::c3d::read_c3d(path)
-            .with_context(|| format!("reading trial {}", path.display()))?;
-        for w in &f.warnings {
-            eprintln!("warning: {}: {w}", path.display());
-        }
-        Ok(f.trial)
-    } else {
-        exodyn_mocap::io::read_trial(path)
-            .with_context(|| format!("reading trial {}", path.display()))
+    let (trial, warnings) = exodyn_pipeline::gait_step::read_any_trial(path)?;
+    for w in &warnings {
+        eprintln!("warning: {w}");
     }
+    Ok(trial)
 }
 
-fn axis_index(text: &str) -> anyhow::Result<usize> {
-    match text.to_ascii_lowercase().as_str() {
-        "x" | "0" => Ok(0),
-        "y" | "1" => Ok(1),
-        "z" | "2" => Ok(2),
-        other => Err(UsageError(format!("--vertical {other}: give x, y or z")).into()),
-    }
-}
-
-/// `--events METHOD` or `--events STRIKE,OFF` as (strike method, off method).
-pub fn event_methods(text: Option<&str>) -> anyhow::Result<(KinematicMethod, KinematicMethod)> {
-    let Some(text) = text else {
-        return Ok((KinematicMethod::DEFAULT_STRIKE, KinematicMethod::DEFAULT_OFF));
-    };
-    let parse = |s: &str| {
-        s.parse::<KinematicMethod>().map_err(|e| UsageError(format!("--events {text}: {e}")))
-    };
-    let parts: Vec<&str> = text.split(',').collect();
-    match parts.as_slice() {
-        [m] => {
-            let m = parse(m)?;
-            Ok((m, m))
-        }
-        [s, o] => Ok((parse(s)?, parse(o)?)),
-        _ => Err(UsageError(format!("--events {text}: give METHOD or STRIKE,OFF")).into()),
-    }
-}
-
-/// Runs the analysis; shared with `exodyn analyze`.
-pub fn analyze(
-    args: &Args,
-) -> anyhow::Result<(GaitReport, GaitOptions, Provenance, exodyn_mocap::Trial)> {
-    for (name, v) in [("--heel", &args.heel), ("--toe", &args.toe)] {
-        if let Some(v) = v
-            && v.len() != 2
-        {
-            return Err(
-                UsageError(format!("{name} {}: give two labels, LEFT,RIGHT", v.join(","))).into()
-            );
-        }
-    }
-    let (strike_method, off_method) = event_methods(args.events.as_deref())?;
-    let trial = read_any_trial(&args.trial)?;
-    let mut opts = GaitOptions {
-        strike_method,
-        off_method,
-        lowpass_hz: (args.lowpass_hz > 0.0).then_some(args.lowpass_hz),
+/// The pipeline's options of the gait step from the command line.
+pub fn step_options(args: &Args) -> GaitStepOptions {
+    GaitStepOptions {
+        trial: args.trial.clone(),
+        grf: args.grf.clone(),
+        heel: args.heel.clone(),
+        toe: args.toe.clone(),
+        pelvis: args.pelvis.clone(),
+        vertical: args.vertical.clone(),
+        lowpass_hz: args.lowpass_hz,
         threshold_n: args.threshold_n,
-        vertical: args.vertical.as_deref().map(axis_index).transpose()?,
+        events: args.events.clone(),
         calibrate_events: args.calibrate_events == OnOff::On,
-        ..GaitOptions::default()
-    };
-    if let Some(h) = &args.heel {
-        opts.heel = [vec![h[0].clone()], vec![h[1].clone()]];
     }
-    if let Some(t) = &args.toe {
-        opts.toe = [vec![t[0].clone()], vec![t[1].clone()]];
-    }
-    if let Some(p) = &args.pelvis {
-        opts.pelvis = vec![p.clone()];
-    }
-    // The vertical axis decides which GRF column is vertical: find it first without plates.
-    let first = analyze_trial(&trial, &[], &opts)
-        .with_context(|| format!("analysing {}", args.trial.display()))?;
-    let mut report = first;
-    if let Some(grf) = &args.grf {
-        let plates = plates_from_table(grf, report.vertical_axis)?;
-        let with = GaitOptions { vertical: Some(report.vertical_axis), ..opts.clone() };
-        report = analyze_trial(&trial, &plates, &with).with_context(|| {
-            format!("analysing {} with {}", args.trial.display(), grf.display())
-        })?;
-    } else if !trial.force_plates.is_empty() {
-        match exodyn_gait::trial_analysis::plate_signals(&trial, args.threshold_n) {
-            Ok((plates, warnings)) => {
-                let with = GaitOptions { vertical: Some(report.vertical_axis), ..opts.clone() };
-                report = analyze_trial(&trial, &plates, &with).with_context(|| {
-                    format!("analysing {} with its force plates", args.trial.display())
-                })?;
-                report.warnings.extend(warnings.into_iter().map(|w| format!("force plates: {w}")));
-            }
-            Err(e) => {
-                report.warnings.push(format!("force plates not used ({e}); events are kinematic"))
-            }
-        }
-    }
-    let mut prov = Provenance::for_this_run()
-        .unit("time", "s")
-        .unit("length", "m")
-        .unit("speed", "m/s")
-        .unit("cadence", "steps/min")
-        .unit("phases", "% gait cycle")
-        .setting(
-            "marker_lowpass",
-            opts.lowpass_hz
-                .map_or("none".to_string(), |f| format!("4th-order zero-lag Butterworth {f} Hz")),
-        )
-        .setting("max_gap_frames", opts.max_gap_frames)
-        .setting("plate_threshold_N", opts.threshold_n)
-        .setting("kinematic_foot_strike", opts.strike_method.reference())
-        .setting("kinematic_foot_off", opts.off_method.reference())
-        .convention("times are seconds from the first frame of the trial")
-        .convention("gait cycle: foot strike to the next foot strike of the same foot");
-    prov = prov.setting("calibrate_events", calibration_setting(&opts, &report));
-    prov.add_input(&args.trial)?;
-    if let Some(g) = &args.grf {
-        prov.add_input(g)?;
-    }
-    Ok((report, opts, prov, trial))
-}
-
-/// The calibration setting and the offsets used, for the provenance.
-fn calibration_setting(opts: &GaitOptions, report: &GaitReport) -> String {
-    if !opts.calibrate_events {
-        return "off".into();
-    }
-    let Some(cal) = &report.event_calibration else {
-        return "on (no assigned plate contact: events as detected)".into();
-    };
-    let one = |name: &str, o: &Option<exodyn_gait::calibrated_events::EventOffset>| match o {
-        Some(o) => format!(
-            "{name} {:+.4} s left, {:+.4} s right ({:?}; {} left, {} right contacts)",
-            o.left_s, o.right_s, o.scope, o.n_left, o.n_right
-        ),
-        None => format!("{name} uncalibrated (no plate event)"),
-    };
-    format!(
-        "on: kinematic events + median(plate - kinematic) of the trial's contacts: {}; {}",
-        one("foot strike", &cal.strike),
-        one("foot off", &cal.off)
-    )
 }
 
 fn csv_rows(report: &GaitReport) -> String {
@@ -331,7 +169,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             UsageError(format!("-o {}: give a .json or .csv file", args.output.display())).into()
         );
     }
-    let (report, _opts, prov, _trial) = analyze(&args)?;
+    let GaitStep { report, provenance: prov, read_warnings, .. } = gait_step(&step_options(&args))?;
+    for w in &read_warnings {
+        eprintln!("warning: {w}");
+    }
     if ext == "json" {
         let doc = serde_json::json!({ "provenance": prov, "gait": report });
         write_atomic(&args.output, serde_json::to_string_pretty(&doc)?.as_bytes(), args.force)?;

@@ -17,9 +17,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use exodyn_kinetics::configuration_rates::configuration_rates;
 use exodyn_kinetics::coordinate_id::{
-    CoordinateIdSettings, DerivativeMode, LoadData, coordinate_inverse_dynamics,
+    CoordinateIdSettings, DerivativeMode, coordinate_inverse_dynamics,
 };
-use exodyn_kinetics::external_loads::ExternalLoadsSpec;
 use exodyn_kinetics::model_dynamics::{ExternalLoad, ModelInverseDynamics};
 use exodyn_mocap::sto::parse_sto;
 use exodyn_mocap::{Table, write_sto};
@@ -28,8 +27,8 @@ use exodyn_report::{Provenance, write_atomic};
 use exodyn_signal::ZeroLag;
 use nalgebra::Vector3;
 
-use super::osim_input::read_model_beside;
-use super::toml_input::{is_toml, read_toml_model};
+use exodyn_pipeline::id::{OsimIdOptions, osim_id, read_input};
+use exodyn_pipeline::toml_input::{is_toml, read_toml_model};
 use crate::exit::UsageError;
 
 /// Arguments of `exodyn id`.
@@ -111,104 +110,35 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
 }
 
-/// `exodyn id` on an OpenSim model with an ExternalLoads XML (OpenSim's Inverse Dynamics Tool).
+/// `exodyn id` on an OpenSim model with an ExternalLoads XML (OpenSim's Inverse Dynamics Tool,
+/// [`exodyn_pipeline::id::osim_id`]).
 fn run_osim(args: Args) -> anyhow::Result<()> {
-    let model_path = PathBuf::from(&args.model);
-    for (name, v) in
-        [("--lowpass-hz", args.lowpass_hz), ("--loads-lowpass-hz", args.loads_lowpass_hz)]
-    {
-        if let Some(f) = v
-            && (f.is_nan() || f <= 0.0)
-        {
-            return Err(UsageError(format!("{name} must be > 0 Hz (got {f})")).into());
-        }
-    }
-    if let (Some(s), Some(e)) = (args.start, args.end)
-        && s > e
-    {
-        return Err(UsageError(format!("--start {s} is after --end {e}")).into());
-    }
     let started = std::time::Instant::now();
-    // Each input is read once (its digest is taken from the bytes parsed); the model beside the
-    // coordinates and the loads.
-    let ((osim, model, model_digest), loads_part) =
-        read_model_beside(&model_path, || read_coordinates_and_loads(&args))?;
-    let CoordinatesAndLoads { coords, loads_table, bound, digests } = loads_part;
-    let mut prov = Provenance::for_this_run();
-    for (name, digest) in std::iter::once(model_digest).chain(digests) {
-        prov.add_input_digest(&name, digest);
-    }
-
-    let mode =
-        if args.opensim_compat { DerivativeMode::OpenSimCompat } else { DerivativeMode::Exodyn };
-    let settings = CoordinateIdSettings {
+    let options = OsimIdOptions {
+        model: PathBuf::from(&args.model),
+        coordinates: args.coordinates.clone(),
+        external_loads: args.external_loads.clone(),
+        external_loads_data: args.external_loads_data.clone(),
+        opensim_compat: args.opensim_compat,
+        loads_lowpass_hz: args.loads_lowpass_hz,
         lowpass_hz: args.lowpass_hz,
         start: args.start,
         end: args.end,
-        mode,
-        loads_lowpass_hz: args.loads_lowpass_hz,
     };
-    let loads = loads_table.as_ref().map(|t| LoadData { forces: &bound, table: t });
-    let r = coordinate_inverse_dynamics(&osim, &model, &coords, loads, &settings).with_context(
-        || match &args.external_loads {
-            Some(xml) => format!(
-                "inverse dynamics of {} on {} with the loads of {}",
-                model_path.display(),
-                args.coordinates.display(),
-                xml.display()
-            ),
-            None => format!(
-                "inverse dynamics of {} on {}",
-                model_path.display(),
-                args.coordinates.display()
-            ),
-        },
-    )?;
+    let r = osim_id(&options)?;
     let elapsed = started.elapsed();
-
-    let mut table = Table::new("Inverse Dynamics Generalized Forces", r.labels.clone(), false);
-    for (i, &t) in r.time.iter().enumerate() {
-        let w = r.labels.len();
-        table.push_row(t, &r.values[i * w..(i + 1) * w])?;
+    for n in &r.input_notes {
+        eprintln!("note: {n}");
     }
-    let loads_filter = match (args.opensim_compat, args.loads_lowpass_hz.or(args.lowpass_hz)) {
-        (true, _) => "none (OpenSim: cubic GCV-spline interpolation of the raw data)".to_string(),
-        (false, Some(f)) if f.is_finite() => {
-            format!("{f} Hz, 4th-order zero-lag Butterworth, as wrenches about the ground origin")
-        }
-        (false, _) => "none (linear interpolation)".to_string(),
-    };
-    let prov = prov
-        .unit("moment", "N m")
-        .unit("force", "N")
-        .unit("time", "s")
-        .setting(
-            "derivatives",
-            if args.opensim_compat {
-                "opensim-compat: odd padding n/2, 3rd-order IIR forward+backward (uncorrected cut-off), interpolating degree-5 GCV splines"
-            } else {
-                "exodyn default: 4th-order zero-lag Butterworth (double-pass corrected), central differences"
-            },
-        )
-        .setting("coordinates_lowpass_hz", args.lowpass_hz.map_or("none".to_string(), |f| f.to_string()))
-        .setting("loads_lowpass", loads_filter)
-        .setting("gravity", format!("{:?}", model.gravity().as_slice()))
-        .convention("generalized forces along each OpenSim coordinate, positive in the coordinate's positive direction (OpenSim's sign convention); internal joint moments/forces acting on the child body")
-        .convention("columns in OpenSim's coordinate order: <coordinate>_moment for rotational, <coordinate>_force for translational and coupled coordinates");
-    let mut lines = prov.sto_lines();
-    if let Some(s) = osim.skipped_note() {
-        lines.push(format!("# {s}"));
-    }
-    let text = write_sto(&table, &lines)?;
-    write_atomic(&args.output, text.as_bytes(), args.force)?;
-
+    write_atomic(&args.output, r.sto.as_bytes(), args.force)?;
+    let time = &r.table.time;
     println!(
         "exodyn id: {} frames ({:.3}–{:.3} s), {} generalized forces, {} external force(s), {} mode, in {:.1} ms",
-        r.time.len(),
-        r.time.first().copied().unwrap_or(0.0),
-        r.time.last().copied().unwrap_or(0.0),
-        r.labels.len(),
-        bound.len(),
+        time.len(),
+        time.first().copied().unwrap_or(0.0),
+        time.last().copied().unwrap_or(0.0),
+        r.table.columns.len(),
+        r.n_forces,
         if args.opensim_compat { "opensim-compat" } else { "default" },
         elapsed.as_secs_f64() * 1e3
     );
@@ -219,22 +149,14 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
             r.missing.join(", ")
         );
     }
-    if let Some(s) = osim.skipped_note() {
+    if let Some(s) = &r.skipped {
         println!("  {s}");
     }
-    for n in &osim.notes {
+    for n in &r.notes {
         println!("  note: {n}");
     }
     println!("  wrote {}", args.output.display());
     Ok(())
-}
-
-/// Reads a text input once; returns its text (invalid UTF-8 replaced, as the readers do) and
-/// `(path, SHA-256 of its bytes)` for the provenance.
-fn read_input(path: &Path) -> anyhow::Result<(String, (String, String))> {
-    let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-    let digest = (path.display().to_string(), exodyn_report::provenance::sha256_hex(&bytes));
-    Ok((exodyn_mocap::io::text_from_bytes(bytes), digest))
 }
 
 /// A table (.mot/.sto, or .csv) read once, with `(path, SHA-256 of its bytes)`.
@@ -244,51 +166,6 @@ fn read_table_once(path: &Path) -> anyhow::Result<(Table, (String, String))> {
     let table =
         if is_csv { exodyn_mocap::csv::parse_csv(&text, path)? } else { parse_sto(&text, path)? };
     Ok((table, digest))
-}
-
-/// What `exodyn id` reads beside the model.
-struct CoordinatesAndLoads {
-    coords: Table,
-    loads_table: Option<Table>,
-    bound: Vec<exodyn_kinetics::external_loads::BoundForce>,
-    /// `(path, SHA-256)` of each file read, in reading order.
-    digests: Vec<(String, String)>,
-}
-
-/// Reads the coordinates, the ExternalLoads XML and its data file, and binds the forces.
-fn read_coordinates_and_loads(args: &Args) -> anyhow::Result<CoordinatesAndLoads> {
-    let (text, digest) = read_input(&args.coordinates)?;
-    let coords = parse_sto(&text, &args.coordinates)?;
-    let mut digests = vec![digest];
-    let mut loads_table: Option<Table> = None;
-    let mut bound = Vec::new();
-    if let Some(xml) = &args.external_loads {
-        let (text, digest) = read_input(xml)?;
-        let spec = ExternalLoadsSpec::parse_at(&text, xml)?;
-        digests.push(digest);
-        let data = args.external_loads_data.clone().or(spec.datafile.clone()).ok_or_else(|| {
-            anyhow::anyhow!(
-                "{}: no <datafile> (hint: give --external-loads-data FILE)",
-                xml.display()
-            )
-        })?;
-        let (text, digest) = read_input(&data)?;
-        digests.push(digest);
-        let table = parse_sto(&text, &data)?;
-        bound = spec
-            .bind(&table)
-            .with_context(|| format!("binding {} to {}", xml.display(), data.display()))?;
-        if spec.kinematics_file.is_some() {
-            eprintln!(
-                "note: {}: external_loads_model_kinematics_file is ignored; points are used as given in their frames",
-                xml.display()
-            );
-        }
-        loads_table = Some(table);
-    } else if args.external_loads_data.is_some() {
-        return Err(UsageError("--external-loads-data needs --external-loads".into()).into());
-    }
-    Ok(CoordinatesAndLoads { coords, loads_table, bound, digests })
 }
 
 /// A model of `exodyn id`'s gait pipeline: the compiled model, how the provenance names it, and

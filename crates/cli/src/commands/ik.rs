@@ -28,9 +28,9 @@ use exodyn_model::{JointModel, Model};
 use exodyn_report::{OutputSet, Provenance, write_atomic};
 use nalgebra::Vector3;
 
-use super::analyze_3d::initial_pelvis;
-use super::osim_input::{bind_osim_ik, read_model_beside};
-use super::toml_input::{is_toml, read_toml_model};
+use exodyn_pipeline::analyze::initial_pelvis;
+use exodyn_pipeline::osim_input::{bind_osim_ik, read_model_beside};
+use exodyn_pipeline::toml_input::{is_toml, read_toml_model};
 use crate::commands::gait::read_any_trial;
 use crate::exit::UsageError;
 

@@ -1,8 +1,6 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<()>`.
 
 pub mod analyze;
-pub mod analyze_3d;
-pub mod analyze_model;
 pub mod anfis;
 pub mod bench;
 pub mod compare;
@@ -22,8 +20,6 @@ pub mod linkage;
 pub mod linkage_synth;
 pub mod model;
 pub mod optimize;
-pub mod osim_input;
 pub mod report;
 pub mod rsm;
 pub mod scale;
-pub mod toml_input;

@@ -319,18 +319,18 @@ fn leg_columns(leg: &SagittalLeg, side: Side) -> Vec<Column> {
     ]
 }
 
-/// Adds the time-series file `name` (OpenSim STO, provenance in its header) of columns `cols`,
+/// Adds the time-series file `file` (OpenSim STO, provenance in its header) of columns `cols`,
 /// one value per frame at `rate` [Hz] from `t0` [s], to `out`, with its table.
 #[allow(clippy::too_many_arguments)] // one call site per file kind; a struct would only rename them
 pub(crate) fn write_sto_file(
-    name: &str,
+    file: &str,
     name: &str,
     in_degrees: bool,
     cols: &[(String, Vec<f64>)],
     rate: f64,
     t0: f64,
     prov: &Provenance,
-    out: &mut OutputSet,
+    out: &mut Outputs,
 ) -> anyhow::Result<()> {
     let mut table =
         exodyn_mocap::Table::new(name, cols.iter().map(|c| c.0.clone()).collect(), in_degrees);
@@ -343,7 +343,7 @@ pub(crate) fn write_sto_file(
         table.push_row(t0 + f as f64 / rate, &row)?;
     }
     let text = exodyn_mocap::write_sto(&table, &prov.sto_lines())?;
-    out.add_file(OutputFile { name: name.to_string(), text, table: Some(table) })?;
+    out.add_file(OutputFile { name: file.to_string(), text, table: Some(table) })?;
     Ok(())
 }
 

@@ -30,7 +30,7 @@ use exodyn_kinetics::moment_frame::{MomentFrame, resolve_moment};
 use exodyn_kinetics::preset_scaling::{
     NamedTrajectory, PresetScalingOptions, ScaledPreset, scale_lower_body_3d,
 };
-use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
+use exodyn_kinetics::presets::lower_body_3d_markers;
 use exodyn_model::{JointModel, Model, ModelSpec, Rot3};
 use exodyn_report::Provenance;
 use nalgebra::{Matrix3, Vector3};

@@ -1,0 +1,2 @@
+//! `analyze` in process (placeholder replaced below).
+fn main() {}

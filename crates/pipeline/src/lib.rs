@@ -1,0 +1,28 @@
+//! Whole analyses as a library, for the command line, Python and Rust users alike.
+//!
+//! - [`analyze`]: a trial's end-to-end gait analysis (`exodyn analyze`): gait events and
+//!   spatio-temporal parameters, then joint angles, moments and powers over one of three model
+//!   paths (the sagittal leg model, the 3-D `lower_body_3d` preset scaled to the subject, or a
+//!   model file `.osim`/`.toml`), per-cycle curves and a JSON summary. Options and results are
+//!   typed ([`analyze::AnalyzeOptions`], [`analyze::Analysis`]); the files the analysis makes
+//!   are held in memory and written only by the explicit writer [`analyze::Analysis::write`].
+//! - [`gait_step`]: the gait step alone (`exodyn gait`): events, cycles and parameters.
+//! - [`id`]: OpenSim's inverse dynamics on an `.osim` model (`exodyn id --model M.osim`).
+//! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
+//!
+//! Nothing here prints: what a run has to say is in its result (messages, warnings). Errors in
+//! how an analysis was asked for (options that exclude each other, out-of-range values) are
+//! [`UsageError`]s; rejected data are any other error.
+
+pub mod analyze;
+pub mod demo_walk;
+pub mod gait_step;
+pub mod id;
+pub mod osim_input;
+pub mod toml_input;
+
+/// An error in how an analysis was asked for (the command line's exit code 2), e.g. two
+/// options that exclude each other or a value out of range; rejected data are other errors.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
