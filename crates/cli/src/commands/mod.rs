@@ -1,5 +1,6 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<()>`.
 
+#[path = "analyze_command.rs"]
 pub mod analyze;
 pub mod anfis;
 pub mod bench;
