@@ -114,11 +114,8 @@ pub fn analyze(args: &AnalyzeOptions) -> anyhow::Result<Analysis> {
         ))
         .into());
     }
-    let file_model = if model_file && given_3d.is_none() {
-        Some(model_file::load(args, toml)?)
-    } else {
-        None
-    };
+    let file_model =
+        if model_file && given_3d.is_none() { Some(model_file::load(args, toml)?) } else { None };
     // 1. Events and spatio-temporal parameters.
     let gargs = GaitStepOptions {
         trial: args.trial.clone(),

@@ -8,6 +8,9 @@
 //!   are held in memory and written only by the explicit writer [`analyze::Analysis::write`].
 //! - [`gait_step`]: the gait step alone (`exodyn gait`): events, cycles and parameters.
 //! - [`id`]: OpenSim's inverse dynamics on an `.osim` model (`exodyn id --model M.osim`).
+//! - [`rsm_fit`]: response surfaces fitted to design points (`exodyn rsm fit`).
+//! - [`anfis_fit`]: ANFIS surrogates trained on data (`exodyn anfis train`).
+//! - [`linkage_input`]: the mechanism of a planar-linkage analysis (file or preset).
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
 //!
 //! Nothing here prints: what a run has to say is in its result (messages, warnings). Errors in
@@ -15,10 +18,13 @@
 //! [`UsageError`]s; rejected data are any other error.
 
 pub mod analyze;
+pub mod anfis_fit;
 pub mod demo_walk;
 pub mod gait_step;
 pub mod id;
+pub mod linkage_input;
 pub mod osim_input;
+pub mod rsm_fit;
 pub mod toml_input;
 
 /// An error in how an analysis was asked for (the command line's exit code 2), e.g. two

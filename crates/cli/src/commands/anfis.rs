@@ -3,12 +3,11 @@
 
 use crate::exit::UsageError;
 use anyhow::{Context, bail};
+use exodyn_pipeline::anfis_fit::{AnfisFit, AnfisFitOptions, Structure, anfis_fit};
 use exodyn_report::{Provenance, write_atomic};
 use exodyn_surrogate::anfis::export::{Lang, export};
-use exodyn_surrogate::anfis::fcm::genfis3;
 use exodyn_surrogate::anfis::file::{ModelFile, TrainingInfo};
 use exodyn_surrogate::anfis::prune::{PruneOptions, prune};
-use exodyn_surrogate::anfis::subclust::genfis2;
 use exodyn_surrogate::anfis::{
     Anfis, Dataset, GridOptions, LseMethod, MfKind, TrainOptions, describe::describe,
     grid_partition, train,
@@ -263,55 +262,26 @@ fn run_train(a: TrainArgs) -> anyhow::Result<()> {
         Some(p) => Some(Table::read(p)?.dataset(&a.inputs, &a.output, p)?),
         None => None,
     };
-    let (mut model, structure) = match (a.cluster_radius, a.fcm, &a.mfs) {
-        (Some(r), _, _) => (genfis2(&data, r, kind)?, format!("subtractive clustering radius {r}")),
-        (None, Some(c), _) => {
-            (genfis3(&data, c, kind, a.seed)?, format!("fuzzy c-means {c} clusters"))
-        }
-        (None, None, mfs) => {
-            let mfs = mfs.clone().unwrap_or_else(|| vec![3]);
-            let m = grid_partition(&data, &mfs, &GridOptions { kind, ..Default::default() })
-                .with_context(|| format!("{}: grid partition", a.data.display()))?;
-            let s = mfs.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(",");
-            (m, format!("grid {s} MFs per input"))
-        }
+    let structure = match (a.cluster_radius, a.fcm, &a.mfs) {
+        (Some(r), _, _) => Structure::Clusters(r),
+        (None, Some(c), _) => Structure::Fcm(c),
+        (None, None, mfs) => Structure::Grid(mfs.clone().unwrap_or_else(|| vec![3])),
     };
-    let opts = TrainOptions { epochs: a.epochs, step_size: a.step_size, lse, ..Default::default() };
-    let t0 = std::time::Instant::now();
-    let rep = train(&mut model, &data, check.as_ref(), &opts)
-        .with_context(|| format!("training on {}", a.data.display()))?;
-    let mut pruning = Vec::new();
-    if a.prune {
-        let popts = PruneOptions { tolerance: a.prune_tolerance, ..Default::default() };
-        for s in prune(&mut model, &data, check.as_ref(), &opts, &popts)? {
-            pruning.push(format!(
-                "merge MFs {} and {} of '{}' (Jaccard {:.3}) → {} rules, error {:.6}: {}",
-                s.merged[0] + 1,
-                s.merged[1] + 1,
-                s.input,
-                s.similarity,
-                s.rules,
-                s.error,
-                if s.accepted { "kept" } else { "rejected, stop" }
-            ));
-        }
-    }
-    let seconds = t0.elapsed().as_secs_f64();
-    let train_rmse = model.rmse(&data);
-    let check_rmse = check.as_ref().map(|c| model.rmse(c));
-    let info = TrainingInfo {
-        structure: format!(
-            "{structure} ({})",
-            if matches!(kind, MfKind::Bell) { "bell" } else { "gaussian" }
-        ),
+    let opts = AnfisFitOptions {
+        structure,
+        kind,
         epochs: a.epochs,
-        n_train: data.n_samples(),
-        n_check: check.as_ref().map_or(0, Dataset::n_samples),
-        train_rmse,
-        check_rmse,
+        step_size: a.step_size,
+        lse,
+        prune: a.prune,
+        prune_tolerance: a.prune_tolerance,
         seed: a.seed,
-        pruning: pruning.clone(),
     };
+    let t0 = std::time::Instant::now();
+    let AnfisFit { model, info, structure, epochs_run, best_epoch, pruning } =
+        anfis_fit(&data, check.as_ref(), &opts, &a.data.display().to_string())?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let (train_rmse, check_rmse) = (info.train_rmse, info.check_rmse);
     let file = ModelFile::new(model.clone(), Some(info));
     let mut prov = Provenance::for_this_run()
         .unit(&a.output, "unit of the output column")
@@ -335,7 +305,7 @@ fn run_train(a: TrainArgs) -> anyhow::Result<()> {
         a.inputs.join(", "),
         structure,
         model.n_rules(),
-        rep.train_rmse.len(),
+        epochs_run,
         seconds
     );
     println!("training RMSE {:.6} ({} samples)", train_rmse, data.n_samples());
@@ -344,7 +314,7 @@ fn run_train(a: TrainArgs) -> anyhow::Result<()> {
             "checking RMSE {:.6} ({} samples), best epoch {}",
             e,
             c.n_samples(),
-            rep.best_epoch + 1
+            best_epoch + 1
         );
     }
     for l in &pruning {

@@ -27,9 +27,9 @@ use exodyn_report::{Provenance, write_atomic};
 use exodyn_signal::ZeroLag;
 use nalgebra::Vector3;
 
+use crate::exit::UsageError;
 use exodyn_pipeline::id::{OsimIdOptions, osim_id, read_input};
 use exodyn_pipeline::toml_input::{is_toml, read_toml_model};
-use crate::exit::UsageError;
 
 /// Arguments of `exodyn id`.
 #[derive(clap::Args)]

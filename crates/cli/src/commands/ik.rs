@@ -28,11 +28,11 @@ use exodyn_model::{JointModel, Model};
 use exodyn_report::{OutputSet, Provenance, write_atomic};
 use nalgebra::Vector3;
 
+use crate::commands::gait::read_any_trial;
+use crate::exit::UsageError;
 use exodyn_pipeline::analyze::initial_pelvis;
 use exodyn_pipeline::osim_input::{bind_osim_ik, read_model_beside};
 use exodyn_pipeline::toml_input::{is_toml, read_toml_model};
-use crate::commands::gait::read_any_trial;
-use crate::exit::UsageError;
 
 /// Arguments of `exodyn ik`.
 #[derive(clap::Args)]

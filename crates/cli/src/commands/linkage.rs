@@ -4,12 +4,12 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use exodyn_linkage::mannequin::{CarriedSegment, carry_segment};
-use exodyn_linkage::presets::{LegGeometry, LegMasses, four_bar, seed003_leg, slider_crank};
 use exodyn_linkage::sweep::{Sweep, sweep};
-use exodyn_linkage::{Branch, Mechanism, MechanismSpec};
+use exodyn_linkage::{Mechanism, MechanismSpec};
 use exodyn_model::anthropometry::{BspTable, Subject};
+use exodyn_pipeline::linkage_input::mechanism_spec;
 use exodyn_report::{Provenance, write_atomic};
 
 use crate::exit::UsageError;
@@ -143,55 +143,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
 /// Assembles the mechanism; an error names the mechanism file it came from.
 fn build(input: &Input, spec: &MechanismSpec) -> anyhow::Result<Mechanism> {
-    let m = spec.build();
-    match &input.mechanism {
-        Some(path) => m.with_context(|| format!("mechanism file {}", path.display())),
-        None => Ok(m?),
-    }
+    exodyn_pipeline::linkage_input::build(input.mechanism.as_deref(), spec)
 }
 
-/// Loads the mechanism spec named by `input`, with its provenance entry.
+/// Loads the mechanism spec named by `input`, with its provenance entry
+/// ([`exodyn_pipeline::linkage_input::mechanism_spec`]).
 pub fn load_spec(input: &Input, prov: &mut Provenance) -> anyhow::Result<MechanismSpec> {
-    let spec = match (&input.mechanism, &input.preset) {
-        (Some(_), Some(_)) => {
-            return Err(
-                UsageError("give either a mechanism file or --preset, not both".into()).into()
-            );
-        }
-        (None, None) => {
-            return Err(UsageError("give a mechanism file or --preset seed003-leg".into()).into());
-        }
-        (Some(path), None) => {
-            prov.add_input(path).with_context(|| format!("cannot read {}", path.display()))?;
-            MechanismSpec::read(path)?
-        }
-        (None, Some(name)) => {
-            if !(input.density.is_finite() && input.density >= 0.0) {
-                return Err(
-                    UsageError("--density must be a finite number ≥ 0 [kg/m]".into()).into()
-                );
-            }
-            let masses = LegMasses { linear_density: input.density };
-            let spec = match name.as_str() {
-                "seed003-leg" => seed003_leg(&LegGeometry::seed003(), masses),
-                "four-bar" => four_bar(0.04, 0.12, 0.09, 0.10, 0.0, Branch::Left, input.density),
-                "slider-crank" => slider_crank(0.05, 0.20, 0.01, 0.0, input.density),
-                other => {
-                    return Err(UsageError(format!(
-                        "unknown preset \"{other}\"; presets: seed003-leg, four-bar, slider-crank"
-                    ))
-                    .into());
-                }
-            };
-            let spec = spec.context("the preset does not assemble")?;
-            prov.add_input_bytes(&format!("preset:{name}"), spec.to_toml().as_bytes());
-            spec
-        }
-    };
-    if input.steps < 3 || input.steps > 1_000_000 {
-        return Err(UsageError("--steps must be between 3 and 1000000".into()).into());
-    }
-    Ok(spec)
+    mechanism_spec(
+        input.mechanism.as_deref(),
+        input.preset.as_deref(),
+        input.density,
+        input.steps,
+        prov,
+    )
 }
 
 fn save_mechanism(input: &Input, spec: &MechanismSpec, force: bool) -> anyhow::Result<()> {

@@ -543,16 +543,7 @@ pub(super) fn write_outputs(
             prov,
             &mut out,
         )?;
-        write_sto_file(
-            "powers.sto",
-            "Joint powers",
-            false,
-            &pow_cols,
-            rate,
-            t0,
-            prov,
-            &mut out,
-        )?;
+        write_sto_file("powers.sto", "Joint powers", false, &pow_cols, rate, t0, prov, &mut out)?;
         written.push("moments.sto".into());
         written.push("powers.sto".into());
     }

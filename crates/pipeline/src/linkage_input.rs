@@ -1,0 +1,73 @@
+//! The mechanism an analysis of a planar linkage takes (`exodyn linkage solve|loads|simulate`):
+//! a mechanism file or a built-in preset, assembled.
+
+use std::path::Path;
+
+use anyhow::Context;
+use exodyn_linkage::presets::{LegGeometry, LegMasses, four_bar, seed003_leg, slider_crank};
+use exodyn_linkage::{Branch, Mechanism, MechanismSpec};
+use exodyn_report::Provenance;
+
+use crate::UsageError;
+
+/// Assembles the mechanism; an error names the mechanism file it came from.
+pub fn build(file: Option<&Path>, spec: &MechanismSpec) -> anyhow::Result<Mechanism> {
+    let m = spec.build();
+    match file {
+        Some(path) => m.with_context(|| format!("mechanism file {}", path.display())),
+        None => Ok(m?),
+    }
+}
+
+/// The mechanism of a file (TOML, docs/linkage-format.md) or of a built-in `preset`
+/// (seed003-leg, four-bar, slider-crank, bars of `density` [kg/m]), its input recorded in
+/// `prov`; `steps` crank positions are checked (3 to 1 000 000). Exactly one of `file` and
+/// `preset` is given.
+pub fn mechanism_spec(
+    file: Option<&Path>,
+    preset: Option<&str>,
+    density: f64,
+    steps: usize,
+    prov: &mut Provenance,
+) -> anyhow::Result<MechanismSpec> {
+    let spec = match (file, preset) {
+        (Some(_), Some(_)) => {
+            return Err(
+                UsageError("give either a mechanism file or --preset, not both".into()).into()
+            );
+        }
+        (None, None) => {
+            return Err(UsageError("give a mechanism file or --preset seed003-leg".into()).into());
+        }
+        (Some(path), None) => {
+            prov.add_input(path).with_context(|| format!("cannot read {}", path.display()))?;
+            MechanismSpec::read(path)?
+        }
+        (None, Some(name)) => {
+            if !(density.is_finite() && density >= 0.0) {
+                return Err(
+                    UsageError("--density must be a finite number ≥ 0 [kg/m]".into()).into()
+                );
+            }
+            let masses = LegMasses { linear_density: density };
+            let spec = match name {
+                "seed003-leg" => seed003_leg(&LegGeometry::seed003(), masses),
+                "four-bar" => four_bar(0.04, 0.12, 0.09, 0.10, 0.0, Branch::Left, density),
+                "slider-crank" => slider_crank(0.05, 0.20, 0.01, 0.0, density),
+                other => {
+                    return Err(UsageError(format!(
+                        "unknown preset \"{other}\"; presets: seed003-leg, four-bar, slider-crank"
+                    ))
+                    .into());
+                }
+            };
+            let spec = spec.context("the preset does not assemble")?;
+            prov.add_input_bytes(&format!("preset:{name}"), spec.to_toml().as_bytes());
+            spec
+        }
+    };
+    if steps < 3 || steps > 1_000_000 {
+        return Err(UsageError("--steps must be between 3 and 1000000".into()).into());
+    }
+    Ok(spec)
+}
