@@ -18,10 +18,13 @@ n = 10_000
 q = rng.uniform(-1, 1, (n, model.nq))
 v = rng.uniform(-2, 2, (n, model.nv))
 a = rng.uniform(-5, 5, (n, model.nv))
-t0 = time.perf_counter()
 tau = model.rnea(q, v, a)  # (frames, nv) [N m]
-dt = time.perf_counter() - t0
-print(f"{model!r}: rnea over {n} frames in {1e3 * dt:.2f} ms, "
+best = float("inf")
+for _ in range(5):
+    t0 = time.perf_counter()
+    model.rnea(q, v, a)
+    best = min(best, time.perf_counter() - t0)
+print(f"{model!r}: rnea over {n} frames in {1e3 * best:.2f} ms (best of 5), "
       f"peak |tau| {np.abs(tau).max():.1f} N m")
 # Forward dynamics undoes it.
 print(f"  aba(rnea(a)) - a: max {np.abs(model.aba(q, v, tau) - a).max():.1e} rad/s^2")
@@ -32,11 +35,10 @@ angle, velocity = np.sin(2 * np.pi * t), 2 * np.pi * np.cos(2 * np.pi * t)
 torque = 0.5 * velocity + 2.943 * np.sin(angle)
 anfis = exodyn.anfis_fit(np.c_[angle, velocity], torque, ["angle", "velocity"], "torque",
                          mfs=[2], epochs=30)
-print(f"ANFIS: {anfis.n_rules} rules, training RMSE {anfis.train_rmse:.4f} N m")
+print(f"ANFIS: {anfis.n_rules} rules, training RMSE {anfis.train_rmse:.2e} N m")
 
 # 3. The seed 003 leg mechanism over one crank turn.
 leg = exodyn.linkage_solve(preset="seed003-leg", steps=72)
-foot = next(iter(leg["points"].values()))
 print(f"linkage {leg['mechanism']}: {len(leg['crank_angle'])} crank positions, "
       f"{len(leg['points'])} points, {len(leg['angles'])} angles")
 

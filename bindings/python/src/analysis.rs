@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use exodyn_pipeline::analyze::{AnalyzeOptions, analyze as run_analyze};
 use exodyn_pipeline::id::{OsimIdOptions, osim_id};
+use exodyn_pipeline::ik::{OsimIkOptions, osim_ik};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -173,7 +174,46 @@ fn id<'py>(
     Ok(d)
 }
 
+/// OpenSim's inverse kinematics (``exodyn ik --model M.osim``): OpenSim's IK problem of the
+/// ``.osim`` model on the markers of ``trial`` (.trc or .c3d, y up as OpenSim expects), with an
+/// IK ``setup`` (marker weights, coordinate tasks, time range). Returns the dict of ``read_sto``
+/// for the coordinates (OpenSim's order; rotational [deg], translational [m]) plus ``mot`` (the
+/// file's text), ``marker_errors`` (dict of ``read_sto``: total squared error [m²], RMS and max
+/// [m] per frame), ``markers`` (tracked) and ``iterations``. With ``output``, writes the .mot.
+#[pyfunction]
+#[pyo3(signature = (model, trial, setup = None, *, coordinates = None, start = None, end = None, output = None, force = false))]
+#[allow(clippy::too_many_arguments)] // the command line's options, as keywords
+fn ik<'py>(
+    py: Python<'py>,
+    model: PathBuf,
+    trial: &Bound<'py, PyAny>,
+    setup: Option<PathBuf>,
+    coordinates: Option<PathBuf>,
+    start: Option<f64>,
+    end: Option<f64>,
+    output: Option<PathBuf>,
+    force: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = OsimIkOptions { model, trial: trial_path(trial)?, setup, coordinates, start, end };
+    let r = py
+        .detach(|| -> anyhow::Result<_> {
+            let r = osim_ik(&opts)?;
+            if let Some(p) = &output {
+                exodyn_report::write_atomic(p, r.coordinates_sto.as_bytes(), force)?;
+            }
+            Ok(r)
+        })
+        .map_err(to_py)?;
+    let d = table_dict(py, r.coordinates)?;
+    d.set_item("mot", r.coordinates_sto)?;
+    d.set_item("marker_errors", table_dict(py, r.marker_errors)?)?;
+    d.set_item("markers", r.markers)?;
+    d.set_item("iterations", r.solution.iterations.clone())?;
+    Ok(d)
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(ik, m)?)?;
     m.add_function(wrap_pyfunction!(analyze, m)?)?;
     m.add_function(wrap_pyfunction!(id, m)?)?;
     Ok(())

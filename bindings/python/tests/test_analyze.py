@@ -105,3 +105,25 @@ def test_id_equals_the_cli(need, cli, tmp_path):
             "--lowpass-hz", "0", "-o", tmp_path / "x.sto")
     assert r.returncode == 2
     assert r.stderr.strip() == "error: " + str(e.value)
+
+
+def test_ik_equals_the_cli(need, cli, tmp_path):
+    d = need("opensim-gait2354")
+    model = d / "OutputReference/subject01_simbody.osim"
+    trial, setup = d / "subject01_walk1.trc", d / "subject01_Setup_IK.xml"
+    out, err = tmp_path / "ik.mot", tmp_path / "err.sto"
+    r = cli("ik", trial, "--model", model, "--setup", setup, "--start", "0.6", "--end", "0.8",
+            "-o", out, "--marker-errors", err)
+    assert r.returncode == 0, r.stderr
+    t = exodyn.ik(model, trial, setup, start=0.6, end=0.8)
+    f = exodyn.read_sto(out)
+    assert t.columns == f.columns and t.in_degrees
+    np.testing.assert_array_equal(t.time, f.time)
+    np.testing.assert_array_equal(t.data, f.data)
+    assert without_command_line(t.mot) == without_command_line(out.read_text())
+    np.testing.assert_array_equal(t.marker_errors.data, exodyn.read_sto(err).data)
+    # Against OpenSim's own IK of the same walk (shipped with the example): within 2 deg.
+    ref = exodyn.read_sto(d / "OutputReference/subject01_walk1_ik.mot")
+    k = [i for i, x in enumerate(ref.time) if any(abs(x - y) < 1e-6 for y in t.time)]
+    assert len(k) == len(t.time)
+    assert np.abs(t["knee_angle_r"] - ref["knee_angle_r"][k]).max() < 2.0

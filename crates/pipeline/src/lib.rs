@@ -8,6 +8,7 @@
 //!   are held in memory and written only by the explicit writer [`analyze::Analysis::write`].
 //! - [`gait_step`]: the gait step alone (`exodyn gait`): events, cycles and parameters.
 //! - [`id`]: OpenSim's inverse dynamics on an `.osim` model (`exodyn id --model M.osim`).
+//! - [`ik`]: OpenSim's inverse kinematics on an `.osim` model (`exodyn ik --model M.osim`).
 //! - [`rsm_fit`]: response surfaces fitted to design points (`exodyn rsm fit`).
 //! - [`anfis_fit`]: ANFIS surrogates trained on data (`exodyn anfis train`).
 //! - [`linkage_input`]: the mechanism of a planar-linkage analysis (file or preset).
@@ -22,6 +23,7 @@ pub mod anfis_fit;
 pub mod demo_walk;
 pub mod gait_step;
 pub mod id;
+pub mod ik;
 pub mod linkage_input;
 pub mod osim_input;
 pub mod rsm_fit;

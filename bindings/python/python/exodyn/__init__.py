@@ -50,6 +50,7 @@ __all__ = [
     "write_sto",
     "analyze",
     "id",
+    "ik",
     "Anfis",
     "anfis_fit",
     "Surfaces",
@@ -157,4 +158,19 @@ def id(model, coordinates, external_loads=None, **options) -> Table:  # noqa: A0
     t.sto = d["sto"]
     t.missing = d["missing"]
     t.notes = d["notes"]
+    return t
+
+
+def ik(model, trial, setup=None, **options) -> Table:
+    """OpenSim inverse kinematics (``exodyn ik --model M.osim``) as a :class:`Table` of
+    coordinates (OpenSim's order; rotational [deg], translational [m]); the table also has
+    ``mot`` (the file's text), ``marker_errors`` (a :class:`Table`: total squared error [m²],
+    RMS and max [m]), ``markers`` (tracked) and ``iterations``. Keyword options:
+    ``coordinates``, ``start``/``end`` [s], ``output`` (a .mot to write), ``force``."""
+    d = _exodyn.ik(model, trial, setup, **options)
+    t = Table(d)
+    t.mot = d["mot"]
+    t.marker_errors = Table(d["marker_errors"])
+    t.markers = d["markers"]
+    t.iterations = d["iterations"]
     return t

@@ -20,10 +20,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use exodyn_kinetics::ik::{IkOptions, MarkerIk};
-use exodyn_kinetics::ik_tasks::IkSetup;
-use exodyn_kinetics::osim_ik::opensim_options;
 use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
-use exodyn_model::osim::MotionType;
 use exodyn_model::{JointModel, Model};
 use exodyn_report::{OutputSet, Provenance, write_atomic};
 use nalgebra::Vector3;
@@ -31,7 +28,7 @@ use nalgebra::Vector3;
 use crate::commands::gait::read_any_trial;
 use crate::exit::UsageError;
 use exodyn_pipeline::analyze::initial_pelvis;
-use exodyn_pipeline::osim_input::{bind_osim_ik, read_model_beside};
+use exodyn_pipeline::ik::{OsimIkOptions, osim_ik};
 use exodyn_pipeline::toml_input::{is_toml, read_toml_model};
 
 /// Arguments of `exodyn ik`.
@@ -300,7 +297,8 @@ fn solve_markers(
     Ok(())
 }
 
-/// `exodyn ik` on an OpenSim model: OpenSim's IK problem, OpenSim's .mot layout.
+/// `exodyn ik` on an OpenSim model: OpenSim's IK problem, OpenSim's .mot layout
+/// ([`exodyn_pipeline::ik::osim_ik`]).
 fn run_osim(args: Args) -> anyhow::Result<()> {
     if args.z_up {
         return Err(UsageError(
@@ -308,141 +306,26 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         )
         .into());
     }
-    for (name, v) in [("--start", args.start), ("--end", args.end)] {
-        if v.is_some_and(|t| !t.is_finite()) {
-            return Err(UsageError(format!("{name} must be a finite time in s")).into());
-        }
-    }
     let started = std::time::Instant::now();
-    let model_path = PathBuf::from(&args.model);
-    let ((osim, model, model_digest), (setup, trial, digests)) =
-        read_model_beside(&model_path, || -> anyhow::Result<_> {
-            let setup = match &args.setup {
-                Some(p) => Some(IkSetup::read(p)?),
-                None => None,
-            };
-            let trial = read_any_trial(&args.trial)?;
-            let mut digests = Vec::new();
-            for p in std::iter::once(&args.trial).chain(&args.setup) {
-                let bytes = std::fs::read(p).with_context(|| format!("reading {}", p.display()))?;
-                digests
-                    .push((p.display().to_string(), exodyn_report::provenance::sha256_hex(&bytes)));
-            }
-            Ok((setup, trial, digests))
-        })?;
-    let range = setup.as_ref().and_then(|s| s.time_range);
-    let start = args.start.or(range.map(|r| r[0]));
-    let end = args.end.or(range.map(|r| r[1]));
-    if let (Some(s), Some(e)) = (start, end)
-        && s > e
-    {
-        return Err(UsageError(format!("start {s} s is after end {e} s")).into());
-    }
-    let labels = trial.markers.labels.clone();
-    let mut problem =
-        bind_osim_ik(&osim, &model, setup.as_ref(), &labels, &model_path, &args.trial)?;
-    let coordinates_file =
-        args.coordinates.clone().or_else(|| setup.as_ref().and_then(|s| s.coordinate_file.clone()));
-    let coordinates = match (&coordinates_file, problem.from_file.is_empty()) {
-        (Some(p), false) => Some(exodyn_mocap::read_sto(p)?),
-        _ => None,
-    };
-    let r = problem.solve_trial(
-        &osim,
-        &model,
-        &trial,
-        (start, end),
-        coordinates.as_ref(),
-        &opensim_options(),
-    )?;
-    if r.time.is_empty() {
-        anyhow::bail!(
-            "{}: no frame between {} s and {} s (hint: check --start/--end or the setup's time_range)",
-            args.trial.display(),
-            start.map_or("the start".into(), |t| t.to_string()),
-            end.map_or("the end".into(), |t| t.to_string())
-        );
-    }
+    let run = osim_ik(&OsimIkOptions {
+        model: PathBuf::from(&args.model),
+        trial: args.trial.clone(),
+        setup: args.setup.clone(),
+        coordinates: args.coordinates.clone(),
+        start: args.start,
+        end: args.end,
+    })?;
     let elapsed = started.elapsed();
-
-    // OpenSim's IK .mot: coordinates in OpenSim's order, rotational in degrees
-    let names: Vec<String> = osim.coordinates.iter().map(|c| c.name.clone()).collect();
-    let index: Vec<(usize, f64)> = osim
-        .coordinates
-        .iter()
-        .map(|c| {
-            let i = model
-                .q_index(&c.name)
-                .with_context(|| format!("coordinate {} is not in the compiled model", c.name))?;
-            let f =
-                if c.motion == MotionType::Rotational { 180.0 / std::f64::consts::PI } else { 1.0 };
-            Ok((i, f))
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let mut table = exodyn_mocap::Table::new("Coordinates", names, true);
-    let nq = model.nq();
-    let mut row = vec![0.0; index.len()];
-    for (k, &t) in r.time.iter().enumerate() {
-        let q = &r.q[k * nq..(k + 1) * nq];
-        for (v, &(i, f)) in row.iter_mut().zip(&index) {
-            *v = q[i] * f;
-        }
-        table.push_row(t, &row)?;
+    for w in &run.read_warnings {
+        eprintln!("warning: {w}");
     }
-    let weights = problem
-        .markers
-        .iter()
-        .zip(&problem.weights)
-        .map(|(m, w)| format!("{m}={w}"))
-        .collect::<Vec<_>>()
-        .join(" ");
-    let tasks = problem
-        .coordinate_tasks
-        .iter()
-        .map(|(c, w, v)| if v.is_nan() { format!("{c}={w}@file") } else { format!("{c}={w}@{v}") })
-        .collect::<Vec<_>>()
-        .join(" ");
-    let mut prov = Provenance::for_this_run()
-        .unit("time", "s")
-        .unit("rotational coordinates", "deg")
-        .unit("translational coordinates", "m")
-        .setting("model", model_path.display().to_string())
-        .setting("solver", "Levenberg-Marquardt, analytic point Jacobians, warm start from the previous frame (first frame from the default values), stop at a step below 1e-10 or a relative cost decrease below 1e-10; clamped coordinates by active set + projection (docs/theory/opensim-ik.md)")
-        .setting("marker_weights", weights)
-        .setting("coordinate_tasks (name=weight@reference rad or m)", if tasks.is_empty() { "none".to_string() } else { tasks })
-        .setting("locked", if problem.locked.is_empty() { "none".to_string() } else { problem.locked.join(" ") })
-        .setting("clamped", if problem.clamped.is_empty() { "none".to_string() } else { problem.clamped.join(" ") })
-        .setting("time_range", format!("{} {}", r.time[0], r.time[r.time.len() - 1]))
-        .setting("marker_filter", "none (as OpenSim's IK tool)")
-        .convention("coordinates as OpenSim defines them (columns in OpenSim's coordinate order; joint angles of the child body relative to the parent)")
-        .convention("lab frame: the trial's own (OpenSim: y up)");
-    for (name, digest) in std::iter::once(model_digest).chain(digests) {
-        prov.add_input_digest(&name, digest);
-    }
-    if let (Some(p), Some(_)) = (&coordinates_file, &coordinates) {
-        prov.add_input(p)?;
-    }
-    let lines = prov.sto_lines();
     let mut out = OutputSet::new(args.force);
-    out.add(&args.output, exodyn_mocap::write_sto(&table, &lines)?)?;
+    out.add(&args.output, run.coordinates_sto.as_str())?;
     if let Some(path) = &args.marker_errors {
-        let mut errors = exodyn_mocap::Table::new(
-            "Model Marker Errors from IK",
-            vec![
-                "total_squared_error".into(),
-                "marker_error_RMS".into(),
-                "marker_error_max".into(),
-            ],
-            false,
-        );
-        for (k, &t) in r.time.iter().enumerate() {
-            errors.push_row(t, &[r.squared_error[k], r.rms[k], r.max[k]])?;
-        }
-        let mut lines = lines.clone();
-        lines.push("# units: total_squared_error m^2 (unweighted sum over the markers used), marker_error_RMS m, marker_error_max m".into());
-        out.add(path, exodyn_mocap::write_sto(&errors, &lines)?)?;
+        out.add(path, run.marker_errors_sto.as_str())?;
     }
     out.commit()?;
+    let r = &run.solution;
 
     let solved: Vec<usize> = (0..r.time.len()).filter(|&k| r.rms[k].is_finite()).collect();
     let mean = |v: &[f64]| solved.iter().map(|&k| v[k]).sum::<f64>() / solved.len().max(1) as f64;
@@ -456,8 +339,8 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         r.time.len(),
         r.time[0],
         r.time[r.time.len() - 1],
-        problem.markers.len(),
-        problem.coordinate_tasks.len(),
+        run.markers.len(),
+        run.coordinate_tasks,
         elapsed.as_secs_f64() * 1e3
     );
     println!(
@@ -472,13 +355,13 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         solved.iter().map(|&k| r.iterations[k] as f64).sum::<f64>() / solved.len().max(1) as f64,
         r.iterations.iter().max().copied().unwrap_or(0)
     );
-    for (name, why) in &problem.untracked {
+    for (name, why) in &run.untracked {
         println!("  not tracked: {name} ({why})");
     }
     for (t, e) in r.failed.iter().take(5) {
         println!("  frame at t = {t:.3} s not solved: {e}");
     }
-    if let Some(s) = osim.skipped_note() {
+    if let Some(s) = &run.skipped {
         println!("  {s}");
     }
     println!("  wrote {}", args.output.display());
