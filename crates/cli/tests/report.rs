@@ -142,6 +142,17 @@ fn report_of_an_analyze_folder() {
 
     // without cycles.csv (no complete cycle): the table and a note, exit 0
     std::fs::remove_file(dir.join("cycles.csv")).unwrap();
+    // a folder edited after the run is not a committed set: refused, naming the file
+    let r =
+        exodyn().arg("report").arg(&dir).arg("-o").arg(dir.join("edited.html")).output().unwrap();
+    assert_eq!(r.status.code(), Some(1), "{}", text(&r));
+    assert!(text(&r).contains("cycles.csv") && text(&r).contains("rerun"), "{}", text(&r));
+    // the set of a run without a complete cycle: its manifest does not list cycles.csv
+    let manifest = dir.join(exodyn_report::MANIFEST);
+    let mut m: exodyn_report::Manifest =
+        serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
+    m.files.retain(|f| f.path != "cycles.csv");
+    std::fs::write(&manifest, m.to_json()).unwrap();
     let bare = dir.join("bare.html");
     let r = exodyn().arg("report").arg(&dir).arg("-o").arg(&bare).output().unwrap();
     assert_eq!(r.status.code(), Some(0), "{}", text(&r));

@@ -1,4 +1,5 @@
-//! Atomic file output: write to `<name>.tmp-<pid>` in the same folder, then rename.
+//! Atomic file output: write to `.<name>.tmp-<pid>-<n>` in the same folder, `fsync`, then
+//! rename (never over an existing file without `force`), then `fsync` the folder.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -25,26 +26,20 @@ pub enum WriteError {
 /// Writes `bytes` to `path` atomically. Fails with [`WriteError::Exists`] when `path` exists
 /// and `force` is false. Parent folders are created when missing.
 pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), WriteError> {
-    if path.exists() && !force {
-        return Err(WriteError::Exists(path.to_path_buf()));
-    }
-    let tmp = write_temporary(path, bytes)?;
-    std::fs::rename(&tmp, path).map_err(|source| {
-        let _ = std::fs::remove_file(&tmp);
-        WriteError::Io { path: path.to_path_buf(), source }
-    })
+    let mut set = crate::OutputSet::new(force);
+    set.add(path, bytes)?;
+    set.commit().map(|_| ())
 }
 
-/// Writes `bytes` durably (`fsync`) to the temporary file of `path` (`.<name>.tmp-<pid>` in the
-/// same folder, created with its parents when missing) and returns that file's path; on an error
+/// Writes `bytes` durably (`fsync`) to the temporary file of `path` (`.<name>.tmp-<pid>-<n>` in
+/// the same folder, created with its parents when missing) and returns that file's path; on an error
 /// the temporary file is removed.
 pub(crate) fn write_temporary(path: &Path, bytes: &[u8]) -> Result<PathBuf, WriteError> {
     let io = |source| WriteError::Io { path: path.to_path_buf(), source };
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(io)?;
     }
-    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{file_name}.tmp-{}", std::process::id()));
+    let tmp = crate::publish::temporary_name(path, "tmp");
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;

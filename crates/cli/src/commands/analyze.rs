@@ -430,8 +430,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         None
     };
-    std::fs::create_dir_all(&args.output)
-        .with_context(|| format!("creating {}", args.output.display()))?;
+    // the folder itself is made at the end, in one step with all its files (`OutputSet::folder`)
+    if args.output.exists() && !args.output.is_dir() {
+        anyhow::bail!("{} exists and is not a folder: give -o a folder", args.output.display());
+    }
+    if let Some(parent) = args.output.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)
+            .with_context(|| format!("creating {}", parent.display()))?;
+    }
 
     // 1. Events and spatio-temporal parameters.
     let gargs = gait::Args {
@@ -466,8 +472,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .convention("moments: internal joint moments, flexion / dorsiflexion positive")
     };
     let doc = serde_json::json!({ "provenance": prov, "gait": report });
-    // every output of the run is written at its end, together (`OutputSet`)
-    let mut out = OutputSet::new(args.force);
+    // every output of the run is written at its end, together: the folder is one set,
+    // renamed into place in one step with its commit manifest (`OutputSet::folder`)
+    let mut out = OutputSet::folder(&args.output, args.force);
     out.add(args.output.join("gait.json"), serde_json::to_string_pretty(&doc)?)?;
     let mut messages: Vec<String> = report.warnings.clone();
     if args.model == "lower_body_3d" || model_file {

@@ -9,7 +9,7 @@ use anyhow::{Context, bail};
 use exodyn_linkage::Vec2;
 use exodyn_linkage::presets::{LegGeometry, LegMasses, seed003_leg};
 use exodyn_linkage::synthesis::{SynthesisSettings, SynthesisTarget, synthesize};
-use exodyn_report::{Provenance, write_atomic};
+use exodyn_report::Provenance;
 
 use crate::exit::UsageError;
 
@@ -214,12 +214,19 @@ pub fn run(a: SynthArgs) -> anyhow::Result<()> {
         }
         p
     };
-    exodyn_report::write_with_sidecar(&a.output, csv, &prov, a.force)?;
+    // the table, the mechanism and the sidecar (renamed last) are one output set
+    let mut out = exodyn_report::OutputSet::new(a.force);
+    let side = exodyn_report::sidecar_json(&a.output, csv.as_bytes(), &prov);
+    out.add(&a.output, csv)?;
     if let Some(p) = &a.save_mechanism {
         let spec = seed003_leg(&r.geometry, LegMasses::default())
             .context("the fitted leg does not assemble at crank angle 0")?;
-        write_atomic(p, spec.to_toml().as_bytes(), a.force)?;
+        out.add(p, spec.to_toml())?;
     }
+    let mut side_path = a.output.as_os_str().to_os_string();
+    side_path.push(".json");
+    out.add(std::path::PathBuf::from(side_path), side)?;
+    out.commit()?;
     let deg = f64::to_degrees;
     say!(
         "target: {} points, scale {scale:.4} (stroke {:.1} × {:.1} mm)",

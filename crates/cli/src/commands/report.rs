@@ -81,6 +81,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     );
     let summary_path = args.dir.join("summary.json");
     let summary = read(&summary_path, "is this an `exodyn analyze` output folder? run it first")?;
+    // only a committed set: an interrupted or edited analyze folder is refused
+    exodyn_report::check_committed(&args.dir)?;
     let cycles_path = args.dir.join("cycles.csv");
     let cycles =
         if cycles_path.exists() { Some(read(&cycles_path, "per-cycle curves")?) } else { None };

@@ -204,8 +204,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut out = OutputSet::new(args.force);
     out.add(&args.output, model_text)?;
     let table = args.output.with_extension("scale.csv");
-    out.add(&table, factor_table(&factors, &setup))?;
-    out.add(PathBuf::from(format!("{}.json", table.display())), prov.to_json())?;
+    let factors_csv = factor_table(&factors, &setup);
+    let table_sidecar = exodyn_report::sidecar_json(&table, factors_csv.as_bytes(), &prov);
+    out.add(&table, factors_csv)?;
 
     let mut wrote = format!("{} and {} (+ .json)", args.output.display(), table.display());
     if let Some((sp, _, _, _)) = &placement {
@@ -221,6 +222,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         wrote =
             format!("{}, {}, {} (+ .json)", args.output.display(), path.display(), table.display());
     }
+    // the table's sidecar, renamed last, is the set's commit marker
+    out.add(PathBuf::from(format!("{}.json", table.display())), table_sidecar)?;
     out.commit()?;
     print!("{}", summary(&setup, &generic.spec, &scaled, &factors, &scaled_posed, mass));
     match &placement {
