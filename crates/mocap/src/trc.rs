@@ -157,20 +157,34 @@ pub fn parse_trc(text: &str, path: &Path) -> Result<(Trial, TrcMeta), FormatErro
     // and the widest data line; the unlabelled ones are named `unlabeled_<k>` (k 1-based) and
     // the mismatch is recorded in `TrcMeta::warnings`.
     let mut warnings = Vec::new();
-    let data_markers = lines
-        .iter()
-        .skip(5)
-        .map(|l| {
-            let last = l
-                .split('\t')
-                .enumerate()
-                .filter(|(_, f)| !f.trim().is_empty())
-                .map(|(i, _)| i)
-                .last();
-            last.map(|i| (i.saturating_sub(2)) / 3 + 1).unwrap_or(0)
-        })
-        .max()
-        .unwrap_or(0);
+    // A data line may hold such unlabelled markers beyond the header, but not without bound: a
+    // line wider than twice the header's count (and 8 more) is damage, not data, and refused
+    // naming it (it would size every frame: a 2-million-field line × 150 frames is 2.4 GB).
+    let header_markers = labels.len().max(n_markers);
+    let widest = 2 * header_markers + 8;
+    let mut data_markers = 0usize;
+    for (i, l) in lines.iter().enumerate().skip(5) {
+        let mut n_fields = 0usize;
+        let mut last = None;
+        for (k, f) in l.split('\t').enumerate() {
+            n_fields = k + 1;
+            if !f.trim().is_empty() {
+                last = Some(k);
+            }
+        }
+        let m = last.map(|i| (i.saturating_sub(2)) / 3 + 1).unwrap_or(0);
+        if m > widest {
+            return Err(err(
+                i + 1,
+                format!(
+                    "{n_fields} fields hold {m} markers; the header declares {header_markers} markers (NumMarkers {n_markers}, {} labels)",
+                    labels.len()
+                ),
+                "a data line holds Frame#, Time and X Y Z per marker: the line is damaged, or fix NumMarkers and the labels",
+            ));
+        }
+        data_markers = data_markers.max(m);
+    }
     let n_markers_file = n_markers;
     // Bounded by what the file holds: a NumMarkers beyond every label and data field has no
     // content to read (and must not size an allocation).
@@ -183,6 +197,7 @@ pub fn parse_trc(text: &str, path: &Path) -> Result<(Trial, TrcMeta), FormatErro
             n_markers - labels.len()
         ));
     }
+    let labels_in_file = labels.len();
     for k in labels.len()..n_markers {
         labels.push(format!("unlabeled_{}", k + 1));
     }
@@ -191,12 +206,22 @@ pub fn parse_trc(text: &str, path: &Path) -> Result<(Trial, TrcMeta), FormatErro
     let mut first_frame: Option<usize> = None;
     let mut start_time = 0.0;
     let mut n_frames = 0usize;
+    // data lines shorter than the labelled markers need: (count, first line, its fields)
+    let need = 2 + 3 * labels_in_file;
+    let mut short: (usize, usize, usize) = (0, 0, 0);
     for (i, raw) in lines.iter().enumerate().skip(5) {
         let ln = i + 1;
         if raw.trim().is_empty() {
             continue;
         }
         let fields: Vec<&str> = raw.split('\t').collect();
+        // one field short is OpenSim's writer dropping a trailing empty field (a gap anyway)
+        if fields.len() + 1 < need {
+            if short.0 == 0 {
+                short = (0, ln, fields.len());
+            }
+            short.0 += 1;
+        }
         let frame_field = fields.first().map(|f| f.trim()).unwrap_or("");
         let frame =
             parse_f64(frame_field).filter(|f| f.is_finite() && *f >= 0.0 && f.fract() == 0.0);
@@ -239,6 +264,12 @@ pub fn parse_trc(text: &str, path: &Path) -> Result<(Trial, TrcMeta), FormatErro
             }
         }
         n_frames += 1;
+    }
+    if short.0 > 0 {
+        warnings.push(format!(
+            "{} data line(s) have fewer fields than the {need} (Frame#, Time, X Y Z × {labels_in_file} markers) the labels need, the first on line {} with {} fields; the missing coordinates are read as gaps",
+            short.0, short.1, short.2
+        ));
     }
     if n_frames != n_frames_header {
         return Err(err(

@@ -344,7 +344,8 @@ fn read_loads(
         };
         let segment = model
             .segment_id(seg)
-            .ok_or_else(|| UsageError(format!("--apply {a}: the model has no segment {seg}")))?;
+            // the model's content is data: exit 1
+            .ok_or_else(|| anyhow::anyhow!("--apply {a}: the model has no segment {seg}"))?;
         let col = |s: &str| -> anyhow::Result<Vec<f64>> {
             t.column_by_name(&format!("{prefix}{s}"))
                 .with_context(|| format!("{}: no column {prefix}{s}", path.display()))

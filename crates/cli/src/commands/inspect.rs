@@ -36,7 +36,9 @@ fn gaps(t: &Trial) -> Vec<(String, usize)> {
     let mut missing = vec![0usize; n];
     for f in 0..m.n_frames {
         for (k, miss) in missing.iter_mut().enumerate() {
-            if m.xyz.get((f * n + k) * 3).is_none_or(|x| x.is_nan()) {
+            // a frame misses the marker when any of its coordinates is missing
+            let xyz = m.xyz.get((f * n + k) * 3..(f * n + k) * 3 + 3);
+            if xyz.is_none_or(|c| c.iter().any(|x| x.is_nan())) {
                 *miss += 1;
             }
         }
@@ -85,12 +87,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ))
         .into());
     }
+    let mut trc_warnings = Vec::new();
     let (trial, c3d) = if ext == "c3d" {
         let f = read_c3d(&args.file)?;
         (f.trial.clone(), Some(f))
     } else {
-        let t = exodyn_mocap::read_trial(&args.file)
+        let (t, meta) = exodyn_mocap::trc::read_trc(&args.file)
             .with_context(|| format!("cannot inspect {}", args.file.display()))?;
+        trc_warnings = meta.warnings;
         (t, None)
     };
     let t = &trial;
@@ -110,7 +114,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .collect();
     let analog_labels = t.analogs.as_ref().map(|a| a.labels.clone()).unwrap_or_default();
     let analog_rate = t.analogs.as_ref().map(|a| a.rate_hz);
-    let warnings = c3d.as_ref().map(|f| f.warnings.clone()).unwrap_or_default();
+    let warnings = c3d.as_ref().map(|f| f.warnings.clone()).unwrap_or(trc_warnings);
     if args.json {
         let mut v = json!({
             "file": args.file.display().to_string(),

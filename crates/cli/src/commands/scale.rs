@@ -69,8 +69,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return Err(UsageError(format!("--mass {m}: give the subject's mass in kg (> 0)")).into());
     }
     let model_path = args.model.clone().or(setup.model_file.clone()).ok_or_else(|| {
-        UsageError(
-            "the setup names no generic model (GenericModelMaker/model_file): pass --model".into(),
+        // the setup file's content is data: exit 1
+        anyhow::anyhow!(
+            "{}: the setup names no generic model (GenericModelMaker/model_file): name it there or pass --model",
+            args.setup.display()
         )
     })?;
     let mut generic = osim::read(&model_path)

@@ -326,6 +326,22 @@ fn decode_trial(
         n_frames = if n_points == 0 && analog_per_frame == 0 { n_frames } else { 0 };
     }
 
+    // Points with neither data nor labels: nothing in the file backs the count, and every
+    // per-point step after the reader would work on it (65 316 points: 72 s in `compare`).
+    if n_frames == 0 && n_points > 0 {
+        let named = params.strings_continued("POINT", "LABELS").len();
+        if n_points > named {
+            return Err(C3dError::Header {
+                field: "point count",
+                offset: 2,
+                value: n_points.to_string(),
+                reason: format!(
+                    "{n_points} points per frame, but the file has 0 frames of data and {named} POINT:LABELS: nothing in it backs that count; the header is damaged"
+                ),
+            });
+        }
+    }
+
     // --- rates ---
     let rate_param = params.get("POINT", "RATE").and_then(|q| q.float());
     let rate_hz = match rate_param {
