@@ -49,6 +49,9 @@ proptest! {
         let text = TRC.replacen("\t3\t2\tmm", &format!("\t3\t{markers}\tmm"), 1);
         let (t, meta) = parse_trc(&text, Path::new("h.trc")).unwrap();
         prop_assert_eq!(t.markers.n_markers(), 2);
-        prop_assert_eq!(meta.warnings.len(), 1);
+        // and the third data line, 3 fields short (marker B missing), named by the other warning
+        prop_assert_eq!(meta.warnings.len(), 2);
+        prop_assert!(meta.warnings[0].contains("NumMarkers"));
+        prop_assert!(meta.warnings[1].contains("line 9 with 5 fields"), "{}", meta.warnings[1]);
     }
 }
