@@ -162,12 +162,7 @@ fn sto_and_csv_readers_under_512_mib() {
         format!("wide\nversion=1\nnRows=3\nnColumns=2\ninDegrees=no\nendheader\ntime\ta\n0\t1\n0.01\t2{wide}\n0.02\t3\n"),
     )
     .unwrap();
-    rejects(
-        "STO 2M-field row",
-        &["convert", p(&f), p(&d.join("o.csv"))],
-        &["wide.sto", "9"],
-        20,
-    );
+    rejects("STO 2M-field row", &["convert", p(&f), p(&d.join("o.csv"))], &["wide.sto", "9"], 20);
     let f = d.join("rows.sto");
     std::fs::write(
         &f,

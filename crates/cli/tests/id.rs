@@ -103,7 +103,8 @@ fn id_command_on_the_synthetic_trial() {
     );
     assert!(worst < 0.005);
     assert!(residual < 0.01 * model.total_mass() * 9.81);
-    // Refusals: --grf without --apply (usage), an unknown segment (usage), missing columns (data).
+    // Refusals: --grf without --apply (usage), a segment the model lacks (data: the model's
+    // content, exit 1), missing columns (data).
     let base = || {
         let mut c = Command::new(env!("CARGO_BIN_EXE_exodyn"));
         c.args(["id", "--model", "lower_body_3d", "--coordinates"]).arg(&cpath).arg("--force");
@@ -122,7 +123,7 @@ fn id_command_on_the_synthetic_trial() {
             .status()
             .unwrap()
             .code(),
-        Some(2)
+        Some(1)
     );
     assert_eq!(
         base()

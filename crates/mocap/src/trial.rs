@@ -127,6 +127,58 @@ pub struct Trial {
 }
 
 impl Trial {
+    /// The median distance between markers [m], over the pairs of up to 40 markers in the first
+    /// frame where at least 4 of them are present, in the declared unit; `None` without such a
+    /// frame. A human body's markers are 0.05–2 m apart.
+    pub fn median_marker_spacing_m(&self) -> Option<f64> {
+        let m = &self.markers;
+        let n = m.n_markers().min(40);
+        let k = self.to_metres();
+        for f in 0..m.n_frames {
+            let pts: Vec<[f64; 3]> =
+                (0..n).map(|i| m.get(f, i)).filter(|p| p.iter().all(|v| v.is_finite())).collect();
+            if pts.len() < 4 {
+                continue;
+            }
+            let mut d = Vec::with_capacity(pts.len() * pts.len() / 2);
+            for a in 0..pts.len() {
+                for b in a + 1..pts.len() {
+                    let s: f64 = (0..3).map(|c| (pts[a][c] - pts[b][c]).powi(2)).sum();
+                    d.push(s.sqrt() * k);
+                }
+            }
+            d.sort_by(f64::total_cmp);
+            return Some(d[d.len() / 2]);
+        }
+        None
+    }
+
+    /// Whether the markers' spacing fits a human body in the declared unit: `Some(message)` when
+    /// the median spacing ([`Trial::median_marker_spacing_m`]) is outside 0.01–5 m, suggesting
+    /// the unit that brings it to 0.05–2 m (a TRC in mm labelled m: spacings of hundreds of m).
+    pub fn implausible_units(&self) -> Option<String> {
+        let med = self.median_marker_spacing_m()?;
+        if (0.01..=5.0).contains(&med) || med == 0.0 {
+            return None;
+        }
+        let declared = self.point_units;
+        let likely = [LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Metre]
+            .into_iter()
+            .find(|u| {
+                let m = med / declared.to_metres() * u.to_metres();
+                (0.05..=2.0).contains(&m)
+            });
+        Some(format!(
+            "the markers are a median {med:.4} m apart in the declared unit {} (a body's markers are 0.05-2 m apart){}",
+            declared.symbol(),
+            match likely {
+                Some(u) =>
+                    format!(": the coordinates are likely in {}; fix the file's unit", u.symbol()),
+                None => ": check the file's unit and coordinates".into(),
+            }
+        ))
+    }
+
     /// Factor converting marker coordinates to metres.
     pub fn to_metres(&self) -> f64 {
         self.point_units.to_metres()

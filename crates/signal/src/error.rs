@@ -16,7 +16,9 @@ pub enum SignalError {
         min: usize,
     },
     /// A sample is NaN or infinite where every sample must be finite.
-    #[error("{what}: sample {index} is not finite; fill gaps first (fill_gaps) or trim the signal")]
+    #[error(
+        "{what}: sample {index} is not finite; fill the gaps first (`exodyn convert --fill-gaps`) or trim the signal"
+    )]
     NonFinite {
         /// The operation.
         what: &'static str,

@@ -187,6 +187,12 @@ impl Table {
             .iter()
             .map(str::to_string)
             .collect();
+        if names.iter().all(|n| n.is_empty()) {
+            bail!(
+                "{} is empty: a CSV needs a header row naming the columns, then one row per sample",
+                path.display()
+            );
+        }
         let mut columns = vec![Vec::new(); names.len()];
         for rec in rdr.records() {
             let rec = rec.with_context(|| format!("{}: malformed CSV", path.display()))?;

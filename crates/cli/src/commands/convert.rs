@@ -84,7 +84,13 @@ fn filter_runs(data: &mut [f64], cols: usize, filter: &mut ZeroLag) -> Result<(u
 }
 
 /// Fills gaps column by column; returns (gaps filled, samples filled, gaps left, samples left).
-fn fill_columns(data: &mut [f64], cols: usize, max_gap: usize) -> Result<[usize; 4]> {
+/// `at(c, r)` names column `c` at row `r` in errors (file, marker or column, frame or time).
+fn fill_columns(
+    data: &mut [f64],
+    cols: usize,
+    max_gap: usize,
+    at: &dyn Fn(usize, usize) -> String,
+) -> Result<[usize; 4]> {
     if cols == 0 {
         return Ok([0; 4]);
     }
@@ -94,6 +100,13 @@ fn fill_columns(data: &mut [f64], cols: usize, max_gap: usize) -> Result<[usize;
     for c in 0..cols {
         for (r, v) in col.iter_mut().enumerate() {
             *v = data[r * cols + c];
+        }
+        if let Some(r) = col.iter().position(|v| v.is_infinite()) {
+            bail!(
+                "{}: the value is {}; gap filling fills missing (empty) samples only: fix or empty that value",
+                at(c, r),
+                col[r]
+            );
         }
         let rep = fill_gaps(&mut col, max_gap)?;
         s[0] += rep.filled.len();
@@ -254,7 +267,13 @@ pub fn run(args: Args) -> Result<()> {
                 matches!(out_fmt, Format::Trc | Format::C3d) || trial.analogs.is_none();
             if let Some(n) = args.fill_gaps.filter(|_| writes_markers) {
                 let cols = 3 * trial.markers.n_markers();
-                let s = fill_columns(&mut trial.markers.xyz, cols, n)?;
+                let (labels, first) = (&trial.markers.labels, trial.first_frame);
+                let at = |c: usize, r: usize| {
+                    let m = labels.get(c / 3).map_or("?", String::as_str);
+                    let axis = ["X", "Y", "Z"][c % 3];
+                    format!("{}: marker {m} {axis}, frame {}", args.input.display(), first + r)
+                };
+                let s = fill_columns(&mut trial.markers.xyz, cols, n, &at)?;
                 let m = &trial.markers;
                 let never: Vec<&str> = (0..m.n_markers())
                     .filter(|&k| (0..m.n_frames).all(|f| m.get(f, k)[0].is_nan()))
@@ -335,7 +354,13 @@ pub fn run(args: Args) -> Result<()> {
             ));
             let cols = table.n_columns();
             if let Some(n) = args.fill_gaps {
-                let s = fill_columns(&mut table.data, cols, n)?;
+                let (names, time) = (&table.columns, &table.time);
+                let at = |c: usize, r: usize| {
+                    let name = names.get(c).map_or("?", String::as_str);
+                    let t = time.get(r).copied().unwrap_or(f64::NAN);
+                    format!("{}: column {name}, row {} (time {t} s)", args.input.display(), r + 1)
+                };
+                let s = fill_columns(&mut table.data, cols, n, &at)?;
                 summary.push(format!(
                     "gap filling (cubic spline, at most {n} rows): filled {} gaps ({} samples); {} gaps ({} samples) left empty",
                     s[0], s[1], s[2], s[3]

@@ -56,6 +56,10 @@ pub struct Args {
     /// Overwrite existing output files.
     #[arg(long)]
     pub force: bool,
+    /// Write results that are not finite (inf, NaN: inputs beyond double precision's range)
+    /// instead of stopping at the first (they are counted in the summary and the provenance).
+    #[arg(long)]
+    pub allow_nonfinite: bool,
 }
 
 /// Parses `x,y,z` into a vector.
@@ -235,6 +239,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     out.push('\n');
     let mut row: Vec<f64> = Vec::with_capacity(header.len());
     let mut peak = vec![0.0f64; header.len()];
+    let mut nonfinite = 0usize;
     for r in 0..states.n_rows() {
         states.fill(r, &q_cols, &mut q)?;
         check_quaternions(&model, &mut q, &args.input, states.line(r))?;
@@ -281,6 +286,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
         }
         for (k, val) in row.iter().enumerate() {
+            if !val.is_finite() {
+                if !args.allow_nonfinite {
+                    anyhow::bail!(
+                        "{}: line {}: the result {} is {val} (not finite): the row's values are beyond what double precision can compute with; check them, or pass --allow-nonfinite to write such results",
+                        args.input.display(),
+                        states.line(r),
+                        header[k]
+                    );
+                }
+                nonfinite += 1;
+            }
             peak[k] = peak[k].max(val.abs());
             if k > 0 {
                 out.push(',');
@@ -304,6 +320,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .convention("tau: generalised force applied by the joint to its child segment, positive along the DOF (internal joint moment)")
         .convention("angles: relative, child segment with respect to parent, right-hand rule about the joint axis")
         .convention("positions: world frame of the model");
+    if args.allow_nonfinite {
+        prov = prov.setting("nonfinite_results_written", nonfinite);
+    }
     prov.add_input(&args.input)
         .with_context(|| format!("{}: cannot read", args.input.display()))?;
     let model_path = Path::new(&args.model);
@@ -322,6 +341,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.input.display(),
         args.output.display()
     );
+    if nonfinite > 0 {
+        println!("note: {nonfinite} result(s) are not finite (written as --allow-nonfinite asks)");
+    }
     let first = usize::from(time_col.is_some());
     let shown: Vec<String> =
         header.iter().zip(&peak).skip(first).take(8).map(|(h, p)| format!("{h} {p:.4}")).collect();

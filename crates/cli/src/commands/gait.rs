@@ -165,6 +165,9 @@ pub fn analyze(
     }
     let (strike_method, off_method) = event_methods(args.events.as_deref())?;
     let trial = read_any_trial(&args.trial)?;
+    if let Some(why) = trial.implausible_units() {
+        anyhow::bail!("{}: {why}", args.trial.display());
+    }
     let mut opts = GaitOptions {
         strike_method,
         off_method,

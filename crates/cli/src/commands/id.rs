@@ -82,6 +82,10 @@ pub struct Args {
     /// Replace an existing output file.
     #[arg(long)]
     pub force: bool,
+    /// .osim only: hold the model's unlocked coordinates that the coordinates file lacks at
+    /// their default value (without it, such a file is refused, listing them).
+    #[arg(long)]
+    pub allow_missing: bool,
 }
 
 /// Runs `exodyn id`: the OpenSim pipeline for a `.osim` model, the preset pipeline otherwise.
@@ -165,6 +169,20 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         },
     )?;
     let elapsed = started.elapsed();
+    // a coordinate the file lacks would be held at its default: refused unless asked for
+    let unlocked_missing: Vec<&str> = r
+        .missing
+        .iter()
+        .filter(|m| osim.coordinates.iter().any(|c| &c.name == *m && !c.locked))
+        .map(String::as_str)
+        .collect();
+    if !unlocked_missing.is_empty() && !args.allow_missing {
+        bail!(
+            "{}: no column for the model's coordinate(s) {}; they would be held at their default value: give a coordinates file with every unlocked coordinate, or pass --allow-missing",
+            args.coordinates.display(),
+            unlocked_missing.join(", ")
+        );
+    }
 
     let mut table = Table::new("Inverse Dynamics Generalized Forces", r.labels.clone(), false);
     for (i, &t) in r.time.iter().enumerate() {

@@ -64,7 +64,14 @@ pub struct FitArgs {
     /// Overwrite an existing output file.
     #[arg(long)]
     pub force: bool,
+    /// Fit Kriging to more than KRIGING_POINTS (300) design points anyway (its cost grows with
+    /// the cube of the points: 360 points took 18 s per output, 748 over 300 s).
+    #[arg(long)]
+    pub allow_large: bool,
 }
+
+/// Most design points `rsm fit --model kriging` takes without --allow-large.
+pub const KRIGING_POINTS: usize = 300;
 
 /// Reads the named numeric columns of a CSV text; `source` names it in errors.
 pub fn read_columns(text: &str, source: &str, columns: &[String]) -> anyhow::Result<Vec<Vec<f64>>> {
@@ -75,6 +82,11 @@ pub fn read_columns(text: &str, source: &str, columns: &[String]) -> anyhow::Res
         .iter()
         .map(String::from)
         .collect();
+    if headers.iter().all(|h| h.is_empty()) {
+        bail!(
+            "{source} is empty: a CSV of design points needs a header row naming the columns, then one row per point"
+        );
+    }
     let idx: Vec<usize> = columns
         .iter()
         .map(|c| {
@@ -333,6 +345,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(&a.data)
         .with_context(|| format!("cannot read {}", a.data.display()))?;
     let source = a.data.display().to_string();
+    let points = text.lines().filter(|l| !l.trim().is_empty()).count().saturating_sub(1);
+    if a.model == "kriging" && points > KRIGING_POINTS && !a.allow_large {
+        bail!(
+            "{source}: {points} design points for Kriging, whose fit costs grow with the cube of the points (about 18 s per output at 360 points, over 300 s at 748): fit --model quadratic, or a subset of at most {KRIGING_POINTS} points, or pass --allow-large"
+        );
+    }
     let spec = parse_transform(&a.transform, a.lambda, &a.lambda_method)?;
     let mut file =
         fit_all_with(&text, &source, &a.inputs, &a.outputs, &a.model, a.terms.as_deref(), &spec)?;
