@@ -214,7 +214,8 @@ fn the_written_model_reproduces_the_scaled_run_and_drives_ik_and_id() {
         let worst = frames.iter().map(|&(k, _)| id.column(c)[k].abs()).fold(0.0, f64::max);
         assert!(worst < 1.0, "{c}: {worst} N");
     }
-    // --apply names a segment the model does not have: usage error naming it.
+    // --apply names a segment the model does not have: a data error (the model's content,
+    // exit 1) naming it.
     let (_, err) = run(
         exodyn()
             .arg("id")
@@ -226,7 +227,7 @@ fn the_written_model_reproduces_the_scaled_run_and_drives_ik_and_id() {
             .arg(&grf)
             .args(["--apply", "calcn_r=ground_force_", "-o"])
             .arg(d.join("x.sto")),
-        2,
+        1,
     );
     assert!(err.contains("calcn_r"), "{err}");
 }

@@ -1,0 +1,7 @@
+//! Fuzz target `csv_read`: the body is `exodyn_fuzz::targets::csv` (any bytes give Ok or Err,
+//! never a panic). Run: `fuzz/run.sh csv_read 1000000` (docs/reliability.md).
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| exodyn_fuzz::targets::csv(data));

@@ -1,0 +1,7 @@
+//! Fuzz target `osim_read`: the body is `exodyn_fuzz::targets::osim` (any bytes give Ok or Err,
+//! never a panic). Run: `fuzz/run.sh osim_read 1000000` (docs/reliability.md).
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| exodyn_fuzz::targets::osim(data));
