@@ -103,6 +103,9 @@ fn trc_reader_under_512_mib() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// A reproducer: file name, header words changed (byte offset, value), a word of its message.
+type Patch = (&'static str, &'static [(usize, u16)], &'static str);
+
 /// Walk1.c3d with header words changed: (byte offset, u16 value) pairs (Intel order).
 fn patched_c3d(d: &Path, name: &str, words: &[(usize, u16)]) -> Option<PathBuf> {
     let src = exodyn_testdata::require(
@@ -122,7 +125,7 @@ fn c3d_reader_under_512_mib_with_the_kept_reproducers() {
     let d = tmp("c3d");
     // header words: 2 points (byte 2), 3 analog values per frame (byte 4), 4 first frame
     // (byte 6), 5 last frame (byte 8)
-    let cases: [(&str, &[(usize, u16)], &str); 4] = [
+    let cases: [Patch; 4] = [
         ("analogs_65535.c3d", &[(4, 65535)], "analog"),
         ("last_frame_65535.c3d", &[(8, 65535)], "frames"),
         ("points_32767.c3d", &[(2, 32767)], "frames"),
