@@ -3,7 +3,8 @@
 //! every output path must then be entirely the old run's or entirely the new run's (`analyze`'s
 //! folder as a whole); the temporaries an interrupted run leaves are removed by the next
 //! complete run on the same paths. The kill delays are seeded (ChaCha8, seed per command) and
-//! drawn over the whole run, half of them in its last 40 % where the outputs are written.
+//! drawn over the shortest complete run, half of them in its second half where the outputs are
+//! written; trials go on until 200 runs were killed before they finished.
 //!
 //! And the race of two writers of a new path without `--force` (issue #23 item 1): exactly one
 //! wins, the other exits 1 naming the path, 100 trials each on `convert` and `analyze`.
@@ -11,7 +12,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -94,9 +95,13 @@ fn kill_test(case: Case, seed: u64, trials: usize) {
     // the two complete states, and the length of a run
     run_to_end(&case.a);
     let old = state(&case);
-    let t0 = Instant::now();
-    run_to_end(&case.b);
-    let run = t0.elapsed();
+    // the shortest of three complete runs (the machine's load varies)
+    let mut run = Duration::MAX;
+    for _ in 0..3 {
+        let t0 = Instant::now();
+        run_to_end(&case.b);
+        run = run.min(t0.elapsed());
+    }
     let new = state(&case);
     for (k, p) in case.outputs.iter().enumerate() {
         assert!(!old[k].is_empty(), "{}: {} not written", case.name, p.display());
@@ -106,17 +111,21 @@ fn kill_test(case: Case, seed: u64, trials: usize) {
     let key = key.unwrap_or_else(|| panic!("{}: runs a and b write the same outputs", case.name));
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut current_is_b = true;
-    let (mut stayed, mut replaced, mut finished) = (0, 0, 0);
-    for trial in 0..trials {
+    let (mut stayed, mut replaced, mut finished, mut killed) = (0, 0, 0, 0);
+    // until `trials` runs were killed before they finished (runs that finish first count too)
+    let mut trial = 0;
+    while killed < trials {
+        assert!(trial < 4 * trials, "{}: only {killed} of {trial} runs killed", case.name);
         let args = if current_is_b { &case.a } else { &case.b };
         let frac =
-            if trial % 2 == 0 { rng.random_range(0.0..1.1) } else { rng.random_range(0.6..1.05) };
+            if trial % 2 == 0 { rng.random_range(0.0..1.0) } else { rng.random_range(0.5..1.0) };
         let delay = run.mul_f64(frac);
         let mut child = exodyn().args(args).arg("--force").stderr(Stdio::null()).spawn().unwrap();
         std::thread::sleep(delay);
         let done = child.try_wait().unwrap();
         if done.is_none() {
             child.kill().unwrap();
+            killed += 1;
         }
         let status = child.wait().unwrap();
         if done.is_some() {
@@ -156,16 +165,17 @@ fn kill_test(case: Case, seed: u64, trials: usize) {
         }
         current_is_b = is_b;
         // every 20th trial (and the last): a complete run removes what the killed ones left
-        if trial % 20 == 19 || trial + 1 == trials {
+        if trial % 20 == 19 || killed == trials {
             let args = if current_is_b { &case.a } else { &case.b };
             run_to_end(args);
             current_is_b = !current_is_b;
             let left = temporaries(&case.work);
             assert!(left.is_empty(), "{}: after a complete run, left: {left:?}", case.name);
         }
+        trial += 1;
     }
     eprintln!(
-        "{}: {trials} kills over a {run:?} run: {stayed} left the old outputs, {replaced} the new ({finished} had finished)",
+        "{}: {killed} kills in {trial} runs (shortest complete run {run:?}): {stayed} left the old outputs, {replaced} the new ({finished} runs finished before their kill time)",
         case.name
     );
     // the kills landed on both sides of the publication
