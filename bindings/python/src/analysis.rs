@@ -154,6 +154,8 @@ fn id<'py>(
         lowpass_hz,
         start,
         end,
+        // as the CLI without --allow-missing: a file lacking an unlocked coordinate is refused
+        allow_missing: false,
     };
     let r = py
         .detach(|| -> anyhow::Result<_> {

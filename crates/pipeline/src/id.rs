@@ -43,6 +43,9 @@ pub struct OsimIdOptions {
     pub start: Option<f64>,
     /// Last time to give [s] (default: last sample).
     pub end: Option<f64>,
+    /// Hold the model's unlocked coordinates that the coordinates file lacks at their default
+    /// value (`false`: such a file is refused, listing them).
+    pub allow_missing: bool,
 }
 
 /// The result of [`osim_id`].
@@ -173,6 +176,20 @@ pub fn osim_id(args: &OsimIdOptions) -> anyhow::Result<OsimId> {
             ),
         },
     )?;
+    // a coordinate the file lacks would be held at its default: refused unless asked for
+    let unlocked_missing: Vec<&str> = r
+        .missing
+        .iter()
+        .filter(|m| osim.coordinates.iter().any(|c| &c.name == *m && !c.locked))
+        .map(String::as_str)
+        .collect();
+    if !unlocked_missing.is_empty() && !args.allow_missing {
+        anyhow::bail!(
+            "{}: no column for the model's coordinate(s) {}; they would be held at their default value: give a coordinates file with every unlocked coordinate, or pass --allow-missing",
+            args.coordinates.display(),
+            unlocked_missing.join(", ")
+        );
+    }
 
     let mut table = Table::new("Inverse Dynamics Generalized Forces", r.labels.clone(), false);
     for (i, &t) in r.time.iter().enumerate() {

@@ -21,6 +21,11 @@ pub fn read_columns(text: &str, source: &str, columns: &[String]) -> anyhow::Res
         .iter()
         .map(String::from)
         .collect();
+    if headers.iter().all(|h| h.is_empty()) {
+        bail!(
+            "{source} is empty: a CSV of design points needs a header row naming the columns, then one row per point"
+        );
+    }
     let idx: Vec<usize> = columns
         .iter()
         .map(|c| {

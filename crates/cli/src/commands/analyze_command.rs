@@ -112,8 +112,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for w in &a.read_warnings {
         eprintln!("warning: {w}");
     }
-    std::fs::create_dir_all(&args.output)
-        .with_context(|| format!("creating {}", args.output.display()))?;
+    // the folder itself is made at the end, in one step with all its files (`OutputSet::folder`)
+    if args.output.exists() && !args.output.is_dir() {
+        anyhow::bail!("{} exists and is not a folder: give -o a folder", args.output.display());
+    }
+    if let Some(parent) = args.output.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)
+            .with_context(|| format!("creating {}", parent.display()))?;
+    }
     let mut out = a.output_set(&args.output, args.force)?;
     let mut written = a.listed.clone();
     if args.report {

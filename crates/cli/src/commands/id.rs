@@ -81,6 +81,10 @@ pub struct Args {
     /// Replace an existing output file.
     #[arg(long)]
     pub force: bool,
+    /// .osim only: hold the model's unlocked coordinates that the coordinates file lacks at
+    /// their default value (without it, such a file is refused, listing them).
+    #[arg(long)]
+    pub allow_missing: bool,
 }
 
 /// Runs `exodyn id`: the OpenSim pipeline for a `.osim` model, the preset pipeline otherwise.
@@ -124,6 +128,7 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         lowpass_hz: args.lowpass_hz,
         start: args.start,
         end: args.end,
+        allow_missing: args.allow_missing,
     };
     let r = osim_id(&options)?;
     let elapsed = started.elapsed();
@@ -221,7 +226,8 @@ fn read_loads(
         };
         let segment = model
             .segment_id(seg)
-            .ok_or_else(|| UsageError(format!("--apply {a}: the model has no segment {seg}")))?;
+            // the model's content is data: exit 1
+            .ok_or_else(|| anyhow::anyhow!("--apply {a}: the model has no segment {seg}"))?;
         let col = |s: &str| -> anyhow::Result<Vec<f64>> {
             t.column_by_name(&format!("{prefix}{s}"))
                 .with_context(|| format!("{}: no column {prefix}{s}", path.display()))

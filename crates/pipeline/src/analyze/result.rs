@@ -104,19 +104,21 @@ impl Analysis {
         self.file(name).and_then(|f| f.table.as_ref())
     }
 
-    /// The files as an [`OutputSet`] into folder `dir` (`force`: replace existing files), to
-    /// add more files to before [`OutputSet::commit`]. Refused at once when a file exists and
-    /// `force` is false.
+    /// The files as an [`OutputSet`] that is the whole folder `dir` (built beside it and
+    /// renamed into place in one step with its commit manifest, [`OutputSet::folder`]; `force`:
+    /// replace a previous set), to add more files to before [`OutputSet::commit`]. Refused at
+    /// once when a file exists and `force` is false.
     pub fn output_set(&self, dir: &Path, force: bool) -> Result<OutputSet, WriteError> {
-        let mut set = OutputSet::new(force);
+        let mut set = OutputSet::folder(dir, force);
         for f in &self.outputs.files {
             set.add(dir.join(&f.name), f.text.as_bytes())?;
         }
         Ok(set)
     }
 
-    /// The explicit writer: every file into folder `dir` (created when missing), all or none
-    /// ([`OutputSet`]); `force` replaces existing files. Returns the paths written.
+    /// The explicit writer: every file into folder `dir` (made in one step with all its files),
+    /// all or none ([`OutputSet::folder`]); `force` replaces a previous set. Returns the paths
+    /// written.
     pub fn write(&self, dir: &Path, force: bool) -> Result<Vec<PathBuf>, WriteError> {
         self.output_set(dir, force)?.commit()
     }
