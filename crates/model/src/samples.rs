@@ -9,6 +9,7 @@
 //! | `lower_body_3d` | 6+3+3+1+1+2+2 = 18 | floating pelvis, spherical hips, hinge knees, universal ankles |
 //! | `planar7` | 7 | reference chain: 7 links in series, revolute about parallel z axes |
 //! | `spatial21` | 21 | reference chain: 7 links, each joined by revolutes about x, y, z |
+//! | `balance_leg5` | 3+4 = 7 | seed 002's 5-link sagittal leg (phalanges, talus, tibia, femur, hip bone), DH chain |
 //!
 //! The biomechanical samples use OpenSim's frame convention (x forward, y up, z to the right,
 //! gravity along −y); joint signs follow CONVENTIONS.md (flexion positive at hip and knee,
@@ -25,6 +26,7 @@ pub const NAMES: &[&str] = &[
     "lower_body_3d",
     "planar7",
     "spatial21",
+    "balance_leg5",
 ];
 
 /// A sample model by name (see [`NAMES`]); `None` for an unknown name.
@@ -42,6 +44,7 @@ pub fn spec_by_name(name: &str) -> Option<ModelSpec> {
         "lower_body_3d" => lower_body_3d_spec(),
         "planar7" => planar7_spec(),
         "spatial21" => spatial21_spec(),
+        "balance_leg5" => balance_leg5_spec(),
         _ => return None,
     })
 }
@@ -479,4 +482,159 @@ pub fn spatial21_spec() -> ModelSpec {
 /// The compiled `spatial21`.
 pub fn spatial21() -> Model {
     compiled(spatial21_spec())
+}
+
+// ---------------------------------------------------------------- seed 002's 5-link leg
+
+/// Table I of seed 002 (Yang, Wu & Chang, *Modeling and Design of an Active Leg Orthosis for
+/// Tumble Protection*) and the Stage I included angles of its §II, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Seed002Leg {
+    /// Hip bone mass `m_h` [kg] (Table I).
+    pub m_h: f64,
+    /// Femur mass `m_fe` [kg] (Table I).
+    pub m_fe: f64,
+    /// Tibia mass `m_ti` [kg] (Table I).
+    pub m_ti: f64,
+    /// Foot (talus link) mass `m_fo` [kg] (Table I).
+    pub m_fo: f64,
+    /// Phalange mass [kg]: not in Table I (see [`balance_leg5_spec`]).
+    pub m_p: f64,
+    /// Instep (talus link) length `l_i` [m] (Table I).
+    pub l_i: f64,
+    /// Tibia length `l_ti` [m] (Table I).
+    pub l_ti: f64,
+    /// Femur length `l_fe` [m] (Table I).
+    pub l_fe: f64,
+    /// Hip bone length `l_h` [m] (Table I).
+    pub l_h: f64,
+    /// Phalange length [m]: not in Table I (see [`balance_leg5_spec`]).
+    pub l_p: f64,
+    /// ψ, the included angle between the floor and the instep in balance [rad] (56.56°, §II).
+    pub psi: f64,
+    /// α, the included angle between tibia and instep [rad] (126.12°).
+    pub alpha: f64,
+    /// β, the knee's included angle between femur and tibia (flexion from straight) [rad] (0.18°).
+    pub beta: f64,
+    /// γ, the included angle between hip bone and femur [rad] (3.73°).
+    pub gamma: f64,
+}
+
+/// Seed 002's values (Table I; §II's Stage I angles); the phalanges' length and mass are this
+/// crate's assumption (no table has a toe segment): 0.06 m and a quarter of the foot mass.
+pub const SEED002: Seed002Leg = Seed002Leg {
+    m_h: 3.0,
+    m_fe: 4.0,
+    m_ti: 3.0,
+    m_fo: 1.0,
+    m_p: 0.25,
+    l_i: 0.15,
+    l_ti: 0.3,
+    l_fe: 0.45,
+    l_h: 0.2,
+    l_p: 0.06,
+    psi: 56.56 * std::f64::consts::PI / 180.0,
+    alpha: 126.12 * std::f64::consts::PI / 180.0,
+    beta: 0.18 * std::f64::consts::PI / 180.0,
+    gamma: 3.73 * std::f64::consts::PI / 180.0,
+};
+
+/// Sagittal moment of inertia about the centre of mass of a link of mass `m` [kg] and length
+/// `l` [m] with the radius of gyration `rho` (fraction of length): `diag(0.01 I, I, I)`,
+/// `I = m (ρ l)²` (the small axial moment keeps the tensor physical; it does not enter sagittal
+/// dynamics).
+fn link_inertia(m: f64, l: f64, rho: f64) -> Mat3 {
+    let i = m * (rho * l).powi(2);
+    diag(0.01 * i, i, i)
+}
+
+/// `balance_leg5`: seed 002's five-link sagittal leg (§III, Fig. 6, Eqs. 1–5), written as the
+/// paper writes it: a chain of homogeneous transforms from the phalanges up to the hip bone,
+/// standard Denavit–Hartenberg rows `ⁱ⁻¹Tᵢ = Rz(θᵢ) Tx(aᵢ)` (d = α = 0, all joint axes z; the
+/// paper's `ω_i = ω_{i−1} + [0 0 θ̇_i]ᵀ`).
+///
+/// | link (segment) | joint, DOF | parent | a [m] | θ offset (q = 0) |
+/// |---|---|---|---|---|
+/// | `phalanges` | `phalanx` planar `(tx, ty, rz)`: the paper's translation `d_p` (and a pitch the paper holds at 0, `ω_p = 0`) | world | — | 0 |
+/// | `talus` | `metatarsal` revolute, θ_ta | phalanges | `l_i` | π − ψ |
+/// | `tibia` | `ankle` revolute, θ_ti | talus | `l_ti` | α − π |
+/// | `femur` | `knee` revolute, θ_f | tibia | `l_fe` | β |
+/// | `hip` | `hip` revolute, θ_h | femur | `l_h` | γ |
+///
+/// Frames: x forward, y up, z to the right (OpenSim's); gravity (0, −9.80665, 0). The phalanges'
+/// frame is at the metatarsal joint (5th metatarsal head), x forward along the floor; DH frame
+/// `i` of each other link is at its distal end (talus: the ankle, tibia: the knee, femur: the
+/// hip joint, hip bone: its top, where the upper body's force `f_body` acts), x along the link
+/// from its proximal joint. At q = 0 the leg stands in the paper's Stage I posture (the instep
+/// ψ = 56.56° above the floor, α = 126.12° between tibia and instep, β = 0.18° at the knee,
+/// γ = 3.73° at the hip). Joint angles are positive about +z (counter-clockwise seen from the
+/// left, the paper's sign); the paper's Eqs. 9–10 disagree in the sign of θ_f and θ_h between
+/// the positions and the velocities; the velocities' form (all +z) is used.
+///
+/// Masses and lengths are Table I's (`m_h` 3, `m_fe` 4, `m_ti` 3, `m_fo` 1 kg; `l_i` 0.15,
+/// `l_ti` 0.3, `l_fe` 0.45, `l_h` 0.2 m); centres of mass at mid-link (the paper's assumption
+/// 3). **Not in the paper**, taken from anthropometry: the moments of inertia, `m (ρ l)²` with
+/// the radius of gyration about the centre of mass from Dempster via Winter (2009) Table 4.1
+/// ([`crate::anthropometry::DEMPSTER_WINTER`]: Foot 0.475 for talus and phalanges, Leg 0.302
+/// for the tibia, Thigh 0.323 for the femur; the table has none for the pelvis, so the hip
+/// bone is a uniform rod, ρ = 1/√12). No table has a toe segment: the phalanges' length
+/// (0.06 m) and mass (0.25 kg, a quarter of `m_fo`) are this crate's assumption ([`SEED002`]).
+///
+/// Markers (kind marker) as the paper places its LEDs (Fig. 2): `MT5` at the metatarsal joint,
+/// `HEE` on the floor 0.05 m behind the ankle (in the Stage I posture), `ANK` at the ankle,
+/// `KNE` at the knee, `ASI` at the hip joint, `SOB` at the top of the hip bone; frame
+/// `upper_body` (other) at the top of the hip bone, where `f_body` is applied.
+pub fn balance_leg5_spec() -> ModelSpec {
+    use crate::anthropometry::BspTable;
+    use crate::format::dh::{Convention, DhRow};
+    let p = SEED002;
+    let rho = |name: &str| {
+        BspTable::DempsterWinter
+            .segment(name)
+            .and_then(|s| s.gyration)
+            .map(|g| g.sagittal)
+            .unwrap_or(f64::NAN)
+    };
+    let mut s = ModelSpec::new("balance_leg5", Vec3::new(0.0, -G, 0.0));
+    s.segment(
+        "phalanges",
+        None,
+        JointSpec::new("phalanx", JointKind::Planar),
+        p.m_p,
+        Vec3::new(0.5 * p.l_p, 0.0, 0.0),
+        link_inertia(p.m_p, p.l_p, rho("Foot")),
+    );
+    let rows = [
+        ("talus", "metatarsal", "phalanges", p.l_i, std::f64::consts::PI - p.psi, p.m_fo, rho("Foot")),
+        ("tibia", "ankle", "talus", p.l_ti, p.alpha - std::f64::consts::PI, p.m_ti, rho("Leg")),
+        ("femur", "knee", "tibia", p.l_fe, p.beta, p.m_fe, rho("Thigh")),
+        ("hip", "hip", "femur", p.l_h, p.gamma, p.m_h, 1.0 / 12f64.sqrt()),
+    ];
+    for (name, joint, parent, a, theta, m, r) in rows {
+        let row = DhRow { a, alpha: 0.0, d: 0.0, theta, prismatic: false };
+        let (parent_to_joint, child_to_joint) = row.joint_frames(Convention::Standard);
+        let mut js = JointSpec::new(joint, JointKind::revolute_z());
+        js.parent_to_joint = parent_to_joint;
+        js.child_to_joint = child_to_joint;
+        s.segment(name, Some(parent), js, m, Vec3::new(-0.5 * a, 0.0, 0.0), link_inertia(m, a, r));
+    }
+    // the heel: on the floor 0.05 m behind the ankle in the Stage I posture, in the talus frame
+    let dir = std::f64::consts::PI - p.psi;
+    let ankle = Vec3::new(p.l_i * dir.cos(), p.l_i * dir.sin(), 0.0);
+    let heel_world = Vec3::new(ankle.x - 0.05, 0.0, 0.0);
+    let heel = crate::Rot3::rot_z(dir).inverse().apply(&(heel_world - ankle));
+    s.frame("MT5", "phalanges", Vec3::zeros(), FrameKind::Marker);
+    s.frame("HEE", "talus", heel, FrameKind::Marker);
+    s.frame("ANK", "talus", Vec3::zeros(), FrameKind::Marker);
+    s.frame("KNE", "tibia", Vec3::zeros(), FrameKind::Marker);
+    s.frame("ASI", "femur", Vec3::zeros(), FrameKind::Marker);
+    s.frame("SOB", "hip", Vec3::zeros(), FrameKind::Marker);
+    s.frame("upper_body", "hip", Vec3::zeros(), FrameKind::Other);
+    s
+}
+
+/// The compiled `balance_leg5` (7 DOFs: `phalanx_tx`, `phalanx_ty`, `phalanx_rz`, `metatarsal`,
+/// `ankle`, `knee`, `hip`).
+pub fn balance_leg5() -> Model {
+    compiled(balance_leg5_spec())
 }
