@@ -18,6 +18,8 @@
 
 pub mod actuator;
 pub mod balance;
+pub mod balance_stages;
+pub mod balance_study;
 pub mod error;
 pub mod passive;
 pub mod prosthesis;

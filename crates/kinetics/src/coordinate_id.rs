@@ -268,6 +268,33 @@ pub fn coordinate_inverse_dynamics(
     loads: Option<LoadData>,
     settings: &CoordinateIdSettings,
 ) -> Result<CoordinateIdResult, CoordinateIdError> {
+    run_frames(osim, model, coordinates, loads, settings, None)
+}
+
+/// [`coordinate_inverse_dynamics`] and, at the same frames with the same q, q̇, q̈ and loads,
+/// the joint reactions of every joint in `frame` axes
+/// ([`crate::joint_reactions::ReactionTable`]).
+pub fn coordinate_inverse_dynamics_with_reactions(
+    osim: &OsimModel,
+    model: &Model,
+    coordinates: &Table,
+    loads: Option<LoadData>,
+    settings: &CoordinateIdSettings,
+    frame: crate::joint_reactions::ReactionFrame,
+) -> Result<(CoordinateIdResult, crate::joint_reactions::ReactionTable), CoordinateIdError> {
+    let mut table = crate::joint_reactions::ReactionTable::new(model, frame);
+    let r = run_frames(osim, model, coordinates, loads, settings, Some(&mut table))?;
+    Ok((r, table))
+}
+
+fn run_frames(
+    osim: &OsimModel,
+    model: &Model,
+    coordinates: &Table,
+    loads: Option<LoadData>,
+    settings: &CoordinateIdSettings,
+    mut reactions: Option<&mut crate::joint_reactions::ReactionTable>,
+) -> Result<CoordinateIdResult, CoordinateIdError> {
     let n = coordinates.n_rows();
     if n < 6 {
         return Err(CoordinateIdError::TooFewFrames { found: n, needed: 6 });
@@ -380,6 +407,19 @@ pub fn coordinate_inverse_dynamics(
             .map_err(|source| CoordinateIdError::Dynamics { time: t, source })?;
         for (k, &d) in dofs.iter().enumerate() {
             values[fi * nc + k] = tau[d];
+        }
+        if let Some(table) = reactions.as_deref_mut() {
+            let f = exodyn_dynamics::joint_reactions(
+                model,
+                &mut ws,
+                &qv,
+                &vv,
+                &av,
+                Some(&f_ext),
+                table.frame,
+            )
+            .map_err(|source| CoordinateIdError::Dynamics { time: t, source })?;
+            table.push(t, f);
         }
     }
     let labels = osim

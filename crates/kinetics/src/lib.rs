@@ -6,6 +6,7 @@
 //! trial, moments about joint centres in lab axes unless resolved with
 //! [`newton_euler::JointLoad::moment_in`].
 
+pub mod body_load;
 pub mod cardan;
 pub mod configuration_rates;
 pub mod coordinate_id;
@@ -14,6 +15,7 @@ pub mod external_loads;
 pub mod ik;
 pub mod ik_tasks;
 pub mod joint_centres;
+pub mod joint_reactions;
 pub mod load_matching;
 pub mod marker_placement;
 pub mod model_dynamics;
