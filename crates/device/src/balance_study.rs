@@ -125,7 +125,7 @@ pub fn balance_study(
             }
             let h = (time[n - 1] - time[0]) / (n - 1) as f64;
             if !(h.is_finite() && h > 0.0)
-                || time.windows(2).any(|w| ((w[1] - w[0]) - h).abs() > 1e-6 * h.max(1e-9) + 1e-9)
+                || time.windows(2).any(|w| ((w[1] - w[0]) - h).abs() > 1e-3 * h)
             {
                 return Err(DeviceError::InvalidInput {
                     what: "trial times".into(),

@@ -177,16 +177,22 @@ pub struct ProsthesisArgs {
 /// Arguments of `exodyn device balance`.
 #[derive(clap::Args, Debug)]
 pub struct BalanceArgs {
-    /// Input table of joint forces and moments (CSV/STO).
+    /// Input table of joint forces and moments (CSV/STO); or, instead, --model with
+    /// --coordinates or --states (the study of the trial's motion).
     #[arg(short, long)]
-    pub input: PathBuf,
-    /// Stage boundaries t0,t1,…,tn [s]: n stages (seed 002: three).
-    #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
+    pub input: Option<PathBuf>,
+    /// Stage boundaries t0,t1,…,tn [s]: n stages (seed 002: three). Required with --input;
+    /// with --model, found from the motion when not given (--stage-point).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub stages: Vec<f64>,
     /// Columns to analyse (default: every column but time).
     #[arg(long, value_delimiter = ',')]
     pub columns: Vec<String>,
-    /// Output CSV: stage, column, start, end, max, t_max, min, t_min, peak, t_peak.
+    /// The balance-recovery study of a trial's motion on a model (seed 002).
+    #[command(flatten)]
+    pub study: super::device_balance::StudyArgs,
+    /// Output CSV: stage, column, start, end, max, t_max, min, t_min, peak, t_peak (--input);
+    /// stage, joint, quantity, start, end, peak, t_peak, max, t_max, min, t_min (--model).
     #[arg(short, long)]
     pub output: PathBuf,
     /// Overwrite existing output files.
@@ -698,7 +704,19 @@ fn prosthesis(args: ProsthesisArgs) -> anyhow::Result<()> {
 }
 
 fn balance(args: BalanceArgs) -> anyhow::Result<()> {
-    let input = Input::read(&args.input)?;
+    let Some(input_path) = args.input.clone() else {
+        return super::device_balance::run(&args.study, &args.stages, &args.output, args.force);
+    };
+    if args.study.model.is_some() {
+        return Err(crate::exit::UsageError(
+            "give --input (a table of joint loads) or --model with --coordinates/--states, not both".into(),
+        )
+        .into());
+    }
+    if args.stages.is_empty() {
+        return Err(crate::exit::UsageError("--input needs --stages t0,t1,...".into()).into());
+    }
+    let input = Input::read(&input_path)?;
     let time = input.table.time.clone();
     let names: Vec<String> =
         if args.columns.is_empty() { input.table.columns.clone() } else { args.columns.clone() };
@@ -707,7 +725,7 @@ fn balance(args: BalanceArgs) -> anyhow::Result<()> {
     let series: Vec<(&str, &[f64])> =
         names.iter().map(String::as_str).zip(data.iter().map(Vec::as_slice)).collect();
     let peaks = stage_peaks(&time, &series, &args.stages)
-        .with_context(|| format!("{}: --stages", args.input.display()))?;
+        .with_context(|| format!("{}: --stages", input_path.display()))?;
     let mut out = String::from("stage,column,start,end,max,t_max,min,t_min,peak,t_peak\n");
     for p in &peaks {
         let _ = writeln!(
@@ -725,7 +743,7 @@ fn balance(args: BalanceArgs) -> anyhow::Result<()> {
             p.peak.1
         );
     }
-    let prov = provenance(&[&args.input])?
+    let prov = provenance(&[&input_path])?
         .setting(
             "stages_s",
             args.stages.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(","),
@@ -738,7 +756,7 @@ fn balance(args: BalanceArgs) -> anyhow::Result<()> {
     println!(
         "peaks per stage ({n_st} stages) of {} columns of {}",
         names.len(),
-        args.input.display()
+        input_path.display()
     );
     let mut head = format!("  {:<16}", "column");
     for s in 1..=n_st {

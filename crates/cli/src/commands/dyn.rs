@@ -4,12 +4,17 @@
 //! through), `q:<coordinate>` (every configuration coordinate, see `exodyn_model` for names),
 //! `v:<dof>`, `a:<dof>` (rnea), `tau:<dof>` (aba). Outputs, one row per input row:
 //! rnea/bias `tau:<dof>`, aba `a:<dof>`, crba `M:<dof_i>:<dof_j>` (row-major), fk
-//! `frame:<frame>:x|y|z` and `com:x|y|z` (world, m), energy `kinetic`, `potential`, `total` (J).
+//! `frame:<frame>:x|y|z` and `com:x|y|z` (world, m), energy `kinetic`, `potential`, `total` (J),
+//! reactions `reaction:<joint>:fx|fy|fz|mx|my|mz` (N, N m; the parent-on-child wrench at the
+//! joint origin, in the joint's child frame by default: Pinocchio's `data.f`), kinematics
+//! `link:<segment>:<quantity>:x|y|z` (world frame; origin, origin_vel, origin_acc, com, com_vel,
+//! com_acc, omega, alpha).
 
 use anyhow::{Context, bail};
 use exodyn_dynamics::{
     Workspace, aba, bias_forces, center_of_mass, crba, fk, fk_positions, frame_pose,
-    kinetic_energy, potential_energy, rnea,
+    LinkState, ReactionFrame, joint_reactions, kinetic_energy, link_kinematics, potential_energy,
+    rnea,
 };
 use exodyn_model::{FrameId, Model, Vec3, samples};
 use exodyn_report::{Provenance, write_atomic};
@@ -31,6 +36,12 @@ pub enum Algorithm {
     Fk,
     /// Kinetic, potential and total energy: needs q, v.
     Energy,
+    /// Joint reactions (the wrench the parent applies to the child through each joint, moment
+    /// about the joint origin): needs q, v, a; writes reaction:<joint>:fx|fy|fz|mx|my|mz.
+    Reactions,
+    /// Link kinematics in the world frame (origin and centre of mass positions, velocities,
+    /// accelerations; angular velocity and acceleration): needs q, v, a.
+    Kinematics,
 }
 
 /// Arguments of `exodyn dyn`.
@@ -53,10 +64,23 @@ pub struct Args {
     /// Gravity in the world frame [m/s²] as x,y,z (default: the model's own).
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     pub gravity: Option<Vec3>,
+    /// reactions: the axes of the reported wrenches: child (the joint's child frame, as
+    /// Pinocchio's data.f), parent (the parent segment's body frame) or world.
+    #[arg(long, default_value = "child", value_parser = parse_reaction_frame)]
+    pub frame: ReactionFrame,
     /// Overwrite existing output files.
     #[arg(long)]
     pub force: bool,
 }
+
+/// Parses `child`, `parent` or `world` (`ground`, `lab`).
+pub fn parse_reaction_frame(s: &str) -> Result<ReactionFrame, String> {
+    ReactionFrame::parse(s).ok_or_else(|| format!("`{s}`: expected child, parent or world"))
+}
+
+/// The quantities `dyn kinematics` writes per link, in column order.
+const LINK_QUANTITIES: [&str; 8] =
+    ["origin", "origin_vel", "origin_acc", "com", "com_vel", "com_acc", "omega", "alpha"];
 
 /// Parses `x,y,z` into a vector.
 pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
@@ -199,11 +223,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let q_cols = states.columns("q:", model.q_names())?;
     let needs_v = matches!(
         args.algorithm,
-        Algorithm::Rnea | Algorithm::Aba | Algorithm::Bias | Algorithm::Energy
+        Algorithm::Rnea
+            | Algorithm::Aba
+            | Algorithm::Bias
+            | Algorithm::Energy
+            | Algorithm::Reactions
+            | Algorithm::Kinematics
     );
     let v_cols = if needs_v { states.columns("v:", model.dof_names())? } else { vec![] };
     let x_cols = match args.algorithm {
-        Algorithm::Rnea => states.columns("a:", model.dof_names())?,
+        Algorithm::Rnea | Algorithm::Reactions | Algorithm::Kinematics => {
+            states.columns("a:", model.dof_names())?
+        }
         Algorithm::Aba => states.columns("tau:", model.dof_names())?,
         _ => vec![],
     };
@@ -224,7 +255,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             header.extend(["com:x", "com:y", "com:z"].map(String::from));
         }
         Algorithm::Energy => header.extend(["kinetic", "potential", "total"].map(String::from)),
+        Algorithm::Reactions => {
+            for j in model.joints() {
+                header.extend(
+                    ["fx", "fy", "fz", "mx", "my", "mz"]
+                        .iter()
+                        .map(|c| format!("reaction:{}:{c}", j.name)),
+                );
+            }
+        }
+        Algorithm::Kinematics => {
+            for s in model.segments() {
+                for quantity in LINK_QUANTITIES {
+                    header.extend(
+                        ["x", "y", "z"].iter().map(|c| format!("link:{}:{quantity}:{c}", s.name)),
+                    );
+                }
+            }
+        }
     }
+    let mut links = vec![LinkState::zero(); model.n_segments()];
 
     let mut ws = Workspace::new(&model);
     let (nq, nv) = (model.nq(), model.nv());
@@ -279,6 +329,30 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 let (t, p) = (kinetic_energy(&model, &ws), potential_energy(&model, &ws));
                 row.extend_from_slice(&[t, p, t + p]);
             }
+            Algorithm::Reactions => {
+                let f = joint_reactions(&model, &mut ws, &q, &v, &x, None, args.frame)
+                    .with_context(ctx)?;
+                for w in f {
+                    row.extend_from_slice(&[w.lin.x, w.lin.y, w.lin.z, w.ang.x, w.ang.y, w.ang.z]);
+                }
+            }
+            Algorithm::Kinematics => {
+                link_kinematics(&model, &mut ws, &q, &v, &x, &mut links).with_context(ctx)?;
+                for l in &links {
+                    for p in [
+                        l.origin,
+                        l.origin_vel,
+                        l.origin_acc,
+                        l.com,
+                        l.com_vel,
+                        l.com_acc,
+                        l.omega,
+                        l.alpha,
+                    ] {
+                        row.extend_from_slice(&[p.x, p.y, p.z]);
+                    }
+                }
+            }
         }
         for (k, val) in row.iter().enumerate() {
             peak[k] = peak[k].max(val.abs());
@@ -303,7 +377,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .unit("energy", "J")
         .convention("tau: generalised force applied by the joint to its child segment, positive along the DOF (internal joint moment)")
         .convention("angles: relative, child segment with respect to parent, right-hand rule about the joint axis")
-        .convention("positions: world frame of the model");
+        .convention("positions: world frame of the model")
+        .unit("reaction", "N (fx, fy, fz), N m (mx, my, mz)")
+        .unit("link", "m, m/s, m/s^2 (origin*, com*); rad/s (omega), rad/s^2 (alpha)")
+        .convention("link kinematics: world frame; accelerations are the classical ones (d/dt of the velocities), without gravity");
+    if args.algorithm == Algorithm::Reactions {
+        prov = prov
+            .setting("reaction_frame", args.frame.name())
+            .convention("reaction:<joint>: the wrench the parent (or the world) applies to the child segment through the joint, moment about the joint origin (the joint's child frame origin), axes of the --frame (child: the joint's child frame, Pinocchio's data.f)");
+    }
     prov.add_input(&args.input)
         .with_context(|| format!("{}: cannot read", args.input.display()))?;
     let model_path = Path::new(&args.model);

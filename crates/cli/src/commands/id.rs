@@ -18,6 +18,7 @@ use anyhow::{Context, bail};
 use exodyn_kinetics::configuration_rates::configuration_rates;
 use exodyn_kinetics::coordinate_id::{
     CoordinateIdSettings, DerivativeMode, LoadData, coordinate_inverse_dynamics,
+    coordinate_inverse_dynamics_with_reactions,
 };
 use exodyn_kinetics::external_loads::ExternalLoadsSpec;
 use exodyn_kinetics::model_dynamics::{ExternalLoad, ModelInverseDynamics};
@@ -79,6 +80,19 @@ pub struct Args {
     /// Output .sto.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// Also write the joint reactions of every joint to this .sto:
+    /// <joint>_reaction_fx|fy|fz [N], _mx|my|mz [N m] (the wrench the parent applies to the
+    /// child through the joint, moment about the joint centre) and their magnitudes _fmag, _mmag.
+    #[arg(long)]
+    pub reactions: Option<PathBuf>,
+    /// Axes of --reactions: child (the joint's child frame), parent (the parent segment's
+    /// frame) or world (the lab; OpenSim's JointReaction "ground").
+    #[arg(long, default_value = "child", value_parser = super::r#dyn::parse_reaction_frame)]
+    pub reactions_frame: exodyn_kinetics::joint_reactions::ReactionFrame,
+    /// Preset, sample or model-file path only: a load on one body at a moving point (seed 002's
+    /// upper body on the hip).
+    #[command(flatten)]
+    pub upper_body: super::body_load_args::UpperBodyArgs,
     /// Replace an existing output file.
     #[arg(long)]
     pub force: bool,
@@ -89,6 +103,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let is_osim =
         Path::new(&args.model).extension().is_some_and(|e| e.eq_ignore_ascii_case("osim"));
     if is_osim {
+        if args.upper_body.is_given() {
+            return Err(UsageError(
+                "--upper-body-* options are for exodyn models (presets, sample:NAME, .toml, .urdf); with a .osim model give the load in the --external-loads XML (an ExternalForce on the body, point_expressed_in_body)".into(),
+            )
+            .into());
+        }
         if args.grf.is_some() || !args.apply.is_empty() {
             return Err(UsageError(
                 "--grf/--apply are for model presets; with a .osim model give --external-loads loads.xml".into(),
@@ -149,7 +169,20 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         loads_lowpass_hz: args.loads_lowpass_hz,
     };
     let loads = loads_table.as_ref().map(|t| LoadData { forces: &bound, table: t });
-    let r = coordinate_inverse_dynamics(&osim, &model, &coords, loads, &settings).with_context(
+    let run_id = || match &args.reactions {
+        Some(_) => coordinate_inverse_dynamics_with_reactions(
+            &osim,
+            &model,
+            &coords,
+            loads.clone(),
+            &settings,
+            args.reactions_frame,
+        )
+        .map(|(r, t)| (r, Some(t))),
+        None => coordinate_inverse_dynamics(&osim, &model, &coords, loads.clone(), &settings)
+            .map(|r| (r, None)),
+    };
+    let (r, reactions) = run_id().with_context(
         || match &args.external_loads {
             Some(xml) => format!(
                 "inverse dynamics of {} on {} with the loads of {}",
@@ -201,6 +234,9 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
     }
     let text = write_sto(&table, &lines)?;
     write_atomic(&args.output, text.as_bytes(), args.force)?;
+    if let (Some(path), Some(t)) = (&args.reactions, &reactions) {
+        write_reactions(path, t, &lines, args.force)?;
+    }
 
     println!(
         "exodyn id: {} frames ({:.3}–{:.3} s), {} generalized forces, {} external force(s), {} mode, in {:.1} ms",
@@ -226,6 +262,31 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         println!("  note: {n}");
     }
     println!("  wrote {}", args.output.display());
+    if let Some(path) = &args.reactions {
+        println!("  wrote {} (joint reactions, {} axes)", path.display(), args.reactions_frame.name());
+    }
+    Ok(())
+}
+
+/// Writes a reaction table as .sto with the ID's provenance lines and the reaction convention.
+fn write_reactions(
+    path: &Path,
+    t: &exodyn_kinetics::joint_reactions::ReactionTable,
+    id_lines: &[String],
+    force: bool,
+) -> anyhow::Result<()> {
+    let mut lines: Vec<String> = id_lines.to_vec();
+    lines.push(format!(
+        "# reactions: the force [N] and moment [N m] the parent segment (or the ground) applies to the child through each joint, moment about the joint centre (the joint's child frame origin), axes: {} ({}); _fmag, _mmag their magnitudes",
+        t.frame.name(),
+        match t.frame {
+            exodyn_kinetics::joint_reactions::ReactionFrame::Child => "the joint's child frame",
+            exodyn_kinetics::joint_reactions::ReactionFrame::Parent => "the parent segment's body frame",
+            exodyn_kinetics::joint_reactions::ReactionFrame::World => "the lab frame",
+        }
+    ));
+    let text = write_sto(&t.to_table()?, &lines)?;
+    write_atomic(path, text.as_bytes(), force)?;
     Ok(())
 }
 
@@ -303,6 +364,18 @@ pub fn load_model(name: &str) -> anyhow::Result<PipelineModel> {
         let (describe, digest) = (file.describe(), file.digest());
         return Ok((file.model, describe, Some(digest)));
     }
+    if name.starts_with("sample:")
+        || Path::new(name).extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+    {
+        let m = super::model::load_model(name)?;
+        let digest = if Path::new(name).exists() {
+            let bytes = std::fs::read(name).with_context(|| format!("reading {name}"))?;
+            Some((name.to_string(), exodyn_report::provenance::sha256_hex(&bytes)))
+        } else {
+            None
+        };
+        return Ok((m.model, name.to_string(), digest));
+    }
     match name {
         "lower_body_3d" => Ok((
             exodyn_kinetics::presets::lower_body_3d().compile()?,
@@ -310,7 +383,7 @@ pub fn load_model(name: &str) -> anyhow::Result<PipelineModel> {
             None,
         )),
         other => Err(UsageError(format!(
-            "--model {other}: the available preset is lower_body_3d; or give an exodyn model file (.toml) or an OpenSim model (.osim)"
+            "--model {other}: the available preset is lower_body_3d; or give sample:NAME, an exodyn model file (.toml, .urdf) or an OpenSim model (.osim)"
         ))
         .into()),
     }
@@ -431,16 +504,18 @@ fn run_preset(args: Args) -> anyhow::Result<()> {
         .joints()
         .iter()
         .flat_map(|j| {
-            let translational: Vec<bool> = match j.model {
-                JointModel::Free => vec![true, true, true, false, false, false],
-                JointModel::Prismatic { .. } => vec![true],
-                JointModel::Planar => vec![true, true, false],
-                _ => vec![false; j.nv],
-            };
+            let translational = translational_dofs(&j.model, j.nv);
             (0..j.nv).map(move |k| (j.v_offset + k, translational.get(k).copied().unwrap_or(false)))
         })
         .map(|(d, tr)| format!("{}_{}", model.dof_names()[d], if tr { "force" } else { "moment" }))
         .collect();
+    let body = args.upper_body.build(&model, &coords.time, args.lowpass_hz, &mut digests)?;
+    let mut body_ws = exodyn_dynamics::Workspace::new(&model);
+    let mut reactions = args
+        .reactions
+        .as_ref()
+        .map(|_| exodyn_kinetics::joint_reactions::ReactionTable::new(&model, args.reactions_frame));
+    let mut solver = exodyn_kinetics::joint_reactions::ModelReactions::new(&model);
     let mut table = exodyn_mocap::Table::new("Inverse Dynamics", cols, false);
     let mut id = ModelInverseDynamics::new(&model);
     let (mut v, mut a) = (vec![0.0; nv], vec![0.0; nv]);
@@ -461,9 +536,21 @@ fn run_preset(args: Args) -> anyhow::Result<()> {
                 moment: vec(l.moment[k]),
             });
         }
+        if let Some(b) = &body {
+            ext.push(
+                b.at(&model, &mut body_ws, k, &q[k], &v, &a)
+                    .with_context(|| format!("upper-body load at t = {t} s"))?,
+            );
+        }
         let tau =
             id.solve(&model, &q[k], &v, &a, &ext).with_context(|| format!("row at t = {t} s"))?;
         table.push_row(t, tau)?;
+        if let Some(r) = reactions.as_mut() {
+            let f = solver
+                .solve(&model, &q[k], &v, &a, &ext, args.reactions_frame)
+                .with_context(|| format!("reactions at t = {t} s"))?;
+            r.push(t, f);
+        }
     }
     let mut prov = Provenance::for_this_run()
         .unit("moments", "N m")
@@ -471,6 +558,7 @@ fn run_preset(args: Args) -> anyhow::Result<()> {
         .setting("model", model_setting)
         .setting("coordinate_lowpass", args.lowpass_hz.map_or("none".into(), |f| format!("4th-order zero-lag Butterworth {f} Hz")))
         .setting("apply", args.apply.join(" "))
+        .setting("upper_body_load", args.upper_body.describe())
         .convention("generalized forces along each DOF (what the joint applies to the child segment); the floating base's are residuals");
     if let Some((name, digest)) = model_digest {
         prov.add_input_digest(&name, digest);
@@ -489,7 +577,36 @@ fn run_preset(args: Args) -> anyhow::Result<()> {
         table.n_columns(),
         args.output.display()
     );
+    if let (Some(path), Some(r)) = (&args.reactions, &reactions) {
+        write_reactions(path, r, &prov.sto_lines(), args.force)?;
+        println!(
+            "  joint reactions of {} joints ({} axes); wrote {}",
+            model.joints().len(),
+            args.reactions_frame.name(),
+            path.display()
+        );
+    }
     Ok(())
+}
+
+/// Per DOF of a joint: true when it is a translation (its generalized force is a force,
+/// `_force`), false for a rotation (`_moment`). A custom joint's coordinate is translational
+/// when it drives translation axes only.
+pub fn translational_dofs(joint: &JointModel, nv: usize) -> Vec<bool> {
+    match joint {
+        JointModel::Free => vec![true, true, true, false, false, false],
+        JointModel::Prismatic { .. } => vec![true],
+        JointModel::Planar => vec![true, true, false],
+        JointModel::Custom(c) => (0..nv)
+            .map(|k| {
+                let drives = |axes: &[exodyn_model::TransformAxis]| {
+                    axes.iter().any(|a| a.coordinate == Some(k))
+                };
+                drives(&c.translations) && !drives(&c.rotations)
+            })
+            .collect(),
+        _ => vec![false; nv],
+    }
 }
 
 /// The demo's pendulum: one OpenSim body on a PinJoint (mass 2 kg, centre of mass 0.6 m below
