@@ -187,6 +187,25 @@ fn osim_model_reproduces_opensim_ik_and_id() {
     let errors = read(&out.join("ik_errors.sto"));
     let rms = errors.column_by_name("marker_error_RMS").unwrap();
     assert!(rms.iter().all(|v| v.is_finite() && *v < 0.04), "marker RMS above 40 mm");
+    // Joint reactions (child-frame axes): the ankle turns about one fixed axis through the
+    // joint centre, so its moment's component along that axis is the ankle moment.
+    let rea = read(&out.join("reactions.sto"));
+    let compiled = exodyn_model::osim::read(&model).unwrap().spec.compile().unwrap();
+    let j = &compiled.joints()[compiled.joint_id("ankle_r").unwrap().index()];
+    let exodyn_model::JointModel::Custom(c) = &j.model else { panic!("ankle_r is a custom joint") };
+    let axis = c.rotations[0].axis;
+    let m = mom.column_by_name("ankle_angle_r_moment").unwrap();
+    let comp = |x: &str| rea.column_by_name(&format!("ankle_r_reaction_{x}")).unwrap();
+    let (mx, my, mz) = (comp("mx"), comp("my"), comp("mz"));
+    let mut compared = 0;
+    for k in 0..m.len() {
+        if m[k].is_finite() {
+            let along = axis.x * mx[k] + axis.y * my[k] + axis.z * mz[k];
+            assert!((along - m[k]).abs() < 1e-6 * (1.0 + m[k].abs()), "frame {k}: {along} vs {}", m[k]);
+            compared += 1;
+        }
+    }
+    assert!(compared >= 72, "{compared} frames");
 }
 
 /// A GRF file with only the first plate: the foot on the missing plate has an unknown load

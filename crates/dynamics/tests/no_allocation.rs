@@ -66,6 +66,7 @@ fn per_call_algorithms_do_not_allocate() {
         let mut qn = q.clone();
         let mut qs = q.clone();
         let mut vs = v.clone();
+        let mut links = vec![LinkState::zero(); m.n_segments()];
         let (n, ()) = count(|| {
             for _ in 0..10 {
                 rnea(&m, &mut ws, &q, &v, &a, None).unwrap();
@@ -78,6 +79,10 @@ fn per_call_algorithms_do_not_allocate() {
                 coriolis_forces(&m, &mut ws, &q, &v).unwrap();
                 fk(&m, &mut ws, &q, &v, &a).unwrap();
                 fk_positions(&m, &mut ws, &q).unwrap();
+                for frame in [ReactionFrame::Child, ReactionFrame::Parent, ReactionFrame::World] {
+                    joint_reactions(&m, &mut ws, &q, &v, &a, Some(&fext), frame).unwrap();
+                }
+                link_kinematics(&m, &mut ws, &q, &v, &a, &mut links).unwrap();
                 if !m.frames().is_empty() {
                     frame_jacobian(&m, &mut ws, FrameId(0)).unwrap();
                     frame_jdot_v(&m, &mut ws, &q, &v, FrameId(0)).unwrap();

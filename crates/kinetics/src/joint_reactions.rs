@@ -181,3 +181,59 @@ impl ReactionTable {
         Ok(t)
     }
 }
+
+/// Joint reactions of a trial as named columns over all its frames (NaN where a frame is not
+/// recorded or a joint's reaction is unknown), for writers that take columns (`exodyn analyze`'s
+/// `reactions.sto`). Reactions in the joints' child frames unless [`ReactionColumns::new`] says
+/// otherwise.
+#[derive(Debug, Clone)]
+pub struct ReactionColumns {
+    solver: ModelReactions,
+    frame: ReactionFrame,
+    row: Vec<f64>,
+    /// `(label, values per trial frame)`, labels as [`reaction_labels`].
+    pub columns: Vec<(String, Vec<f64>)>,
+}
+
+impl ReactionColumns {
+    /// NaN-filled columns for `n_frames` frames of `model`.
+    pub fn new(model: &Model, n_frames: usize, frame: ReactionFrame) -> Self {
+        let labels = reaction_labels(model);
+        ReactionColumns {
+            solver: ModelReactions::new(model),
+            frame,
+            row: vec![0.0; labels.len()],
+            columns: labels.into_iter().map(|l| (l, vec![f64::NAN; n_frames])).collect(),
+        }
+    }
+
+    /// Records frame `f` at `(q, v, a)` with `loads`; joints for which `known(joint index)` is
+    /// false (a load in their subtree is unknown) stay NaN.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &mut self,
+        model: &Model,
+        f: usize,
+        q: &[f64],
+        v: &[f64],
+        a: &[f64],
+        loads: &[ExternalLoad],
+        known: impl Fn(usize) -> bool,
+    ) -> Result<(), KineticsError> {
+        let forces = self.solver.solve(model, q, v, a, loads, self.frame)?;
+        fill_row(forces, &mut self.row);
+        for (j, chunk) in self.row.chunks_exact(PER_JOINT).enumerate() {
+            if !known(j) {
+                continue;
+            }
+            for (k, x) in chunk.iter().enumerate() {
+                if let Some(c) = self.columns.get_mut(j * PER_JOINT + k)
+                    && let Some(slot) = c.1.get_mut(f)
+                {
+                    *slot = *x;
+                }
+            }
+        }
+        Ok(())
+    }
+}

@@ -307,6 +307,12 @@ pub(super) fn run(
     let mut ws = exodyn_dynamics::Workspace::new(&model);
     let (mut v, mut a) = (vec![0.0; nv], vec![0.0; nv]);
     let mut ext: Vec<ExternalLoad> = Vec::with_capacity(2);
+    // joint reactions (reactions.sto), child-frame axes, known where the generalized forces are
+    let mut reactions = exodyn_kinetics::joint_reactions::ReactionColumns::new(
+        &model,
+        n,
+        exodyn_kinetics::joint_reactions::ReactionFrame::Child,
+    );
     let h = 1.0 / rate;
     for f in 1..n.saturating_sub(1) {
         if !(r.rms[f - 1].is_finite() && r.rms[f].is_finite() && r.rms[f + 1].is_finite()) {
@@ -324,6 +330,12 @@ pub(super) fn run(
         ext.extend(loads.iter().filter_map(|l| l[f]));
         fk_positions(&model, &mut ws, q(f)).with_context(|| format!("frame {f}"))?;
         let tau = id.solve(&model, q(f), &v, &a, &ext).with_context(|| format!("frame {f}"))?;
+        reactions
+            .record(&model, f, q(f), &v, &a, &ext, |i| {
+                let hold = holds.get(i).copied().unwrap_or([true; 2]);
+                !((hold[0] && !known[0]) || (hold[1] && !known[1]))
+            })
+            .with_context(|| format!("joint reactions at frame {f}"))?;
         for (i, j) in model.joints().iter().enumerate() {
             let hold = holds.get(i).copied().unwrap_or([true; 2]);
             if (hold[0] && !known[0]) || (hold[1] && !known[1]) {
@@ -448,6 +460,11 @@ pub(super) fn run(
             "residuals.sto",
             "Floating-base residuals (generalized forces of the root joint)",
             &residuals,
+        ),
+        (
+            "reactions.sto",
+            "Joint reactions: force [N] and moment [N m] of the parent on the child at each joint centre, joint child-frame axes",
+            &reactions.columns,
         ),
     ] {
         if cols.iter().any(|c| c.1.iter().any(|v| v.is_finite())) {
