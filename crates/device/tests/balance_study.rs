@@ -369,3 +369,28 @@ fn bad_input_is_an_error() {
         .unwrap_err();
     assert!(e.to_string().contains("frame 17"), "{e}");
 }
+
+/// `sample:balance_leg5` at q = 0 stands in seed 002's Stage I posture (§II: ψ 56.56°,
+/// α 126.12°, β 0.18°, γ 3.73°) with Table I's link lengths, read off its markers.
+#[test]
+fn balance_leg5_stands_in_the_stage_one_posture_with_table_one_lengths() {
+    use exodyn_dynamics::{Workspace, fk_positions, frame_pose};
+    let model = exodyn_model::samples::balance_leg5();
+    let mut ws = Workspace::new(&model);
+    fk_positions(&model, &mut ws, &model.neutral_q()).unwrap();
+    let p = |n: &str| frame_pose(&model, &ws, model.frame_id(n).unwrap()).unwrap().trans;
+    let (mt, ank, kne, asi, sob) = (p("MT5"), p("ANK"), p("KNE"), p("ASI"), p("SOB"));
+    let deg = |a: exodyn_model::Vec3, b: exodyn_model::Vec3| a.angle(&b).to_degrees();
+    let x = exodyn_model::Vec3::x();
+    assert!((deg(ank - mt, -x) - 56.56).abs() < 1e-9, "psi {}", deg(ank - mt, -x));
+    assert!((deg(mt - ank, kne - ank) - 126.12).abs() < 1e-9);
+    assert!((deg(kne - ank, asi - kne) - 0.18).abs() < 1e-6);
+    assert!((deg(asi - kne, sob - asi) - 3.73).abs() < 1e-6);
+    for (a, b, l) in [(mt, ank, 0.15), (ank, kne, 0.3), (kne, asi, 0.45), (asi, sob, 0.2)] {
+        assert!(((b - a).norm() - l).abs() < 1e-12);
+    }
+    assert!(mt.norm() < 1e-15 && p("HEE").y.abs() < 1e-12);
+    assert_eq!(model.nv(), 7);
+    let total: f64 = model.segments().iter().map(|s| s.inertia.mass).sum();
+    assert!((total - 11.25).abs() < 1e-12);
+}

@@ -51,7 +51,8 @@ pub struct Args {
     #[arg(value_enum)]
     pub algorithm: Algorithm,
     /// The model: a model file, or `sample:<name>` for a built-in sample (pendulum,
-    /// double_pendulum, seven_segment, seven_segment_swing, lower_body_3d, planar7, spatial21).
+    /// double_pendulum, seven_segment, seven_segment_swing, lower_body_3d, planar7, spatial21,
+    /// balance_leg5).
     #[arg(short, long)]
     pub model: String,
     /// Input CSV of states (header row; columns q:<coordinate>, v:<dof>, a:<dof>, tau:<dof>,
