@@ -201,7 +201,11 @@ fn osim_model_reproduces_opensim_ik_and_id() {
     for k in 0..m.len() {
         if m[k].is_finite() {
             let along = axis.x * mx[k] + axis.y * my[k] + axis.z * mz[k];
-            assert!((along - m[k]).abs() < 1e-6 * (1.0 + m[k].abs()), "frame {k}: {along} vs {}", m[k]);
+            assert!(
+                (along - m[k]).abs() < 1e-6 * (1.0 + m[k].abs()),
+                "frame {k}: {along} vs {}",
+                m[k]
+            );
             compared += 1;
         }
     }

@@ -33,7 +33,8 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines.map(|l| l.split(',').map(|c| c.parse().unwrap_or(f64::NAN)).collect()).collect();
+    let rows =
+        lines.map(|l| l.split(',').map(|c| c.parse().unwrap_or(f64::NAN)).collect()).collect();
     (header, rows)
 }
 
@@ -55,7 +56,14 @@ fn dyn_reactions_project_on_the_hinge_axes_to_the_rnea_torques() {
     let (ht, rt) = read_csv(&tau);
     let (hr, rr) = read_csv(&rea);
     // the hinges turn about ±z of their child frames: S = ±e_z, τ = ±mz
-    let axis = [("ankle_r", -1.0), ("knee_r", 1.0), ("hip_r", -1.0), ("hip_l", 1.0), ("knee_l", -1.0), ("ankle_l", 1.0)];
+    let axis = [
+        ("ankle_r", -1.0),
+        ("knee_r", 1.0),
+        ("hip_r", -1.0),
+        ("hip_l", 1.0),
+        ("knee_l", -1.0),
+        ("ankle_l", 1.0),
+    ];
     for (j, sign) in axis {
         let t = col(&ht, &rt, &format!("tau:{j}"));
         let mz = col(&hr, &rr, &format!("reaction:{j}:mz"));
@@ -75,14 +83,22 @@ fn dyn_kinematics_angular_velocities_are_the_sums_of_the_joint_rates() {
     let d = tmp("kin");
     let out = d.join("kin.csv");
     let states = example("swing_states.csv");
-    let o = exodyn(&["dyn", "kinematics", "-m", "sample:seven_segment_swing", "-i", &states, "-o", s(&out)]);
+    let o = exodyn(&[
+        "dyn",
+        "kinematics",
+        "-m",
+        "sample:seven_segment_swing",
+        "-i",
+        &states,
+        "-o",
+        s(&out),
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     let (h, r) = read_csv(&out);
     let (hs, rs) = read_csv(Path::new(&states));
     let v = |n: &str| col(&hs, &rs, &format!("v:{n}"));
-    let w_hat: Vec<f64> = (0..rs.len())
-        .map(|k| -v("ankle_r")[k] + v("knee_r")[k] - v("hip_r")[k])
-        .collect();
+    let w_hat: Vec<f64> =
+        (0..rs.len()).map(|k| -v("ankle_r")[k] + v("knee_r")[k] - v("hip_r")[k]).collect();
     let w_thigh_l = col(&h, &r, "link:thigh_l:omega:z");
     for k in 0..rs.len() {
         assert!((col(&h, &r, "link:hat:omega:z")[k] - w_hat[k]).abs() < 1e-12);
@@ -109,8 +125,19 @@ fn id_reactions_and_upper_body_load_on_balance_leg5() {
     let (out, rea) = (d.join("id.sto"), d.join("rea.sto"));
     let coords = example("device/balance_recovery.mot");
     let o = exodyn(&[
-        "id", "--model", "sample:balance_leg5", "--coordinates", &coords, "-o", s(&out),
-        "--reactions", s(&rea), "--upper-body-mass", "45", "--upper-body-at", "upper_body",
+        "id",
+        "--model",
+        "sample:balance_leg5",
+        "--coordinates",
+        &coords,
+        "-o",
+        s(&out),
+        "--reactions",
+        s(&rea),
+        "--upper-body-mass",
+        "45",
+        "--upper-body-at",
+        "upper_body",
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let id = exodyn_mocap::read_sto(&out).unwrap();
@@ -143,9 +170,22 @@ fn id_reactions_and_upper_body_load_on_balance_leg5() {
     for load in [["--upper-body-mass", "45"], ["--upper-body-force", "0,-441.29925,0"]] {
         let rea = d.join("still_rea.sto");
         let o = exodyn(&[
-            "id", "--model", "sample:balance_leg5", "--coordinates", s(&still), "-o", s(&out),
-            "--reactions", s(&rea), "--reactions-frame", "world", load[0], load[1],
-            "--upper-body-at", "upper_body", "--force",
+            "id",
+            "--model",
+            "sample:balance_leg5",
+            "--coordinates",
+            s(&still),
+            "-o",
+            s(&out),
+            "--reactions",
+            s(&rea),
+            "--reactions-frame",
+            "world",
+            load[0],
+            load[1],
+            "--upper-body-at",
+            "upper_body",
+            "--force",
         ]);
         assert!(o.status.success(), "{}", text(&o));
         let r = exodyn_mocap::read_sto(&rea).unwrap();
@@ -184,7 +224,9 @@ coordinate = "p_x"
     )
     .unwrap();
     let coords = d.join("c.mot");
-    let mut t = String::from("c\nversion=1\nnRows=20\nnColumns=3\ninDegrees=no\nendheader\ntime\tp_x\tp_rot\n");
+    let mut t = String::from(
+        "c\nversion=1\nnRows=20\nnColumns=3\ninDegrees=no\nendheader\ntime\tp_x\tp_rot\n",
+    );
     for k in 0..20 {
         let x = k as f64 * 0.01;
         t.push_str(&format!("{x}\t{}\t{}\n", 0.5 * x * x, 0.1 * x));
@@ -207,19 +249,34 @@ fn device_balance_on_the_example_trial_writes_seed_002s_layout() {
     let out = d.join("peaks.csv");
     let coords = example("device/balance_recovery.mot");
     let o = exodyn(&[
-        "device", "balance", "--model", "sample:balance_leg5", "--coordinates", &coords,
-        "--upper-body-mass", "45", "--upper-body-at", "upper_body", "-o", s(&out),
+        "device",
+        "balance",
+        "--model",
+        "sample:balance_leg5",
+        "--coordinates",
+        &coords,
+        "--upper-body-mass",
+        "45",
+        "--upper-body-at",
+        "upper_body",
+        "-o",
+        s(&out),
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let text_out = std::fs::read_to_string(&out).unwrap();
     let mut lines = text_out.lines();
-    assert_eq!(lines.next().unwrap(), "stage,joint,quantity,start,end,peak,t_peak,max,t_max,min,t_min");
+    assert_eq!(
+        lines.next().unwrap(),
+        "stage,joint,quantity,start,end,peak,t_peak,max,t_max,min,t_min"
+    );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 3 * 5 * 8);
     // stage II (the swing) has the largest force at every joint, as in the paper
     for j in ["phalanx", "metatarsal", "ankle", "knee", "hip"] {
         let peak = |st: &str| -> f64 {
-            rows.iter().find(|r| r[0] == st && r[1] == j && r[2] == "fmag").unwrap()[5].parse().unwrap()
+            rows.iter().find(|r| r[0] == st && r[1] == j && r[2] == "fmag").unwrap()[5]
+                .parse()
+                .unwrap()
         };
         assert!(peak("2") > peak("1") && peak("2") > peak("3"), "{j}");
     }
@@ -235,7 +292,16 @@ fn bad_input_is_an_error_with_exit_1() {
     let base = ["device", "balance", "--model", "sample:balance_leg5", "--coordinates", &coords];
     // a body that does not exist
     let mut a: Vec<&str> = base.to_vec();
-    a.extend(["--upper-body-force", "0,-400,0", "--upper-body-at", "upper_body", "--upper-body-segment", "torso", "-o", s(&out)]);
+    a.extend([
+        "--upper-body-force",
+        "0,-400,0",
+        "--upper-body-at",
+        "upper_body",
+        "--upper-body-segment",
+        "torso",
+        "-o",
+        s(&out),
+    ]);
     let o = exodyn(&a);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("no segment torso"), "{}", text(&o));
@@ -252,7 +318,9 @@ fn bad_input_is_an_error_with_exit_1() {
     assert!(text(&o).contains("outside the trial"), "{}", text(&o));
     // a load file with NaN
     let load = d.join("load.sto");
-    let mut t = String::from("load\nversion=1\nnRows=3\nnColumns=4\ninDegrees=no\nendheader\ntime\tfx\tfy\tfz\n");
+    let mut t = String::from(
+        "load\nversion=1\nnRows=3\nnColumns=4\ninDegrees=no\nendheader\ntime\tfx\tfy\tfz\n",
+    );
     t.push_str("0\t0\t-400\t0\n0.7\t0\tNaN\t0\n1.5\t0\t-400\t0\n");
     std::fs::write(&load, t).unwrap();
     let mut a: Vec<&str> = base.to_vec();

@@ -90,10 +90,7 @@ pub fn detect_stages(
                 .collect();
             if minima.len() < stages - 1 {
                 return Err(DeviceError::InvalidInput {
-                    what: format!(
-                        "{} interior speed minima for {stages} stages",
-                        minima.len()
-                    ),
+                    what: format!("{} interior speed minima for {stages} stages", minima.len()),
                     hint: "give --stages, or use the threshold method".into(),
                 });
             }

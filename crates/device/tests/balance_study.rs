@@ -340,7 +340,11 @@ fn stages_found_from_the_foot_speed_are_where_it_crosses_the_threshold() {
     let peak = t.iter().map(|&x| speed(x)).fold(0.0, f64::max);
     for &tb in &b[1..3] {
         let s = speed(tb);
-        assert!((s - 0.1 * peak).abs() < 0.02 * peak, "speed {s} at boundary {tb} s, threshold {}", 0.1 * peak);
+        assert!(
+            (s - 0.1 * peak).abs() < 0.02 * peak,
+            "speed {s} at boundary {tb} s, threshold {}",
+            0.1 * peak
+        );
     }
     assert!(b[1] > 0.4 && b[1] < 0.6 && b[2] > 0.7 && b[2] < 0.9, "{b:?}");
 }

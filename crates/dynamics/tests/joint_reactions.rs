@@ -38,7 +38,8 @@ fn reactions_match_pinocchio_data_f_on_random_urdf_trees() {
         let g = floats(&tree["gravity"]);
         assert!((model.gravity() - Vec3::new(g[0], g[1], g[2])).norm() < 1e-12);
         let mut ws = Workspace::new(&model);
-        let (mut q, mut v, mut a) = (model.neutral_q(), vec![0.0; model.nv()], vec![0.0; model.nv()]);
+        let (mut q, mut v, mut a) =
+            (model.neutral_q(), vec![0.0; model.nv()], vec![0.0; model.nv()]);
         for state in tree["states"].as_array().unwrap() {
             let joints = state.as_object().unwrap();
             let moving: Vec<_> = model.joints().iter().filter(|j| j.nv > 0).collect();
@@ -81,10 +82,7 @@ fn reactions_match_pinocchio_data_f_on_random_urdf_trees() {
 fn opensim_wrench(case: &serde_json::Value, key: &str, joint: &str) -> ([f64; 6], Vec3) {
     let r = &case[key][joint];
     let g = |c: &str| r[c].as_f64().unwrap_or_else(|| panic!("{key} {joint} lacks {c}"));
-    (
-        [g("fx"), g("fy"), g("fz"), g("mx"), g("my"), g("mz")],
-        Vec3::new(g("px"), g("py"), g("pz")),
-    )
+    ([g("fx"), g("fy"), g("fz"), g("mx"), g("my"), g("mz")], Vec3::new(g("px"), g("py"), g("pz")))
 }
 
 fn components(f: &Force) -> [f64; 6] {
@@ -97,9 +95,7 @@ fn wrench_error(got: &[f64; 6], want: &[f64; 6]) -> f64 {
     let n = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
     let fs = n(&want[..3]).max(1.0);
     let ms = n(&want[3..]).max(1.0);
-    (0..6)
-        .map(|k| (got[k] - want[k]).abs() / if k < 3 { fs } else { ms })
-        .fold(0.0, f64::max)
+    (0..6).map(|k| (got[k] - want[k]).abs() / if k < 3 { fs } else { ms }).fold(0.0, f64::max)
 }
 
 #[test]
@@ -218,7 +214,8 @@ fn check_momentum_balance(model: &Model, seed: u64) -> f64 {
             // forces on link i: from its parent, minus what it passes to each child, gravity,
             // the external load; moments about G
             let mut f = r[i].lin + m * g + fext[i].lin;
-            let mut mg = r[i].ang + (origins[i] - l.com).cross(&r[i].lin) + fext[i].moment_about(&l.com);
+            let mut mg =
+                r[i].ang + (origins[i] - l.com).cross(&r[i].lin) + fext[i].moment_about(&l.com);
             for (c, s) in model.segments().iter().enumerate() {
                 if s.parent.map(|p| p.0) == Some(i) {
                     f -= r[c].lin;
@@ -233,7 +230,12 @@ fn check_momentum_balance(model: &Model, seed: u64) -> f64 {
             let em = (mg - dh).norm();
             worst = worst.max(ef).max(em);
             assert!(ef < 1e-9, "{} link {}: Σ F − m a_G = {ef:.3e} N", model.name(), seg.name);
-            assert!(em < 1e-9, "{} link {}: Σ M_G − dH_G/dt = {em:.3e} N m", model.name(), seg.name);
+            assert!(
+                em < 1e-9,
+                "{} link {}: Σ M_G − dH_G/dt = {em:.3e} N m",
+                model.name(),
+                seg.name
+            );
         }
     }
     worst
@@ -261,9 +263,8 @@ fn projection_on_the_motion_subspace_is_the_rnea_torque() {
     let v: Vec<f64> = (0..model.nv()).map(|k| (0.7 * k as f64).cos()).collect();
     let a: Vec<f64> = (0..model.nv()).map(|k| (1.3 * k as f64).sin()).collect();
     let tau = rnea(&model, &mut ws, &q, &v, &a, None).unwrap().to_vec();
-    let reactions = joint_reactions(&model, &mut ws, &q, &v, &a, None, ReactionFrame::Child)
-        .unwrap()
-        .to_vec();
+    let reactions =
+        joint_reactions(&model, &mut ws, &q, &v, &a, None, ReactionFrame::Child).unwrap().to_vec();
     // the joint's generalized forces are S_iᵀ f_i: the same as rnea's τ
     assert_eq!(ws.tau().len(), tau.len());
     for (x, y) in ws.tau().iter().zip(&tau) {

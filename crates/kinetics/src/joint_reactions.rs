@@ -8,8 +8,8 @@
 //! joint's child frame origin), in the axes of the child frame, the parent frame or the lab
 //! ([`ReactionFrame`]). As OpenSim's JointReaction analysis with `apply_on_bodies = child`.
 
-use exodyn_dynamics::{Force, Workspace, joint_reactions};
 pub use exodyn_dynamics::ReactionFrame;
+use exodyn_dynamics::{Force, Workspace, joint_reactions};
 use exodyn_model::Model;
 
 use crate::KineticsError;
@@ -56,10 +56,7 @@ pub struct ModelReactions {
 impl ModelReactions {
     /// Buffers for `model`.
     pub fn new(model: &Model) -> Self {
-        ModelReactions {
-            ws: Workspace::new(model),
-            f_ext: vec![Force::zero(); model.n_segments()],
-        }
+        ModelReactions { ws: Workspace::new(model), f_ext: vec![Force::zero(); model.n_segments()] }
     }
 
     /// The reactions at `(q, v, a)` with `loads` (world frame, as [`ExternalLoad`]) in `frame`
@@ -153,7 +150,12 @@ pub struct ReactionTable {
 impl ReactionTable {
     /// An empty table for `model`.
     pub fn new(model: &Model, frame: ReactionFrame) -> Self {
-        ReactionTable { time: Vec::new(), labels: reaction_labels(model), values: Vec::new(), frame }
+        ReactionTable {
+            time: Vec::new(),
+            labels: reaction_labels(model),
+            values: Vec::new(),
+            frame,
+        }
     }
 
     /// Appends a row of reactions (one per joint).

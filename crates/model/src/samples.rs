@@ -605,7 +605,15 @@ pub fn balance_leg5_spec() -> ModelSpec {
         link_inertia(p.m_p, p.l_p, rho("Foot")),
     );
     let rows = [
-        ("talus", "metatarsal", "phalanges", p.l_i, std::f64::consts::PI - p.psi, p.m_fo, rho("Foot")),
+        (
+            "talus",
+            "metatarsal",
+            "phalanges",
+            p.l_i,
+            std::f64::consts::PI - p.psi,
+            p.m_fo,
+            rho("Foot"),
+        ),
         ("tibia", "ankle", "talus", p.l_ti, p.alpha - std::f64::consts::PI, p.m_ti, rho("Leg")),
         ("femur", "knee", "tibia", p.l_fe, p.beta, p.m_fe, rho("Thigh")),
         ("hip", "hip", "femur", p.l_h, p.gamma, p.m_h, 1.0 / 12f64.sqrt()),

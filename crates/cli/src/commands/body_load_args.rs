@@ -77,7 +77,10 @@ impl UpperBodyArgs {
             ),
             _ => "at the file's px, py, pz".into(),
         };
-        format!("{what}, {at}, on segment {}", self.upper_body_segment.as_deref().unwrap_or("of the point"))
+        format!(
+            "{what}, {at}, on segment {}",
+            self.upper_body_segment.as_deref().unwrap_or("of the point")
+        )
     }
 
     /// The load at the trial `times` [s] (uniform rate for a trajectory), or `None` when no
@@ -119,7 +122,9 @@ impl UpperBodyArgs {
             }
         }
         if self.upper_body_moment.is_some() && self.upper_body_force.is_none() {
-            return Err(UsageError("--upper-body-moment goes with --upper-body-force".into()).into());
+            return Err(
+                UsageError("--upper-body-moment goes with --upper-body-force".into()).into()
+            );
         }
         if self.upper_body_at.is_some() && self.upper_body_trajectory.is_some() {
             return Err(UsageError(
@@ -182,7 +187,9 @@ impl UpperBodyArgs {
         } else if let Some(p) = file_points {
             let acceleration = vec![Vec3::zeros(); p.len()];
             if self.upper_body_mass.is_some() {
-                bail!("--upper-body-mass needs the point's motion: --upper-body-at or --upper-body-trajectory");
+                bail!(
+                    "--upper-body-mass needs the point's motion: --upper-body-at or --upper-body-trajectory"
+                );
             }
             (LoadPoint::Trajectory { position: p, acceleration }, None)
         } else {
@@ -315,13 +322,11 @@ fn read_marker(
     })?;
     let scale = trial.point_units.to_metres();
     let nf = trial.markers.n_frames;
-    let tm: Vec<f64> = (0..nf)
-        .map(|f| (trial.first_frame.saturating_sub(1) + f) as f64 / trial.rate_hz)
-        .collect();
+    let tm: Vec<f64> =
+        (0..nf).map(|f| (trial.first_frame.saturating_sub(1) + f) as f64 / trial.rate_hz).collect();
     let mut out = Vec::with_capacity(times.len());
-    let comp: Vec<Vec<f64>> = (0..3)
-        .map(|c| (0..nf).map(|f| trial.markers.get(f, m)[c] * scale).collect())
-        .collect();
+    let comp: Vec<Vec<f64>> =
+        (0..3).map(|c| (0..nf).map(|f| trial.markers.get(f, m)[c] * scale).collect()).collect();
     for (c, x) in comp.iter().enumerate() {
         if let Some(f) = x.iter().position(|v| !v.is_finite()) {
             bail!(

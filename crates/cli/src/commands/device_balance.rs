@@ -93,7 +93,8 @@ pub fn run(args: &StudyArgs, stages: &[f64], output: &Path, force: bool) -> anyh
         (Some(path), None) => {
             let bytes =
                 std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-            digests.push((path.display().to_string(), exodyn_report::provenance::sha256_hex(&bytes)));
+            digests
+                .push((path.display().to_string(), exodyn_report::provenance::sha256_hex(&bytes)));
             let text = exodyn_mocap::io::text_from_bytes(bytes);
             let is_csv = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"));
             let table = if is_csv {
@@ -163,7 +164,8 @@ pub fn run(args: &StudyArgs, stages: &[f64], output: &Path, force: bool) -> anyh
                 states.fill(r, &ac, &mut a[r * nv..(r + 1) * nv])?;
             }
             let bytes = std::fs::read(path)?;
-            digests.push((path.display().to_string(), exodyn_report::provenance::sha256_hex(&bytes)));
+            digests
+                .push((path.display().to_string(), exodyn_report::provenance::sha256_hex(&bytes)));
             (t, q, Some(v), Some(a), path.clone())
         }
         _ => {
@@ -263,7 +265,8 @@ pub fn run(args: &StudyArgs, stages: &[f64], output: &Path, force: bool) -> anyh
     for j in model.joints() {
         for (q, unit) in [("fmag", "N"), ("mmag", "N m")] {
             let col = format!("{}_reaction_{q}", j.name);
-            let mut line = format!("  {:<12} {:<5}", j.name, if q == "fmag" { "|F|" } else { "|M|" });
+            let mut line =
+                format!("  {:<12} {:<5}", j.name, if q == "fmag" { "|F|" } else { "|M|" });
             let mut best = (0usize, 0.0f64);
             for p in study.peaks.iter().filter(|p| p.column == col) {
                 let _ = write!(line, " {:>12.2} ({:.3} s)", p.peak.0, p.peak.1);

@@ -12,9 +12,8 @@
 
 use anyhow::{Context, bail};
 use exodyn_dynamics::{
-    Workspace, aba, bias_forces, center_of_mass, crba, fk, fk_positions, frame_pose,
-    LinkState, ReactionFrame, joint_reactions, kinetic_energy, link_kinematics, potential_energy,
-    rnea,
+    LinkState, ReactionFrame, Workspace, aba, bias_forces, center_of_mass, crba, fk, fk_positions,
+    frame_pose, joint_reactions, kinetic_energy, link_kinematics, potential_energy, rnea,
 };
 use exodyn_model::{FrameId, Model, Vec3, samples};
 use exodyn_report::{Provenance, write_atomic};

@@ -182,21 +182,19 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
         None => coordinate_inverse_dynamics(&osim, &model, &coords, loads.clone(), &settings)
             .map(|r| (r, None)),
     };
-    let (r, reactions) = run_id().with_context(
-        || match &args.external_loads {
-            Some(xml) => format!(
-                "inverse dynamics of {} on {} with the loads of {}",
-                model_path.display(),
-                args.coordinates.display(),
-                xml.display()
-            ),
-            None => format!(
-                "inverse dynamics of {} on {}",
-                model_path.display(),
-                args.coordinates.display()
-            ),
-        },
-    )?;
+    let (r, reactions) = run_id().with_context(|| match &args.external_loads {
+        Some(xml) => format!(
+            "inverse dynamics of {} on {} with the loads of {}",
+            model_path.display(),
+            args.coordinates.display(),
+            xml.display()
+        ),
+        None => format!(
+            "inverse dynamics of {} on {}",
+            model_path.display(),
+            args.coordinates.display()
+        ),
+    })?;
     let elapsed = started.elapsed();
 
     let mut table = Table::new("Inverse Dynamics Generalized Forces", r.labels.clone(), false);
@@ -263,7 +261,11 @@ fn run_osim(args: Args) -> anyhow::Result<()> {
     }
     println!("  wrote {}", args.output.display());
     if let Some(path) = &args.reactions {
-        println!("  wrote {} (joint reactions, {} axes)", path.display(), args.reactions_frame.name());
+        println!(
+            "  wrote {} (joint reactions, {} axes)",
+            path.display(),
+            args.reactions_frame.name()
+        );
     }
     Ok(())
 }
@@ -511,10 +513,9 @@ fn run_preset(args: Args) -> anyhow::Result<()> {
         .collect();
     let body = args.upper_body.build(&model, &coords.time, args.lowpass_hz, &mut digests)?;
     let mut body_ws = exodyn_dynamics::Workspace::new(&model);
-    let mut reactions = args
-        .reactions
-        .as_ref()
-        .map(|_| exodyn_kinetics::joint_reactions::ReactionTable::new(&model, args.reactions_frame));
+    let mut reactions = args.reactions.as_ref().map(|_| {
+        exodyn_kinetics::joint_reactions::ReactionTable::new(&model, args.reactions_frame)
+    });
     let mut solver = exodyn_kinetics::joint_reactions::ModelReactions::new(&model);
     let mut table = exodyn_mocap::Table::new("Inverse Dynamics", cols, false);
     let mut id = ModelInverseDynamics::new(&model);
