@@ -333,7 +333,7 @@ pub(super) fn run(
         reactions
             .record(&model, f, q(f), &v, &a, &ext, |i| {
                 let hold = holds.get(i).copied().unwrap_or([true; 2]);
-                !((hold[0] && !known[0]) || (hold[1] && !known[1]))
+                (known[0] || !hold[0]) && (known[1] || !hold[1])
             })
             .with_context(|| format!("joint reactions at frame {f}"))?;
         for (i, j) in model.joints().iter().enumerate() {

@@ -190,7 +190,7 @@ pub struct BalanceArgs {
     pub columns: Vec<String>,
     /// The balance-recovery study of a trial's motion on a model (seed 002).
     #[command(flatten)]
-    pub study: super::device_balance::StudyArgs,
+    pub study: Box<super::device_balance::StudyArgs>,
     /// Output CSV: stage, column, start, end, max, t_max, min, t_min, peak, t_peak (--input);
     /// stage, joint, quantity, start, end, peak, t_peak, max, t_max, min, t_min (--model).
     #[arg(short, long)]
