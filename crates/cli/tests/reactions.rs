@@ -334,3 +334,91 @@ fn bad_input_is_an_error_with_exit_1() {
     a.extend(["--upper-body-mass", "45", "--upper-body-force", "0,1,0", "-o", s(&out)]);
     assert_eq!(exodyn(&a).status.code(), Some(2));
 }
+
+/// The same trial as markers: the model's markers placed by `dyn fk` on the example's angles,
+/// written as a TRC (mm), fitted back by `device balance --markers`: the same peaks as from
+/// the angles.
+#[test]
+fn device_balance_from_markers_equals_the_study_from_coordinates() {
+    let d = tmp("markers");
+    let mot = exodyn_mocap::read_sto(Path::new(&example("device/balance_recovery.mot"))).unwrap();
+    let names = ["phalanx_tx", "phalanx_ty", "phalanx_rz", "metatarsal", "ankle", "knee", "hip"];
+    let mut csv = String::from("time");
+    for n in names {
+        csv.push_str(&format!(",q:{n}"));
+    }
+    csv.push('\n');
+    for r in 0..mot.n_rows() {
+        csv.push_str(&format!("{}", mot.time[r]));
+        for n in names {
+            csv.push_str(&format!(",{}", mot.get(r, mot.column_index(n).unwrap()).unwrap()));
+        }
+        csv.push('\n');
+    }
+    let states = d.join("q.csv");
+    std::fs::write(&states, csv).unwrap();
+    let fk = d.join("fk.csv");
+    let o = exodyn(&["dyn", "fk", "-m", "sample:balance_leg5", "-i", s(&states), "-o", s(&fk)]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (h, rows) = read_csv(&fk);
+    let markers = ["MT5", "HEE", "ANK", "KNE", "ASI", "SOB"];
+    let n = rows.len();
+    let mut trc = format!(
+        "PathFileType\t4\t(X/Y/Z)\tleg.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n179\t179\t{n}\t{}\tmm\t179\t1\t{n}\nFrame#\tTime",
+        markers.len()
+    );
+    for m in markers {
+        trc.push_str(&format!("\t{m}\t\t"));
+    }
+    trc.push_str("\n\t");
+    for k in 1..=markers.len() {
+        trc.push_str(&format!("\tX{k}\tY{k}\tZ{k}"));
+    }
+    trc.push('\n');
+    for (r, row) in rows.iter().enumerate() {
+        trc.push_str(&format!("{}\t{}", r + 1, r as f64 / 179.0));
+        for m in markers {
+            for c in ["x", "y", "z"] {
+                let i = h.iter().position(|x| *x == format!("frame:{m}:{c}")).unwrap();
+                trc.push_str(&format!("\t{:.6}", 1000.0 * row[i]));
+            }
+        }
+        trc.push('\n');
+    }
+    let trc_path = d.join("leg.trc");
+    std::fs::write(&trc_path, trc).unwrap();
+    let (from_q, from_m) = (d.join("q_peaks.csv"), d.join("m_peaks.csv"));
+    let common = [
+        "device",
+        "balance",
+        "--model",
+        "sample:balance_leg5",
+        "--upper-body-mass",
+        "45",
+        "--upper-body-at",
+        "upper_body",
+        "--stages",
+        "0,0.5,0.8,1.4",
+    ];
+    let coords = example("device/balance_recovery.mot");
+    let mut a = common.to_vec();
+    a.extend(["--coordinates", &coords, "-o", s(&from_q)]);
+    let o = exodyn(&a);
+    assert!(o.status.success(), "{}", text(&o));
+    let mut a = common.to_vec();
+    a.extend(["--markers", s(&trc_path), "-o", s(&from_m)]);
+    let o = exodyn(&a);
+    assert!(o.status.success(), "{}", text(&o));
+    let rq = std::fs::read_to_string(&from_q).unwrap();
+    let rm = std::fs::read_to_string(&from_m).unwrap();
+    let mut worst = 0.0f64;
+    for (lq, lm) in rq.lines().zip(rm.lines()).skip(1) {
+        let (cq, cm): (Vec<&str>, Vec<&str>) = (lq.split(',').collect(), lm.split(',').collect());
+        assert_eq!(cq[..3], cm[..3]);
+        let (pq, pm): (f64, f64) = (cq[5].parse().unwrap(), cm[5].parse().unwrap());
+        worst = worst.max((pq - pm).abs() / (1.0 + pq.abs()));
+    }
+    eprintln!("markers vs coordinates: worst peak difference {worst:.2e} (relative)");
+    // the TRC carries 1 µm resolution: 7e-6 measured
+    assert!(worst < 1e-4, "{worst:e}");
+}

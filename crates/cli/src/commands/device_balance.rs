@@ -44,6 +44,11 @@ pub struct StudyArgs {
     /// as given (no filtering, no differentiation).
     #[arg(long)]
     pub states: Option<PathBuf>,
+    /// Instead of --coordinates: the trial's markers (.trc or .c3d); the model's markers of the
+    /// same names are fitted frame by frame (weighted least squares, unit weights), then the
+    /// joint angles are filtered as --coordinates' are.
+    #[arg(long)]
+    pub markers: Option<PathBuf>,
     /// Low-pass cut-off of the joint angles [Hz] (seed 002's marker wobble); 4th-order zero-lag
     /// Butterworth.
     #[arg(long, default_value_t = DEFAULT_LOWPASS_HZ)]
@@ -89,7 +94,24 @@ pub fn run(args: &StudyArgs, stages: &[f64], output: &Path, force: bool) -> anyh
         return Err(UsageError(format!("--lowpass-hz {}: must be > 0 Hz", args.lowpass_hz)).into());
     }
     let mut digests: Vec<(String, String)> = Vec::new();
+    let given =
+        [&args.coordinates, &args.states, &args.markers].iter().filter(|p| p.is_some()).count();
+    if given != 1 {
+        return Err(UsageError(
+            "give the trial as one of --coordinates FILE, --states FILE, --markers FILE".into(),
+        )
+        .into());
+    }
     let (time, q, v, a, input) = match (&args.coordinates, &args.states) {
+        (None, None) => {
+            let path = args.markers.as_ref().context("markers")?;
+            let bytes =
+                std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+            digests
+                .push((path.display().to_string(), exodyn_report::provenance::sha256_hex(&bytes)));
+            let (time, q) = marker_ik(&model, path)?;
+            (time, q, None, None, path.clone())
+        }
         (Some(path), None) => {
             let bytes =
                 std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
@@ -168,12 +190,7 @@ pub fn run(args: &StudyArgs, stages: &[f64], output: &Path, force: bool) -> anyh
                 .push((path.display().to_string(), exodyn_report::provenance::sha256_hex(&bytes)));
             (t, q, Some(v), Some(a), path.clone())
         }
-        _ => {
-            return Err(UsageError(
-                "give the trial as --coordinates FILE or --states FILE (one of them)".into(),
-            )
-            .into());
-        }
+        _ => unreachable!("exactly one trial source, checked above"),
     };
     let lowpass = (!args.no_lowpass && v.is_none()).then_some(args.lowpass_hz);
     let load = args.upper_body.build(&model, &time, lowpass, &mut digests)?;
@@ -282,4 +299,56 @@ pub fn run(args: &StudyArgs, stages: &[f64], output: &Path, force: bool) -> anyh
         println!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// Joint angles from a marker trial: the model's marker frames named as the trial's markers,
+/// fitted frame by frame (warm start from the previous frame). Returns the frame times [s] and
+/// the configurations (row-major).
+fn marker_ik(model: &exodyn_model::Model, path: &Path) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
+    use exodyn_kinetics::ik::{IkOptions, MarkerIk};
+    let trial = exodyn_mocap::read_trial(path)?;
+    let names: Vec<String> = model
+        .frames()
+        .iter()
+        .filter(|f| f.kind == exodyn_model::FrameKind::Marker)
+        .map(|f| f.name.clone())
+        .filter(|n| trial.markers.index_of(n).is_some())
+        .collect();
+    if names.is_empty() {
+        bail!(
+            "{}: none of the model {}'s markers is in the trial (model markers: {}; trial: {})",
+            path.display(),
+            model.name(),
+            model
+                .frames()
+                .iter()
+                .filter(|f| f.kind == exodyn_model::FrameKind::Marker)
+                .map(|f| f.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            trial.markers.labels.join(", ")
+        );
+    }
+    let idx: Vec<usize> = names.iter().filter_map(|n| trial.markers.index_of(n)).collect();
+    let mut ik = MarkerIk::new(model, &names, &vec![1.0; names.len()])?;
+    let scale = trial.point_units.to_metres();
+    let nf = trial.markers.n_frames;
+    let nq = model.nq();
+    let mut q = model.neutral_q();
+    let mut out = Vec::with_capacity(nf * nq);
+    let mut targets = vec![nalgebra::Vector3::zeros(); names.len()];
+    let opts = IkOptions::default();
+    for f in 0..nf {
+        for (t, &m) in targets.iter_mut().zip(&idx) {
+            let p = trial.markers.get(f, m);
+            *t = nalgebra::Vector3::new(p[0] * scale, p[1] * scale, p[2] * scale);
+        }
+        ik.solve(model, &mut q, &targets, &opts).with_context(|| {
+            format!("{}: inverse kinematics at frame {}", path.display(), f + trial.first_frame)
+        })?;
+        out.extend_from_slice(&q);
+    }
+    let time =
+        (0..nf).map(|f| (trial.first_frame.saturating_sub(1) + f) as f64 / trial.rate_hz).collect();
+    Ok((time, out))
 }
