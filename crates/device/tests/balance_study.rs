@@ -217,6 +217,9 @@ fn compare(
             .fold(0.0f64, f64::max)
             .max(1e-9);
         let err = (p.peak.0 - pk).abs() / scale;
+        if std::env::var("BALANCE_DEBUG").is_ok() && err > 5e-3 {
+            eprintln!("  {} stage {}: {:.3} % (scale {scale:.1})", p.column, p.stage, 100.0 * err);
+        }
         worst = worst.max(err);
         if check_times && pk.abs() > 1e-6 * scale {
             assert!(
@@ -397,4 +400,56 @@ fn balance_leg5_stands_in_the_stage_one_posture_with_table_one_lengths() {
     assert_eq!(model.nv(), 7);
     let total: f64 = model.segments().iter().map(|s| s.inertia.mass).sum();
     assert!((total - 11.25).abs() < 1e-12);
+}
+
+/// With seeded measurement noise on the sampled angles (0.01° rms; 0.1 mm on the foot's
+/// translations) the default 6 Hz filter is what makes the peaks usable: measured 4.2 % worst
+/// (the small stage I moments, e.g. the hip's 35 N m; forces within 1.1 %), against tens of
+/// per cent unfiltered. Twice differentiated noise, not the filter's attenuation, sets this
+/// error (docs/theory/joint-reactions.md).
+#[test]
+fn noisy_sampled_angles_need_the_filter() {
+    let model = exodyn_model::samples::balance_leg5();
+    let t = times(SLOW);
+    let (mut q, _, _) = states(&t, SLOW);
+    // Box–Muller on a xorshift64* stream, seed fixed
+    let mut s = 0x2545_F491_4F6C_DD1Du64;
+    let mut uniform = move || {
+        s ^= s >> 12;
+        s ^= s << 25;
+        s ^= s >> 27;
+        ((s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    let nq = model.nq();
+    for (k, x) in q.iter_mut().enumerate() {
+        let g = (-2.0 * uniform().ln()).sqrt() * (2.0 * PI * uniform()).cos();
+        let sigma = if k % nq < 2 { 1e-4 } else { 0.01f64.to_radians() };
+        *x += sigma * g;
+    }
+    let stages = Stages::Given(vec![0.0, 0.5 * SLOW, 0.8 * SLOW, t[t.len() - 1]]);
+    let mut worst = Vec::new();
+    for lowpass_hz in [Some(6.0), None] {
+        let settings = BalanceSettings { lowpass_hz, ..BalanceSettings::default() };
+        let study = balance_study(
+            &model,
+            TrialMotion::Positions { time: &t, q: &q },
+            &[upper_body_load(&model)],
+            &stages,
+            &settings,
+        )
+        .unwrap();
+        let w = compare(&study, &t, SLOW, 1..t.len() - 1, false);
+        eprintln!(
+            "noisy sampled angles, filter {lowpass_hz:?} Hz: worst peak difference {:.2} %",
+            100.0 * w
+        );
+        worst.push(w);
+    }
+    assert!(worst[0] < 0.05, "6 Hz: {:.2} %", 100.0 * worst[0]);
+    assert!(
+        worst[1] > 5.0 * worst[0],
+        "unfiltered {:.2} % vs 6 Hz {:.2} %",
+        100.0 * worst[1],
+        100.0 * worst[0]
+    );
 }
