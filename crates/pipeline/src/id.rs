@@ -46,6 +46,8 @@ pub struct OsimIdOptions {
     /// Hold the model's unlocked coordinates that the coordinates file lacks at their default
     /// value (`false`: such a file is refused, listing them).
     pub allow_missing: bool,
+    /// Also compute every joint's reaction, in these axes ([`OsimId::reactions`]).
+    pub reactions: Option<exodyn_kinetics::joint_reactions::ReactionFrame>,
 }
 
 /// The result of [`osim_id`].
@@ -66,6 +68,10 @@ pub struct OsimId {
     pub notes: Vec<String>,
     /// Notes on the inputs (e.g. an ignored kinematics file of the ExternalLoads).
     pub input_notes: Vec<String>,
+    /// Every joint's reaction when [`OsimIdOptions::reactions`] asked for them.
+    pub reactions: Option<exodyn_kinetics::joint_reactions::ReactionTable>,
+    /// The provenance header lines of [`OsimId::sto`] (for files written beside it).
+    pub header_lines: Vec<String>,
 }
 
 /// Reads a text input once; returns its text (invalid UTF-8 replaced, as the readers do) and
@@ -161,7 +167,20 @@ pub fn osim_id(args: &OsimIdOptions) -> anyhow::Result<OsimId> {
         loads_lowpass_hz: args.loads_lowpass_hz,
     };
     let loads = loads_table.as_ref().map(|t| LoadData { forces: &bound, table: t });
-    let r = coordinate_inverse_dynamics(&osim, &model, &coords, loads, &settings).with_context(
+    let run_id = || match args.reactions {
+        Some(frame) => exodyn_kinetics::coordinate_id::coordinate_inverse_dynamics_with_reactions(
+            &osim,
+            &model,
+            &coords,
+            loads.clone(),
+            &settings,
+            frame,
+        )
+        .map(|(r, t)| (r, Some(t))),
+        None => coordinate_inverse_dynamics(&osim, &model, &coords, loads.clone(), &settings)
+            .map(|r| (r, None)),
+    };
+    let (r, reactions) = run_id().with_context(
         || match &args.external_loads {
             Some(xml) => format!(
                 "inverse dynamics of {} on {} with the loads of {}",
@@ -228,6 +247,8 @@ pub fn osim_id(args: &OsimIdOptions) -> anyhow::Result<OsimId> {
     Ok(OsimId {
         table,
         sto,
+        reactions,
+        header_lines: lines,
         missing: r.missing,
         n_forces: bound.len(),
         skipped: osim.skipped_note(),

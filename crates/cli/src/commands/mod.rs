@@ -4,12 +4,14 @@
 pub mod analyze;
 pub mod anfis;
 pub mod bench;
+pub mod body_load_args;
 pub mod compare;
 pub mod convert;
 pub mod demo;
 pub mod demo_c3d;
 pub mod demo_signal;
 pub mod device;
+pub mod device_balance;
 pub mod doe;
 pub mod r#dyn;
 pub mod gait;
