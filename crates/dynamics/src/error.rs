@@ -32,6 +32,35 @@ pub enum DynamicsError {
         /// The id.
         id: usize,
     },
+    /// A constraint set names something the model lacks, or is malformed.
+    #[error("constraint set `{set}`: {message}")]
+    Constraint {
+        /// The set's name.
+        set: String,
+        /// What is wrong and what to do.
+        message: String,
+    },
+    /// The constraint rows are dependent (or the KKT matrix singular) at this state.
+    #[error(
+        "constraint set `{set}`: the constraints are dependent or the system is singular at this state (hint: remove redundant constraints, e.g. an axis the model cannot move along)"
+    )]
+    SingularConstraints {
+        /// The set's name.
+        set: String,
+    },
+    /// Constrained inverse dynamics has more unknowns (actuated torques + constraint forces)
+    /// than equations and no way to choose among the solutions was given.
+    #[error(
+        "constraint set `{set}`: indeterminate: {unknowns} unknowns (joint torques and constraint forces) for {equations} equations (hint: give measured ground reactions, or choose least-norm or a weighting)"
+    )]
+    Indeterminate {
+        /// The set's name.
+        set: String,
+        /// Unknowns.
+        unknowns: usize,
+        /// Equations (DOFs).
+        equations: usize,
+    },
 }
 
 pub(crate) fn check_len(

@@ -33,6 +33,7 @@
 
 pub mod anthropometry;
 mod compile;
+pub mod constraint_spec;
 mod error;
 pub mod format;
 mod function;
@@ -43,6 +44,7 @@ pub mod samples;
 pub mod scale;
 mod spec;
 
+pub use constraint_spec::{Axes, ConstraintSetSpec, ConstraintSpec, FootContact, PointSpec};
 pub use error::ModelError;
 pub use format::{LoadError, ModelFile, load};
 pub use function::{AxisFunction, NaturalCubicSpline, PiecewiseLinear, SimmSpline};

@@ -15,6 +15,9 @@ pub struct ModelSpec {
     pub segments: Vec<SegmentSpec>,
     /// Named frames fixed on segments.
     pub frames: Vec<FrameSpec>,
+    /// Named sets of holonomic constraints (contacts, couplings, loops) the dynamics can
+    /// impose ([`crate::ConstraintSetSpec`]); not part of the compiled tree.
+    pub constraint_sets: Vec<crate::ConstraintSetSpec>,
 }
 
 /// A rigid segment (body) and the joint that attaches it to its parent.
@@ -120,7 +123,13 @@ pub struct FrameSpec {
 impl ModelSpec {
     /// An empty model with the given name and gravity [m/s²].
     pub fn new(name: impl Into<String>, gravity: Vec3) -> Self {
-        ModelSpec { name: name.into(), gravity, segments: Vec::new(), frames: Vec::new() }
+        ModelSpec {
+            name: name.into(),
+            gravity,
+            segments: Vec::new(),
+            frames: Vec::new(),
+            constraint_sets: Vec::new(),
+        }
     }
 
     /// Adds a segment attached to `parent` (`None`: the world). Returns `self` for chaining.

@@ -4,6 +4,7 @@
 //! The TOML format is documented with a worked example per joint type in
 //! `docs/model-format.md`.
 
+mod constraint_toml;
 pub mod dh;
 pub mod toml;
 pub mod urdf;

@@ -27,6 +27,8 @@ struct FileToml {
     #[serde(default)]
     frame: Vec<FrameToml>,
     dh: Option<dh::DhToml>,
+    #[serde(default)]
+    constraint_set: Vec<super::constraint_toml::ConstraintSetToml>,
 }
 
 #[derive(Deserialize)]
@@ -146,6 +148,9 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelFile, LoadError> {
     }
     for f in &file.frame {
         spec.frames.push(frame(f, &ctx)?);
+    }
+    for c in &file.constraint_set {
+        spec.constraint_sets.push(super::constraint_toml::constraint_set(c, &ctx)?);
     }
     Ok(ModelFile { spec, notes: Vec::new() })
 }
