@@ -10,6 +10,8 @@
 //!   torque–speed envelope);
 //! - [`prosthesis`]: a knee linear actuator between thigh and shank attachment points
 //!   (seed 004): length, velocity, moment arm, force and stroke check;
+//! - [`exo`]: seed 000's whole study on a gait trial: phase constraint sets, torques, Eq. 8
+//!   bands and Monte Carlo, correction factors, ANFIS training data;
 //! - [`balance`]: peak joint forces and moments per stage of a balance-recovery motion
 //!   (seed 002).
 //!
@@ -19,6 +21,7 @@
 pub mod actuator;
 pub mod balance;
 pub mod error;
+pub mod exo;
 pub mod passive;
 pub mod prosthesis;
 pub mod uncertainty;

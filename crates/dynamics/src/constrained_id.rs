@@ -30,6 +30,15 @@ pub enum Resolution<'a> {
     Weighted(&'a [f64]),
     /// The constraint forces are known (one per row) [N or N m].
     Measured(&'a [f64]),
+    /// Minimum `Σ w_i (x_i − x0_i)²`: as [`Resolution::Weighted`] about a target `x0` (e.g.
+    /// measured ground reactions for the constraint rows, made consistent with the model's
+    /// equations): `x = x0 + W⁻¹ Aᵀ (A W⁻¹ Aᵀ)⁻¹ (b − A x0)`.
+    WeightedTarget {
+        /// One weight > 0 per unknown (actuated DOFs, then constraint rows).
+        weights: &'a [f64],
+        /// The target `x0`, same layout.
+        target: &'a [f64],
+    },
 }
 
 /// Joint torques and constraint forces of the motion `(q, v, a)` under `set`; `actuated[k]`
@@ -46,7 +55,7 @@ pub fn constrained_inverse_dynamics(
     resolution: Resolution,
 ) -> Result<(), DynamicsError> {
     let (q, v, a) = state;
-    let (nv, m) = (cws.nv, cws.m);
+    let nv = cws.nv;
     if actuated.len() != nv {
         return Err(DynamicsError::Dimension {
             what: "actuated",
@@ -57,6 +66,39 @@ pub fn constrained_inverse_dynamics(
     let b = rnea(model, ws, q, v, a, None)?;
     cws.b.copy_from_slice(b);
     set.evaluate(model, ws, cws, q, v)?;
+    solve(cws, set, actuated, resolution)
+}
+
+/// The constrained inverse dynamics of the generalised forces `b` (in place of `M a + h`) with
+/// the Jacobian of the last [`ConstraintSet::evaluate`] (or constrained dynamics call) at the
+/// same state: the linear map from `b` to `(τ, λ)`. With `b = Y ∂π` (the regressor times a
+/// parameter change) it gives the exact sensitivities of the torques to inertial parameters.
+pub fn constrained_inverse_dynamics_of(
+    cws: &mut ConstraintWorkspace,
+    set: &ConstraintSet,
+    b: &[f64],
+    actuated: &[bool],
+    resolution: Resolution,
+) -> Result<(), DynamicsError> {
+    let nv = cws.nv;
+    if actuated.len() != nv || b.len() != nv {
+        return Err(DynamicsError::Dimension {
+            what: "b / actuated",
+            expected: nv,
+            got: b.len().min(actuated.len()),
+        });
+    }
+    cws.b.copy_from_slice(b);
+    solve(cws, set, actuated, resolution)
+}
+
+fn solve(
+    cws: &mut ConstraintWorkspace,
+    set: &ConstraintSet,
+    actuated: &[bool],
+    resolution: Resolution,
+) -> Result<(), DynamicsError> {
+    let (nv, m) = (cws.nv, cws.m);
     cws.cols.clear();
     cws.cols.extend((0..nv).filter(|&k| actuated[k]));
     let na = cws.cols.len();
@@ -85,11 +127,26 @@ pub fn constrained_inverse_dynamics(
     let mut weights_ok = true;
     let weight = |c: usize| -> f64 {
         match resolution {
-            Resolution::Weighted(w) => w[c],
+            Resolution::Weighted(w) | Resolution::WeightedTarget { weights: w, .. } => w[c],
             _ => 1.0,
         }
     };
-    if let Resolution::Weighted(w) = resolution {
+    let target = |c: usize| -> f64 {
+        match resolution {
+            Resolution::WeightedTarget { target, .. } => target[c],
+            _ => 0.0,
+        }
+    };
+    if let Resolution::WeightedTarget { target, .. } = resolution
+        && target.len() != unknowns
+    {
+        return Err(DynamicsError::Dimension {
+            what: "target (actuated DOFs + constraint rows)",
+            expected: unknowns,
+            got: target.len(),
+        });
+    }
+    if let Resolution::Weighted(w) | Resolution::WeightedTarget { weights: w, .. } = resolution {
         if w.len() != unknowns {
             return Err(DynamicsError::Dimension {
                 what: "weights (actuated DOFs + constraint rows)",
@@ -119,13 +176,14 @@ pub fn constrained_inverse_dynamics(
                 cws.kkt[(r, s)] =
                     (0..unknowns).map(|c| a_rc(cws, r, c) * a_rc(cws, s, c) / weight(c)).sum();
             }
-            cws.rhs[r] = cws.b[r];
+            cws.rhs[r] = cws.b[r] - (0..unknowns).map(|c| a_rc(cws, r, c) * target(c)).sum::<f64>();
         }
         if !lu_solve(&mut cws.kkt, nv, &mut cws.piv, &mut cws.rhs[..nv]) {
             return Err(DynamicsError::SingularConstraints { set: set.name.clone() });
         }
         for c in 0..unknowns {
-            let xc = (0..nv).map(|r| a_rc(cws, r, c) * cws.rhs[r]).sum::<f64>() / weight(c);
+            let xc =
+                target(c) + (0..nv).map(|r| a_rc(cws, r, c) * cws.rhs[r]).sum::<f64>() / weight(c);
             store(cws, na, c, xc);
         }
     } else {

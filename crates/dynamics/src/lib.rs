@@ -41,7 +41,9 @@ pub use aba::aba;
 pub use bias::{bias_forces, coriolis_forces, gravity_forces};
 pub use com::{center_of_mass, com_jacobian, com_velocity};
 pub use constrained_fd::{Baumgarte, constrained_forward_dynamics, project_state};
-pub use constrained_id::{Resolution, constrained_inverse_dynamics};
+pub use constrained_id::{
+    Resolution, constrained_inverse_dynamics, constrained_inverse_dynamics_of,
+};
 pub use constraint::{Constraint, ConstraintSet, ConstraintWorkspace};
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};

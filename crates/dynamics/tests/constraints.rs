@@ -228,9 +228,35 @@ fn kkt_forward_and_constrained_inverse_dynamics_round_trip() {
                     assert!((cws.tau()[k] - tau[k]).abs() < 1e-9 * (1.0 + tau[k].abs()));
                     assert!(cws.residual()[k].abs() < 1e-9 * (1.0 + tau[k].abs()));
                 }
+                // a consistent target for λ (the true forces) with free torques: recovered exactly
+                let (wt, tg) = (
+                    [1e-12, 1e-12, 1e-12, 1e-12, 1e-12, 1.0, 1.0],
+                    [0.0, 0.0, 0.0, 0.0, 0.0, lam[0], lam[1]],
+                );
+                constrained_inverse_dynamics(
+                    &model,
+                    &mut ws,
+                    &mut cws,
+                    &set,
+                    (&q, &v, &a),
+                    &all,
+                    Resolution::WeightedTarget { weights: &wt, target: &tg },
+                )
+                .unwrap();
+                for k in 0..5 {
+                    assert!(
+                        (cws.tau()[k] - tau[k]).abs() < 1e-8 * (1.0 + tau[k].abs()),
+                        "target τ{k}"
+                    );
+                }
                 // least-norm and weighted: the equations hold
                 let w = [1.0, 2.0, 3.0, 4.0, 5.0, 0.1, 0.1];
-                for res in [Resolution::LeastNorm, Resolution::Weighted(&w)] {
+                let target = [0.0, 0.0, 0.0, 0.0, 0.0, lam[0] + 3.0, lam[1] - 2.0];
+                for res in [
+                    Resolution::LeastNorm,
+                    Resolution::Weighted(&w),
+                    Resolution::WeightedTarget { weights: &w, target: &target },
+                ] {
                     constrained_inverse_dynamics(
                         &model,
                         &mut ws,
