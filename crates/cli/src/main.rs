@@ -114,6 +114,11 @@ const SUBCOMMANDS: &[Sub] = &[
         "Device requirements: passive moments, mass-uncertainty bands, actuator, prosthesis knee actuator, balance-recovery peaks"
     ),
     sub!(
+        "exo",
+        exo,
+        "Seed 000's exoskeleton study on a gait trial: phase-model torques, validation, uncertainty bands, correction factors, ANFIS data"
+    ),
+    sub!(
         "scale",
         scale,
         "Scale a generic OpenSim model to a subject as OpenSim's Scale tool does (setup XML, static trial)"

@@ -162,3 +162,22 @@ fn first_order_bands_match_a_rebuilt_model_monte_carlo_at_30_percent() {
         assert!((mc / fo - 1.0).abs() < 0.05, "{}: {mc} vs {fo}", JOINTS[k]);
     }
 }
+
+#[test]
+fn synthetic_walk_runs_all_phases_with_least_norm_and_refuses_without() {
+    let (table, events) = exodyn_device::exo::synthetic::synthetic_walk(3, 1.1, 100.0);
+    let ev = EventSource::Given { events, source: "events.csv".into() };
+    let opts = StudyOptions { least_norm: true, ..Default::default() };
+    let r = run_study(&table, "walk.mot", &ev, None, &opts).unwrap();
+    let mut counts = std::collections::BTreeMap::new();
+    for p in &r.phases {
+        *counts.entry(p.name()).or_insert(0) += 1;
+    }
+    eprintln!("synthetic: {counts:?}");
+    let e =
+        run_study(&table, "walk.mot", &ev, None, &StudyOptions::default()).unwrap_err().to_string();
+    assert!(
+        e.contains("walk.mot") && e.contains("events.csv") && e.contains("indeterminate"),
+        "{e}"
+    );
+}

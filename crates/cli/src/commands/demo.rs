@@ -24,6 +24,7 @@ const PARTS: &[Part] = &[
     ("opensim id", super::id::demo_part),
     ("subject scaling", super::scale::demo_part),
     ("device", super::device::demo),
+    ("exoskeleton study (seed 000)", super::exo::demo),
     ("anfis", super::anfis::demo),
     ("optimisation", optimisation),
     ("linkage", crate::commands::linkage::demo),

@@ -13,6 +13,7 @@ pub mod demo_signal;
 pub mod device;
 pub mod doe;
 pub mod r#dyn;
+pub mod exo;
 pub mod gait;
 pub mod grf;
 pub mod id;

@@ -51,17 +51,17 @@ impl Bands {
         if peak > 0.0 { outer / peak } else { f64::NAN }
     }
 
-    /// The paper's correction factor of joint `k` at fraction `f` against a design envelope of
-    /// peak `envelope_peak` [N m] (the normative `max_t(|mean| + SD)` times the body mass): the
-    /// smallest k ≥ 1 with which the envelope covers the upper uncertainty band,
-    /// `max(1, max_t(|τ| + f u) / envelope_peak)`; 1 when the band stays inside.
-    pub fn envelope_factor(&self, k: usize, f: f64, envelope_peak: f64) -> f64 {
-        let outer = self
-            .nominal
-            .iter()
-            .zip(&self.unit_uncertainty)
-            .fold(0.0f64, |m, (t, u)| m.max(t[k].abs() + f * u[k]));
-        if envelope_peak > 0.0 { (outer / envelope_peak).max(1.0) } else { f64::NAN }
+    /// The paper's correction factor of joint `k` at fraction `f` (seed 000 §3, Fig. 3: the
+    /// CGA torques plus the torques of the uncertain device segments against the CGA design
+    /// envelope, normative mean ± SD): the smallest k ≥ 1 by which the envelope must be scaled to
+    /// contain the upper band `|mean| + f u`,
+    /// `max(1, (max_t |mean| + f max_t u) / max_t (|mean| + SD))` — with the peaks of mean and
+    /// `u` taken apart (conservative: the trial's frames are not aligned with the normative
+    /// cycle). `mean_peak` and `envelope_peak` [N m] are the normative `max |mean|` and
+    /// `max(|mean| + SD)` times the body mass; 1 when the band stays inside.
+    pub fn envelope_factor(&self, k: usize, f: f64, mean_peak: f64, envelope_peak: f64) -> f64 {
+        let u = self.unit_uncertainty.iter().fold(0.0f64, |m, x| m.max(x[k]));
+        if envelope_peak > 0.0 { ((mean_peak + f * u) / envelope_peak).max(1.0) } else { f64::NAN }
     }
 }
 

@@ -11,14 +11,17 @@
 //!   the same model, and exact torque sensitivities to segment masses and inertias;
 //! - [`bands`]: Eq. 8 over the trial, its seeded parallel Monte Carlo, correction factors;
 //! - [`normative`]: normative (CGA) moments, mean ± SD;
+//! - [`inputs`]: events CSV and device TOML; [`synthetic`]: a synthetic walking trial;
 //! - [`study`]: the whole chain on one trial, and the ANFIS training data.
 
 pub mod bands;
+pub mod inputs;
 pub mod model;
 pub mod normative;
 pub mod phases;
 pub mod states;
 pub mod study;
+pub mod synthetic;
 pub mod torques;
 
 pub use bands::{Bands, monte_carlo_sd};

@@ -32,6 +32,11 @@ impl Normative {
         self.mean.iter().zip(&self.sd).fold(0.0f64, |m, (a, s)| m.max(a[j].abs() + s[j]))
     }
 
+    /// The peak of the mean of joint `j`, `max |mean|` [N m/kg].
+    pub fn mean_peak(&self, j: usize) -> f64 {
+        self.mean.iter().fold(0.0f64, |m, a| m.max(a[j].abs()))
+    }
+
     /// Mean and SD of joint `j` at cycle percent `p` (linear interpolation).
     pub fn at(&self, j: usize, p: f64) -> (f64, f64) {
         let n = self.percent.len();

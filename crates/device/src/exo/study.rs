@@ -45,6 +45,8 @@ pub struct StudyOptions {
     /// Device segments as fractions of the human segments' mass and inertia (foot, shank,
     /// thigh, HAT).
     pub device_fractions: [f64; 4],
+    /// Explicit device segments (override the fractions), foot, shank, thigh, HAT.
+    pub device_explicit: [Option<super::model::SegmentInertia>; 4],
     /// Uncertainty fractions (seed 000: 0.3, 0.6, 0.9).
     pub fractions: Vec<f64>,
     /// Monte Carlo samples and seed.
@@ -69,6 +71,7 @@ impl Default for StudyOptions {
             mass_kg: 70.0,
             height_m: 1.77,
             device_fractions: [0.0; 4],
+            device_explicit: [None; 4],
             fractions: vec![0.3, 0.6, 0.9],
             monte_carlo: None,
             legs_only: true,
@@ -187,7 +190,12 @@ pub fn run_study(
         });
     }
     let human = ExoParameters::scaled(opts.mass_kg, opts.height_m);
-    let params = human.clone().with_device_fractions(opts.device_fractions);
+    let mut params = human.clone().with_device_fractions(opts.device_fractions);
+    for (k, e) in opts.device_explicit.iter().enumerate() {
+        if let Some(e) = e {
+            params.device[k] = *e;
+        }
+    }
     let mut solver_h = PhaseSolver::new(&human)?;
     let states = states_from_table(&solver_h.model, table, source, &opts.states)?;
     let (contact, grf, ev_source) = match events {
@@ -289,11 +297,12 @@ pub fn run_study(
     for (k, joint) in JOINTS.iter().enumerate() {
         for &fr in &opts.fractions {
             let env = normative.map_or(f64::NAN, |nm| nm.envelope_peak(k % 3) * opts.mass_kg);
+            let mean = normative.map_or(f64::NAN, |nm| nm.mean_peak(k % 3) * opts.mass_kg);
             corrections.push(CorrectionRow {
                 joint: joint.to_string(),
                 fraction: fr,
                 peak_ratio: bands.peak_ratio(k, fr),
-                envelope_factor: bands.envelope_factor(k, fr, env),
+                envelope_factor: bands.envelope_factor(k, fr, mean, env),
             });
         }
     }
