@@ -20,7 +20,11 @@
 mod aba;
 mod bias;
 mod com;
+mod constrained_fd;
+mod constrained_id;
+mod constraint;
 mod crba;
+mod dense_lu;
 mod energy;
 mod error;
 mod fk;
@@ -38,6 +42,11 @@ mod workspace;
 pub use aba::aba;
 pub use bias::{bias_forces, coriolis_forces, gravity_forces};
 pub use com::{center_of_mass, com_jacobian, com_velocity};
+pub use constrained_fd::{Baumgarte, constrained_forward_dynamics, project_state};
+pub use constrained_id::{
+    Resolution, constrained_inverse_dynamics, constrained_inverse_dynamics_of,
+};
+pub use constraint::{Constraint, ConstraintSet, ConstraintWorkspace};
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;

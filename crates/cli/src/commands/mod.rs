@@ -14,6 +14,7 @@ pub mod device;
 pub mod device_balance;
 pub mod doe;
 pub mod r#dyn;
+pub mod exo;
 pub mod gait;
 pub mod grf;
 pub mod id;
