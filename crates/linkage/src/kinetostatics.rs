@@ -93,6 +93,23 @@ impl Analysis<'_> {
                 self.generalized[c + 2] -= l.inertia * self.qdd[c + 2];
             }
         }
+        self.back_substitute_loads();
+        Ok(())
+    }
+
+    /// All constraint multipliers for a given right-hand side `f = Q − M q̈` per link coordinate
+    /// (x, y, θ in the ground link's axes) [N, N m], e.g. with the inertial and applied forces
+    /// of a moving ground (a walking frame) rotated into the frame's axes. `f` must hold
+    /// [`Mechanism::n_coords`] values; missing ones count as 0.
+    pub fn solve_loads_given(&mut self, f: &[f64]) {
+        for (i, g) in self.generalized.iter_mut().enumerate() {
+            *g = f.get(i).copied().unwrap_or(0.0);
+        }
+        self.back_substitute_loads();
+    }
+
+    fn back_substitute_loads(&mut self) {
+        let mech = self.mech;
         // groups in reverse: Φ_gg,ᵀ λ_g = f_g − Σ (later equations on the group's links)ᵀ λ
         for g in (0..self.plan.groups.len()).rev() {
             let group = &self.plan.groups[g]; // ok: g < len
@@ -129,7 +146,6 @@ impl Analysis<'_> {
                 row += rows;
             }
         }
-        Ok(())
     }
 
     /// Drive torque on the crank, applied by the link it is pivoted on [N m], counter-clockwise
