@@ -58,18 +58,32 @@ pub struct SimulateArgs {
     /// Drive torque [N m] (default: the file's `driver.torque`, else 0).
     #[arg(long, allow_hyphen_values = true)]
     pub torque: Option<f64>,
-    /// Simulated time [s].
-    #[arg(long, default_value_t = 2.0)]
-    pub duration: f64,
+    /// Simulated time [s] (default 2 s; 10 s with --scenario).
+    #[arg(long)]
+    pub duration: Option<f64>,
     /// Time step [s] (RK4).
     #[arg(long, default_value_t = 1e-3)]
     pub dt: f64,
-    /// Output CSV (a JSON provenance sidecar `<file>.json` is written beside it).
+    /// Output CSV (a JSON provenance sidecar `<file>.json` is written beside it); with
+    /// --scenario, the output directory.
     #[arg(short, long)]
     pub output: PathBuf,
     /// Overwrite existing outputs.
     #[arg(long)]
     pub force: bool,
+    /// With --scenario: strap a human thigh, shank and foot (Dempster/Winter) to the femur and
+    /// tibia by compliant cuffs, the trunk (HAT) on the frame; needs --body-mass and --height.
+    #[arg(long)]
+    pub mannequin: bool,
+    /// Body mass for --mannequin [kg].
+    #[arg(long)]
+    pub body_mass: Option<f64>,
+    /// Stature for --mannequin [m].
+    #[arg(long)]
+    pub height: Option<f64>,
+    /// Walking scenarios (floating frame, ground contact).
+    #[command(flatten)]
+    pub walk: crate::commands::linkage_walk::WalkOptions,
 }
 
 /// Which mechanism to analyse.
@@ -240,13 +254,41 @@ fn run_simulate(a: SimulateArgs) -> anyhow::Result<()> {
     let mut prov = Provenance::for_this_run();
     let spec = load_spec(&a.input, &mut prov)?;
     let mech = build(&a.input, &spec)?;
-    if !(a.dt > 0.0 && a.duration > 0.0 && a.duration / a.dt <= 1e7) {
+    let mannequin = match (a.mannequin, a.body_mass, a.height) {
+        (true, Some(m), Some(h)) => Some((m, h)),
+        (true, _, _) => {
+            return Err(UsageError("--mannequin needs --body-mass KG and --height M".into()).into());
+        }
+        (false, None, None) => None,
+        (false, _, _) => {
+            return Err(UsageError(
+                "--body-mass and --height are used only with --mannequin".into(),
+            )
+            .into());
+        }
+    };
+    if a.walk.scenario.is_some() {
+        return crate::commands::linkage_walk::run(crate::commands::linkage_walk::WalkRun {
+            mech: &mech,
+            opts: &a.walk,
+            mannequin,
+            duration: a.duration.unwrap_or(10.0),
+            dir: &a.output,
+            force: a.force,
+            prov,
+        });
+    }
+    if mannequin.is_some() {
+        return Err(UsageError("--mannequin is used only with --scenario".into()).into());
+    }
+    let duration = a.duration.unwrap_or(2.0);
+    if !(a.dt > 0.0 && duration > 0.0 && duration / a.dt <= 1e7) {
         return Err(
             UsageError("--dt and --duration must be positive, at most 1e7 steps".into()).into()
         );
     }
     let torque = a.torque.or(mech.driver.torque).unwrap_or(0.0);
-    let steps = (a.duration / a.dt).round() as usize;
+    let steps = (duration / a.dt).round() as usize;
     let states = exodyn_linkage::dynamics::simulate(
         &mech,
         torque,

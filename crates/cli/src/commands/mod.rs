@@ -20,6 +20,7 @@ pub mod ik;
 pub mod inspect;
 pub mod linkage;
 pub mod linkage_synth;
+pub mod linkage_walk;
 pub mod model;
 pub mod optimize;
 pub mod osim_input;
