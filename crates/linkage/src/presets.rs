@@ -406,3 +406,38 @@ pub fn slider_crank(r: f64, l: f64, e: f64, theta: f64, density: f64) -> Option<
         dyads: Vec::new(),
     })
 }
+
+/// The seed 003 leg walking on level ground: `legs` copies of `mech` (crank phases 0 and π), a
+/// 10 kg frame (its centre of mass midway between the crank pivot A and the hip F) held
+/// upright, a stiff servo on the crank law φ = ω t (k_p = 2000 N m/rad, k_d = 20 N m s/rad),
+/// point contact at M with the default contact law. `None` when `mech` lacks points A, F, M.
+pub fn seed003_walk(
+    mech: &crate::Mechanism,
+    legs: usize,
+    omega: f64,
+) -> Option<crate::walker::WalkerSpec> {
+    use crate::walker::{Attach, ContactPoint, FrameBody, FrameMotion, Motor, WalkerSpec};
+    let q = mech.reference_coords();
+    let (a, f, m) = (mech.point_id("A")?, mech.point_id("F")?, mech.point_id("M")?);
+    let com = (mech.point_position(&q, a) + mech.point_position(&q, f)) * 0.5;
+    let np = mech.points.get(m)?;
+    Some(WalkerSpec {
+        legs: (0..legs).map(|k| k as f64 * std::f64::consts::PI).collect(),
+        frame: FrameBody { mass: 10.0, inertia: 10.0 * 0.25 / 6.0, com },
+        frame_motion: FrameMotion::Upright,
+        motor: Motor::Servo { omega, kp: 2000.0, kd: 20.0, max_torque: 1e4 },
+        contact: crate::contact::ContactModel::default(),
+        contacts: (0..legs)
+            .map(|k| ContactPoint {
+                name: format!("M{}", k + 1),
+                attach: Attach::Link { leg: k, link: np.link },
+                local: np.local,
+            })
+            .collect(),
+        terrain: crate::terrain::Terrain::level(0.0),
+        humans: Vec::new(),
+        gravity: mech.gravity,
+        max_pitch: 45f64.to_radians(),
+        max_tracking_error: 0.5,
+    })
+}
