@@ -24,9 +24,8 @@ fn main() {
         let n = w.n_dof();
         y[n + 3] = 3.7;
         let mut loads = vec![LegLoads::default(); 2];
-        let stats = w
-            .simulate(&mut y, 10.0, 0.005, &tol, |w, _, y| w.leg_loads(y, &mut loads))
-            .unwrap();
+        let stats =
+            w.simulate(&mut y, 10.0, 0.005, &tol, |w, _, y| w.leg_loads(y, &mut loads)).unwrap();
         println!(
             "run {rep}: 10 s walked in cpu {:.3} s, wall {:.3} s; {} steps, {} rejected, {} \
              evaluations; frame at x = {:.3} m",

@@ -36,6 +36,29 @@ pub struct Args {
     /// Print the report as JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Abscissa column of CSV files (default: `time`, else the first column, whatever its name,
+    /// e.g. `crank_angle`).
+    #[arg(long, value_name = "COLUMN")]
+    pub x: Option<String>,
+    /// Angle-convention mapping applied to file A (the measured one), NEW=EXPR with EXPR linear
+    /// in one column (e.g. `knee_angle=180-knee_exp`), or the preset `seed003` (§6.5: knee
+    /// 180 − knee_exp, hip hip_exp − 180). Repeatable.
+    #[arg(long, value_name = "NEW=EXPR")]
+    pub map: Vec<String>,
+    /// Cut each file into cycles and compare the mean cycles, resampled to the
+    /// --normalize-cycles points (101 unless given): `period:P` (abscissa units), `rise:COLUMN`
+    /// (successive upward crossings of its mid-level) or `events:T1,T2,...`.
+    #[arg(long, value_name = "HOW")]
+    pub cycles: Option<String>,
+    /// Cycle cutting for file B when it differs from A's (same forms as --cycles).
+    #[arg(long, value_name = "HOW")]
+    pub cycles_b: Option<String>,
+    /// Align B's mean cycle to A's in phase by circular cross-correlation (needs --cycles).
+    #[arg(long)]
+    pub align: bool,
+    /// Columns the phase alignment correlates (default: the compared columns).
+    #[arg(long, value_delimiter = ',', value_name = "A,B")]
+    pub align_on: Option<Vec<String>>,
 }
 
 /// Comparison of one column.
@@ -61,6 +84,10 @@ struct Report {
     normalized_points: Option<usize>,
     columns: Vec<ColumnReport>,
     rmse_2d: Option<Rmse2d>,
+    /// Cycles averaged in A and B (with --cycles).
+    cycles: Option<(usize, usize)>,
+    /// Phase shift applied to B, % of the cycle (with --align): B(p + shift) is compared with A(p).
+    phase_shift_percent: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -70,7 +97,16 @@ struct Rmse2d {
     rmse_2d: f64,
 }
 
-fn load(path: &Path) -> Result<Table> {
+fn load(path: &Path, x: Option<&str>) -> Result<Table> {
+    let is_csv = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+    if is_csv {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let first = text.lines().next().unwrap_or("").split(',').next().unwrap_or("").trim();
+        if x.is_some() || !first.eq_ignore_ascii_case("time") {
+            return crate::commands::compare_chain::parse_csv_any(&text, path, x);
+        }
+    }
     Ok(match read_motion(path)? {
         Motion::Table(t) => t,
         Motion::Trial(t, meta) => markers_table(&t, meta.map(|m| m.start_time_s)),
@@ -155,8 +191,81 @@ pub fn run(args: Args) -> Result<()> {
             UsageError("--normalize-cycles needs at least 2 points (101 is usual)".into()).into()
         );
     }
-    let a = load(&args.a)?;
-    let b = load(&args.b)?;
+    use crate::commands::compare_chain as chain;
+    let mut a = load(&args.a, args.x.as_deref())?;
+    let mut b = load(&args.b, args.x.as_deref())?;
+    for m in &args.map {
+        let preset = chain::preset_maps(m);
+        let is_preset = preset.is_some();
+        let mut applied = 0;
+        for e in preset.unwrap_or_else(|| vec![m.clone()]) {
+            let mp = chain::parse_map(&e).map_err(|e| UsageError(e.to_string()))?;
+            // a preset maps the columns the file has
+            if is_preset && a.column_index(&mp.source).is_none() {
+                continue;
+            }
+            chain::apply_map(&mut a, &mp, &args.a)?;
+            applied += 1;
+        }
+        if applied == 0 {
+            bail!(
+                "--map {m}: {} has none of the preset's columns (knee_exp, hip_exp)",
+                args.a.display()
+            );
+        }
+    }
+    if args.align && args.cycles.is_none() {
+        return Err(UsageError(
+            "--align needs --cycles (period:P, rise:COLUMN or events:...)".into(),
+        )
+        .into());
+    }
+    let mut cycles_used = None;
+    let mut shift_percent = None;
+    let mut norm = args.normalize_cycles;
+    if let Some(how) = &args.cycles {
+        let ca = chain::parse_cycles(how).map_err(|e| UsageError(e.to_string()))?;
+        let cb = match &args.cycles_b {
+            Some(h) => chain::parse_cycles(h).map_err(|e| UsageError(e.to_string()))?,
+            None => ca.clone(),
+        };
+        let n = args.normalize_cycles.unwrap_or(101);
+        let (wa, wb) = (chain::windows(&a, &ca, &args.a)?, chain::windows(&b, &cb, &args.b)?);
+        a = chain::mean_cycle(&a, &wa, n, &args.a)?;
+        b = chain::mean_cycle(&b, &wb, n, &args.b)?;
+        cycles_used = Some((wa.len(), wb.len()));
+        norm = None; // both are now N points over 0–100 %
+        if args.align {
+            let cols: Vec<String> = match (&args.align_on, &args.columns) {
+                (Some(c), _) => c.clone(),
+                (None, Some(c)) => c.clone(),
+                (None, None) => {
+                    a.columns.iter().filter(|c| b.column_index(c).is_some()).cloned().collect()
+                }
+            };
+            let get = |t: &Table, c: &str, p: &Path| {
+                t.column_by_name(c)
+                    .with_context(|| format!("--align-on: column {c:?} is not in {}", p.display()))
+            };
+            let mut xa = Vec::new();
+            let mut xb = Vec::new();
+            for c in &cols {
+                xa.push(get(&a, c, &args.a)?);
+                xb.push(get(&b, c, &args.b)?);
+            }
+            let s = chain::best_shift(&xa, &xb);
+            shift_percent = Some(s * 100.0 / (n - 1) as f64);
+            let nc = b.columns.len();
+            for c in 0..nc {
+                let col = b.column(c).unwrap_or_default();
+                let sh = chain::shift_cycle(&col, s);
+                for (r, v) in sh.iter().enumerate() {
+                    b.data[r * nc + c] = *v;
+                }
+            }
+        }
+    }
+    let args = Args { normalize_cycles: norm, ..args };
     let columns = match &args.columns {
         Some(c) => c.clone(),
         None => a.columns.iter().filter(|c| b.column_index(c).is_some()).cloned().collect(),
@@ -194,6 +303,8 @@ pub fn run(args: Args) -> Result<()> {
         normalized_points: args.normalize_cycles,
         columns: reports,
         rmse_2d: r2,
+        cycles: cycles_used,
+        phase_shift_percent: shift_percent,
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
@@ -202,6 +313,12 @@ pub fn run(args: Args) -> Result<()> {
     println!("A: {}\nB: {}", report.a, report.b);
     let same_times = a.time.len() == b.time.len()
         && a.time.iter().zip(&b.time).all(|(x, y)| (x - y).abs() < 1e-6);
+    if let Some((ka, kb)) = report.cycles {
+        println!("mean cycles: {ka} cycle(s) of A, {kb} of B, each resampled to 0-100 %");
+    }
+    if let Some(p) = report.phase_shift_percent {
+        println!("B aligned to A in phase: shifted by {p:.2} % of the cycle (cross-correlation)");
+    }
     match report.normalized_points {
         Some(n) => println!("each file normalised to one cycle, {n} points (0-100 %)"),
         None if same_times => println!("same sample times in both files"),

@@ -6,6 +6,7 @@ pub mod analyze_model;
 pub mod anfis;
 pub mod bench;
 pub mod compare;
+pub mod compare_chain;
 pub mod convert;
 pub mod demo;
 pub mod demo_c3d;
