@@ -46,6 +46,10 @@ pub struct MechanismSpec {
     /// Branch overrides of dyads, by middle joint.
     #[serde(rename = "dyad", default)]
     pub dyads: Vec<DyadSpec>,
+    /// Link lengths [m] by `l_<P><Q>` (or `l_<P>_<Q>`): the distance between points P and Q of
+    /// one link; the pose is assembled from them ([`crate::lengths::assemble`]).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub lengths: BTreeMap<String, f64>,
 }
 
 fn default_gravity() -> [f64; 2] {

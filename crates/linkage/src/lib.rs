@@ -19,6 +19,7 @@ pub mod error;
 pub mod format;
 pub mod kinematics;
 pub mod kinetostatics;
+pub mod lengths;
 pub mod lu;
 pub mod mannequin;
 pub mod mechanism;

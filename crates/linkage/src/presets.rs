@@ -244,6 +244,7 @@ pub fn seed003_leg(geom: &LegGeometry, masses: LegMasses) -> Option<MechanismSpe
             AngleSpec { name: "knee_angle".into(), joint: "H".into(), sign: -1.0, offset: 0.0 },
         ],
         dyads: Vec::new(),
+        lengths: Default::default(),
     })
 }
 
@@ -317,6 +318,7 @@ pub fn four_bar(
             offset: 0.0,
         }],
         dyads: Vec::new(),
+        lengths: Default::default(),
     })
 }
 
@@ -404,6 +406,7 @@ pub fn slider_crank(r: f64, l: f64, e: f64, theta: f64, density: f64) -> Option<
         loads: Vec::new(),
         angles: Vec::new(),
         dyads: Vec::new(),
+        lengths: Default::default(),
     })
 }
 

@@ -103,6 +103,10 @@ pub struct Input {
     /// Also write the mechanism (e.g. the preset) as a TOML file.
     #[arg(long)]
     pub save_mechanism: Option<PathBuf>,
+    /// Set a link length [m] and assemble the pose from it, e.g. `--set l_FH=0.40` (the
+    /// distance of points F and H on their link; repeatable; adds to the file's `[lengths]`).
+    #[arg(long = "set", value_name = "l_PQ=METRES")]
+    pub set: Vec<String>,
 }
 
 /// Arguments of `exodyn linkage solve`.
@@ -202,6 +206,30 @@ pub fn load_spec(input: &Input, prov: &mut Provenance) -> anyhow::Result<Mechani
             spec
         }
     };
+    let mut spec = spec;
+    for kv in &input.set {
+        let Some((k, v)) = kv.split_once('=') else {
+            return Err(
+                UsageError(format!("--set {kv}: expected l_PQ=METRES, e.g. l_FH=0.40")).into()
+            );
+        };
+        let v: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| UsageError(format!("--set {kv}: \"{v}\" is not a length in metres")))?;
+        exodyn_linkage::lengths::resolve(&spec, k.trim())
+            .map_err(|e| UsageError(format!("--set {kv}: {e}")))?;
+        spec.lengths.insert(k.trim().to_string(), v);
+    }
+    let file = input.mechanism.as_ref().map(|p| p.display().to_string());
+    let (spec, warnings) =
+        exodyn_linkage::lengths::assemble(&spec).with_context(|| match &file {
+            Some(f) => format!("mechanism file {f}"),
+            None => "the preset with --set".to_string(),
+        })?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
     if input.steps < 3 || input.steps > 1_000_000 {
         return Err(UsageError("--steps must be between 3 and 1000000".into()).into());
     }
@@ -574,6 +602,7 @@ pub fn demo(dir: &Path) -> anyhow::Result<String> {
         steps: 360,
         density: 1.2,
         save_mechanism: None,
+        set: Vec::new(),
     };
     run_solve(SolveArgs {
         input: input.clone(),
