@@ -27,10 +27,11 @@ pub fn resolve(spec: &MechanismSpec, key: &str) -> Result<(usize, String, String
     };
     let names: Vec<&str> = spec.points.iter().map(|p| p.name.as_str()).collect();
     let mut pairs = Vec::new();
-    if let Some((a, b)) = rest.split_once('_') {
-        if names.contains(&a) && names.contains(&b) {
-            pairs.push((a.to_string(), b.to_string()));
-        }
+    if let Some((a, b)) = rest.split_once('_')
+        && names.contains(&a)
+        && names.contains(&b)
+    {
+        pairs.push((a.to_string(), b.to_string()));
     }
     for i in 1..rest.len() {
         if !rest.is_char_boundary(i) {

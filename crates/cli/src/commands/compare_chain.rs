@@ -4,6 +4,9 @@
 //! the rising mid-level crossings of a column, or by given event times), the mean cycle
 //! resampled to N points, and phase alignment of two mean cycles by circular cross-correlation.
 
+// Index loops mirror the resampling formulas.
+#![allow(clippy::needless_range_loop)]
+
 use anyhow::{Context, Result, bail};
 use exodyn_mocap::Table;
 use exodyn_signal::{Interpolation, resample};
@@ -74,16 +77,16 @@ pub fn parse_csv_any(text: &str, path: &Path, x: Option<&str>) -> Result<Table> 
                 labels[xi]
             );
         }
-        if let Some(&last) = t.time.last() {
-            if xv <= last {
-                bail!(
-                    "{}: line {}: the abscissa {:?} must increase ({xv} after {last}); choose \
-                     another with --x",
-                    path.display(),
-                    ln + 1,
-                    labels[xi]
-                );
-            }
+        if let Some(&last) = t.time.last()
+            && xv <= last
+        {
+            bail!(
+                "{}: line {}: the abscissa {:?} must increase ({xv} after {last}); choose \
+                 another with --x",
+                path.display(),
+                ln + 1,
+                labels[xi]
+            );
         }
         t.push_row(xv, &row)?;
     }

@@ -6,6 +6,9 @@
 //! `summary.csv` (peak and cycle statistics), `loadcases_<link>.csv` (FE-ready load cases) and
 //! `provenance.json`.
 
+// Leg loops index several per-leg buffers at once.
+#![allow(clippy::needless_range_loop)]
+
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -223,6 +226,10 @@ fn mannequin_legs(
     let hat_inertia = hat.inertia_com[0].unwrap_or(0.0);
     Ok((leg, (hat.mass, hat.com_from_proximal, hat_inertia), note))
 }
+
+/// One sample of the FE link's loads: time [s], crank angle [rad], and per joint its name, its
+/// position in the link frame [m] and the force on the link in that frame [N].
+type FeSample = (f64, f64, Vec<(String, Vec2, Vec2)>);
 
 /// Column-wise table builder (rows pushed into pre-reserved columns).
 struct Table {
@@ -499,7 +506,7 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
     let mut crow = vec![0.0; ct.names.len()];
     let mut urow = vec![0.0; ut.names.len()];
     let axes: Vec<(f64, Vec2)> = (0..mech.links.len()).map(|l| link_axis(mech, l)).collect();
-    let mut fe_rows: Vec<(f64, f64, Vec<(String, Vec2, Vec2)>)> = Vec::with_capacity(rows);
+    let mut fe_rows: Vec<FeSample> = Vec::with_capacity(rows);
     let mut energy0 = None;
     let cpu0 = std::time::Instant::now();
     let stats = w.simulate(&mut y, r.duration, o.out_dt, &tol, |w, t, y| {
@@ -683,10 +690,10 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
                 .enumerate()
                 .filter(|(_, (t, _, _))| after(*t))
                 .max_by(|a, b| a.1.2[ji].2.norm().total_cmp(&b.1.2[ji].2.norm()));
-            if let Some((idx, _)) = best {
-                if !cases.iter().any(|c| c.1 == idx) {
-                    cases.push((format!("peak_{jn}"), idx));
-                }
+            if let Some((idx, _)) = best
+                && !cases.iter().any(|c| c.1 == idx)
+            {
+                cases.push((format!("peak_{jn}"), idx));
             }
         }
     }
