@@ -195,3 +195,39 @@ fn level_walking_drift_weight_balance_and_drive_torque() {
         "mean contact force {mean} N vs weight {weight} N"
     );
 }
+
+#[test]
+fn a_free_frame_on_point_feet_falls_over_with_a_clear_error() {
+    let mech = seed003_leg(&LegGeometry::seed003(), LegMasses::default()).unwrap().build().unwrap();
+    let mut spec = exodyn_linkage::presets::seed003_walk(&mech, 2, 3.7).unwrap();
+    spec.frame_motion = FrameMotion::Free;
+    let mut w = Walker::new(&mech, spec, 0.0).unwrap();
+    let weight = w.total_mass() * G;
+    let mut y = w.initial_state(0.0, 0.0, weight / 2.0);
+    let tol = Tolerance::default();
+    let e = w.simulate(&mut y, 10.0, 0.01, &tol, |_, _, _| {}).unwrap_err().to_string();
+    eprintln!("{e}");
+    assert!(e.contains("falls"), "{e}");
+}
+
+#[test]
+fn a_crank_that_cannot_turn_locks_with_a_clear_error() {
+    // not Grashof (0.09 + 0.12 > 0.09 + 0.10): the crank cannot turn fully, the dyad opens near
+    // crank angle 0
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let mech =
+        four_bar(0.09, 0.12, 0.09, 0.10, half_pi, Branch::Left, 1.2).unwrap().build().unwrap();
+    let spec = base_spec(
+        vec![0.0],
+        FrameMotion::Fixed,
+        Motor::Servo { omega: 3.0, kp: 200.0, kd: 2.0, max_torque: 1e3 },
+    );
+    let mut w = Walker::new(&mech, spec, half_pi).unwrap();
+    let mut y = w.initial_state(0.0, 0.0, 0.0);
+    let n = w.n_dof();
+    y[n + 3] = 3.0;
+    let e =
+        w.simulate(&mut y, 5.0, 0.01, &Tolerance::default(), |_, _, _| {}).unwrap_err().to_string();
+    eprintln!("{e}");
+    assert!(e.contains("locks") || e.contains("stalls"), "{e}");
+}

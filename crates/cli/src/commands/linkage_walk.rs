@@ -227,10 +227,6 @@ fn mannequin_legs(
     Ok((leg, (hat.mass, hat.com_from_proximal, hat_inertia), note))
 }
 
-/// One sample of the FE link's loads: time [s], crank angle [rad], and per joint its name, its
-/// position in the link frame [m] and the force on the link in that frame [N].
-type FeSample = (f64, f64, Vec<(String, Vec2, Vec2)>);
-
 /// Column-wise table builder (rows pushed into pre-reserved columns).
 struct Table {
     names: Vec<String>,
@@ -506,7 +502,21 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
     let mut crow = vec![0.0; ct.names.len()];
     let mut urow = vec![0.0; ut.names.len()];
     let axes: Vec<(f64, Vec2)> = (0..mech.links.len()).map(|l| link_axis(mech, l)).collect();
-    let mut fe_rows: Vec<FeSample> = Vec::with_capacity(rows);
+    // the FE link's joints: (joint, name, position in the link frame); per sample the time,
+    // crank angle and the force on the link at each, in the link frame
+    let fe_joints: Vec<(usize, String, Vec2)> = mech
+        .joints
+        .iter()
+        .enumerate()
+        .filter(|(_, jt)| jt.a == fe_link || jt.b == fe_link)
+        .map(|(j, jt)| {
+            let s = if jt.a == fe_link { jt.s_a } else { jt.s_b };
+            (j, jt.name.clone(), (s - axes[fe_link].1).rotated(-axes[fe_link].0))
+        })
+        .collect();
+    let m_fe = fe_joints.len();
+    let mut fe_times: Vec<(f64, f64)> = Vec::with_capacity(rows);
+    let mut fe_flat: Vec<Vec2> = Vec::with_capacity(rows * m_fe);
     let mut energy0 = None;
     let cpu0 = std::time::Instant::now();
     let stats = w.simulate(&mut y, r.duration, o.out_dt, &tol, |w, t, y| {
@@ -557,7 +567,6 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
         let mut i = 0;
         jrow[i] = t;
         i += 1;
-        let mut fe = Vec::new();
         for k in 0..legs {
             let an = &w.legs()[k];
             for (j, jt) in mech.joints.iter().enumerate() {
@@ -577,15 +586,13 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
                     jrow[i + 1] = on.y;
                     i += 2;
                     if k == 0 && l == fe_link {
-                        let s = if l == jt.a { jt.s_a } else { jt.s_b };
-                        let at = (s - axes[l].1).rotated(-axes[l].0);
-                        fe.push((jt.name.clone(), at, on));
+                        fe_flat.push(on);
                     }
                 }
             }
         }
         jt_t.push(&jrow);
-        fe_rows.push((t, y[3], fe));
+        fe_times.push((t, y[3]));
         let mut i = 0;
         crow[i] = t;
         i += 1;
@@ -683,25 +690,22 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
     add("wall_time", cpu, "s");
     // FE load cases: the instants where each joint of the link peaks (after the first cycle)
     let mut cases: Vec<(String, usize)> = Vec::new();
-    if let Some((_, _, first)) = fe_rows.first() {
-        for (ji, (jn, _, _)) in first.iter().enumerate() {
-            let best = fe_rows
-                .iter()
-                .enumerate()
-                .filter(|(_, (t, _, _))| after(*t))
-                .max_by(|a, b| a.1.2[ji].2.norm().total_cmp(&b.1.2[ji].2.norm()));
-            if let Some((idx, _)) = best
-                && !cases.iter().any(|c| c.1 == idx)
-            {
-                cases.push((format!("peak_{jn}"), idx));
-            }
+    for (ji, (_, jn, _)) in fe_joints.iter().enumerate() {
+        let best = (0..fe_times.len()).filter(|&i| after(fe_times[i].0)).max_by(|&a, &b| {
+            fe_flat[a * m_fe + ji].norm().total_cmp(&fe_flat[b * m_fe + ji].norm())
+        });
+        if let Some(idx) = best
+            && !cases.iter().any(|c| c.1 == idx)
+        {
+            cases.push((format!("peak_{jn}"), idx));
         }
     }
     let lname = &mech.links[fe_link].name;
     let mut fe = String::from("case,time,crank_angle,link,joint,u,v,Fu,Fv,F\n");
     for (ci, (cname, idx)) in cases.iter().enumerate() {
-        let (t, phi, jl) = &fe_rows[*idx];
-        for (jn, at, on) in jl {
+        let (t, phi) = fe_times[*idx];
+        for (ji, (_, jn, at)) in fe_joints.iter().enumerate() {
+            let on = fe_flat[idx * m_fe + ji];
             let _ = writeln!(
                 fe,
                 "{}_{cname},{t},{phi},{lname},{jn},{},{},{},{},{}",

@@ -1,0 +1,131 @@
+//! `exodyn linkage simulate --scenario …` and `--set l_PQ=…` through the built binary: the
+//! scenario directory, its summary's weight balance, the FE load cases, and the errors (a
+//! falling free frame, a bad scenario, an unknown length).
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn exodyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_exodyn")).args(args).output().unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("exodyn-walk-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn summary(dir: &std::path::Path) -> std::collections::HashMap<String, f64> {
+    let text = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[0].to_string(), f[1].parse().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn level_scenario_writes_a_balanced_walk_and_load_cases() {
+    let d = tmp("level").join("out");
+    let o = exodyn(&[
+        "linkage",
+        "simulate",
+        "--preset",
+        "seed003-leg",
+        "--scenario",
+        "level",
+        "--duration",
+        "4",
+        "-o",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in [
+        "motion.csv",
+        "joints.csv",
+        "contacts.csv",
+        "summary.csv",
+        "loadcases_coupler.csv",
+        "provenance.json",
+    ] {
+        assert!(d.join(f).exists(), "{f} missing");
+    }
+    let s = summary(&d);
+    let ratio = s["mean_vertical_contact_over_weight"];
+    assert!((ratio - 1.0).abs() < 0.02, "contact / weight {ratio}");
+    assert!(s["frame_progression_x"] > 0.5, "{}", s["frame_progression_x"]);
+    assert!(s["max_closure_residual"] < 1e-9);
+    // load cases: the magnitude column is |(Fu, Fv)|, one case per coupler joint at most
+    let lc = std::fs::read_to_string(d.join("loadcases_coupler.csv")).unwrap();
+    let mut rows = 0;
+    for l in lc.lines().skip(1) {
+        let f: Vec<f64> = l.split(',').skip(5).map(|v| v.parse().unwrap()).collect();
+        assert!((f[2].hypot(f[3]) - f[4]).abs() < 1e-9 * f[4].max(1.0), "{l}");
+        rows += 1;
+    }
+    assert!(rows >= 4 && rows % 4 == 0, "{rows} rows (4 joints on the coupler per case)");
+    // the peak of B's force in joints.csv equals the case "peak_B"'s B row
+    let pk = s["peak_B_force"];
+    let b_row = lc.lines().find(|l| l.contains("_peak_B,") && l.contains(",B,")).unwrap();
+    let fb: f64 = b_row.rsplit(',').next().unwrap().parse().unwrap();
+    assert!((fb - pk).abs() < 1e-6 * pk, "{fb} vs {pk}");
+}
+
+#[test]
+fn walking_errors_are_clear() {
+    let d = tmp("errors");
+    let out = d.join("x");
+    let o = exodyn(&[
+        "linkage",
+        "simulate",
+        "--preset",
+        "seed003-leg",
+        "--scenario",
+        "hills",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = exodyn(&[
+        "linkage",
+        "simulate",
+        "--preset",
+        "seed003-leg",
+        "--scenario",
+        "level",
+        "--frame",
+        "free",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("falls over"), "{e}");
+    assert!(!out.join("motion.csv").exists(), "no partial outputs");
+    let o = exodyn(&[
+        "linkage",
+        "solve",
+        "--preset",
+        "seed003-leg",
+        "--set",
+        "l_FM=0.3",
+        "-o",
+        d.join("s.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = exodyn(&[
+        "linkage",
+        "solve",
+        "--preset",
+        "seed003-leg",
+        "--set",
+        "l_FH=0.42",
+        "-o",
+        d.join("s.csv").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("warning: seed003-leg: l_FH = 0.42 m"));
+}
