@@ -129,3 +129,42 @@ fn walking_errors_are_clear() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("warning: seed003-leg: l_FH = 0.42 m"));
 }
+
+#[test]
+fn mannequin_ramp_writes_cuff_forces_and_balances_the_weight() {
+    let d = tmp("mannequin").join("out");
+    let o = exodyn(&[
+        "linkage",
+        "simulate",
+        "--preset",
+        "seed003-leg",
+        "--scenario",
+        "ramp:10",
+        "--mannequin",
+        "--body-mass",
+        "75",
+        "--height",
+        "1.75",
+        "--duration",
+        "4",
+        "-o",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = summary(&d);
+    // 10 kg frame + 50.85 kg HAT + 2 × (2.538 kg leg + 7.5 + 3.49 + 1.09 kg human leg)
+    assert!((s["total_mass"] - 90.08).abs() < 0.05, "{}", s["total_mass"]);
+    let ratio = s["mean_vertical_contact_over_weight"];
+    assert!((ratio - 1.0).abs() < 0.03, "contact / weight {ratio}");
+    let cuffs = std::fs::read_to_string(d.join("cuffs.csv")).unwrap();
+    let head: Vec<&str> = cuffs.lines().next().unwrap().split(',').collect();
+    assert!(head.contains(&"cuff1_thigh1_F") && head.contains(&"cuff2_shank2_F"), "{head:?}");
+    let i = head.iter().position(|h| *h == "cuff1_thigh1_F").unwrap();
+    let peak = cuffs
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(i).unwrap().parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    assert!(peak > 20.0, "thigh cuff force {peak} N");
+    assert!(s["frame_elevation_gain"] > 0.05, "climbs the ramp: {}", s["frame_elevation_gain"]);
+}

@@ -56,6 +56,7 @@ fn free_four_bar_conserves_energy_over_10_s() {
     an.set_crank_motion(12.0, 0.0);
     an.solve_velocity().unwrap();
     let ke_max = an.kinetic_energy();
+    eprintln!("energy drift {swing:e} J over 10 s (T0 = {ke_max:e} J)");
     assert!(swing < 1e-6 * ke_max, "energy drift {swing:e} J over 10 s (T0 = {ke_max:e} J)");
     // the motion is not uniform (gravity does work back and forth)
     let (lo, hi) = rates.iter().fold((f64::MAX, f64::MIN), |(a, b), &r| (a.min(r), b.max(r)));
@@ -230,4 +231,62 @@ fn a_crank_that_cannot_turn_locks_with_a_clear_error() {
         w.simulate(&mut y, 5.0, 0.01, &Tolerance::default(), |_, _, _| {}).unwrap_err().to_string();
     eprintln!("{e}");
     assert!(e.contains("locks") || e.contains("stalls"), "{e}");
+}
+
+#[test]
+fn strapped_human_legs_keep_the_energy_balance_and_the_drive_torque() {
+    use exodyn_linkage::walker::{Cuff, HumanLeg, HumanSegment};
+    let mech = seed003_leg(&LegGeometry::seed003(), LegMasses::default()).unwrap().build().unwrap();
+    let q = mech.reference_coords();
+    let (f, h, m) =
+        (mech.point_id("F").unwrap(), mech.point_id("H").unwrap(), mech.point_id("M").unwrap());
+    let (femur, tibia) = (mech.link_id("femur").unwrap(), mech.link_id("tibia").unwrap());
+    let seg = |length, mass, com, inertia| HumanSegment { length, mass, com, inertia };
+    let leg = HumanLeg {
+        hip: mech.point_position(&q, f),
+        segments: [
+            seg(0.43, 7.5, 0.186, 0.12),
+            seg(0.43, 3.49, 0.186, 0.05),
+            seg(0.266, 1.09, 0.133, 0.005),
+        ],
+        thigh_line: (f, h),
+        shank_line: (h, m),
+        foot_angle: -std::f64::consts::FRAC_PI_2,
+        cuffs: vec![
+            Cuff { segment: 0, along: 0.26, link: femur, stiffness: 2e4, damping: 200.0 },
+            Cuff { segment: 1, along: 0.13, link: tibia, stiffness: 2e4, damping: 200.0 },
+        ],
+        ankle_stiffness: 50.0,
+        ankle_damping: 1.0,
+    };
+    let mut spec = base_spec(
+        vec![0.0, std::f64::consts::PI],
+        FrameMotion::Fixed,
+        Motor::Servo { omega: 3.7, kp: 2000.0, kd: 20.0, max_torque: 1e4 },
+    );
+    spec.humans = vec![leg.clone(), leg];
+    let mut w = Walker::new(&mech, spec, 0.0).unwrap();
+    let mut y = w.initial_state(0.0, 0.0, 0.0);
+    let n = w.n_dof();
+    assert_eq!(n, 10);
+    y[n + 3] = 3.7;
+    let tol = Tolerance { rtol: 1e-9, atol: 1e-11, max_step: 0.005, min_step: 1e-12 };
+    let mut loads = vec![LegLoads::default(); 2];
+    let (mut e0, mut bal, mut wmax, mut cuff_max, mut tq_err) =
+        (None, 0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+    w.simulate(&mut y, 3.0, 0.01, &tol, |w, _t, y| {
+        w.leg_loads(y, &mut loads);
+        let e = w.energy();
+        let e0 = *e0.get_or_insert(e);
+        let work = y[y.len() - 1];
+        bal = bal.max((e - e0 - work).abs());
+        wmax = wmax.max(work.abs());
+        cuff_max = cuff_max.max(w.cuff_forces.iter().map(|c| c.force.norm()).fold(0.0, f64::max));
+        let tq: f64 = loads.iter().map(|l| l.drive_torque).sum();
+        tq_err = tq_err.max((tq - w.motor_torque()).abs());
+    })
+    .unwrap();
+    assert!(cuff_max > 10.0, "the cuffs carry the human legs: {cuff_max} N");
+    assert!(bal < 1e-5 * wmax.max(1.0), "E − E0 − W = {bal} J (work {wmax} J)");
+    assert!(tq_err < 1e-6, "drive torques differ from the motor's by {tq_err} N m");
 }

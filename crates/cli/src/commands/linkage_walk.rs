@@ -619,7 +619,19 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
     })?;
     let cpu = cpu0.elapsed().as_secs_f64();
     // statistics
-    let period = std::f64::consts::TAU / o.omega.abs();
+    // the crank period from the mean crank rate (the servo's ω, or what a DC motor reaches)
+    let period = {
+        let ca = mt.col("crank_angle").unwrap_or(&[]);
+        let turned = match (ca.first(), ca.last()) {
+            (Some(a), Some(b)) => (b - a).abs(),
+            _ => 0.0,
+        };
+        if turned > 1e-6 {
+            std::f64::consts::TAU * r.duration / turned
+        } else {
+            std::f64::consts::TAU / o.omega.abs()
+        }
+    };
     let time = mt.col("time").unwrap_or(&[]).to_vec();
     let after = |t: f64| t >= period.min(0.5 * r.duration);
     let mut summary = String::from("quantity,value,unit\n");
