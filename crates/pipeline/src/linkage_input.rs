@@ -30,6 +30,21 @@ pub fn mechanism_spec(
     steps: usize,
     prov: &mut Provenance,
 ) -> anyhow::Result<MechanismSpec> {
+    Ok(mechanism_spec_with_lengths(file, preset, density, steps, &[], prov)?.0)
+}
+
+/// [`mechanism_spec`], then link lengths set as `l_PQ=METRES` (`linkage solve --set`) and the
+/// pose assembled from the file's and the set lengths ([`exodyn_linkage::lengths::assemble`]);
+/// returns the spec and the warnings of the assembly (a drawn point that disagrees with a
+/// stated length).
+pub fn mechanism_spec_with_lengths(
+    file: Option<&Path>,
+    preset: Option<&str>,
+    density: f64,
+    steps: usize,
+    set: &[String],
+    prov: &mut Provenance,
+) -> anyhow::Result<(MechanismSpec, Vec<String>)> {
     let spec = match (file, preset) {
         (Some(_), Some(_)) => {
             return Err(
@@ -66,8 +81,29 @@ pub fn mechanism_spec(
             spec
         }
     };
+    let mut spec = spec;
+    for kv in set {
+        let Some((k, v)) = kv.split_once('=') else {
+            return Err(
+                UsageError(format!("--set {kv}: expected l_PQ=METRES, e.g. l_FH=0.40")).into()
+            );
+        };
+        let v: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| UsageError(format!("--set {kv}: \"{v}\" is not a length in metres")))?;
+        exodyn_linkage::lengths::resolve(&spec, k.trim())
+            .map_err(|e| UsageError(format!("--set {kv}: {e}")))?;
+        spec.lengths.insert(k.trim().to_string(), v);
+    }
+    let shown = file.map(|p| p.display().to_string());
+    let (spec, warnings) =
+        exodyn_linkage::lengths::assemble(&spec).with_context(|| match &shown {
+            Some(f) => format!("mechanism file {f}"),
+            None => "the preset with --set".to_string(),
+        })?;
     if steps < 3 || steps > 1_000_000 {
         return Err(UsageError("--steps must be between 3 and 1000000".into()).into());
     }
-    Ok(spec)
+    Ok((spec, warnings))
 }

@@ -9,7 +9,6 @@ use exodyn_linkage::mannequin::{CarriedSegment, carry_segment};
 use exodyn_linkage::sweep::{Sweep, sweep};
 use exodyn_linkage::{Mechanism, MechanismSpec};
 use exodyn_model::anthropometry::{BspTable, Subject};
-use exodyn_pipeline::linkage_input::mechanism_spec;
 use exodyn_report::{Provenance, write_atomic};
 
 use crate::exit::UsageError;
@@ -58,18 +57,32 @@ pub struct SimulateArgs {
     /// Drive torque [N m] (default: the file's `driver.torque`, else 0).
     #[arg(long, allow_hyphen_values = true)]
     pub torque: Option<f64>,
-    /// Simulated time [s].
-    #[arg(long, default_value_t = 2.0)]
-    pub duration: f64,
+    /// Simulated time [s] (default 2 s; 10 s with --scenario).
+    #[arg(long)]
+    pub duration: Option<f64>,
     /// Time step [s] (RK4).
     #[arg(long, default_value_t = 1e-3)]
     pub dt: f64,
-    /// Output CSV (a JSON provenance sidecar `<file>.json` is written beside it).
+    /// Output CSV (a JSON provenance sidecar `<file>.json` is written beside it); with
+    /// --scenario, the output directory.
     #[arg(short, long)]
     pub output: PathBuf,
     /// Overwrite existing outputs.
     #[arg(long)]
     pub force: bool,
+    /// With --scenario: strap a human thigh, shank and foot (Dempster/Winter) to the femur and
+    /// tibia by compliant cuffs, the trunk (HAT) on the frame; needs --body-mass and --height.
+    #[arg(long)]
+    pub mannequin: bool,
+    /// Body mass for --mannequin [kg].
+    #[arg(long)]
+    pub body_mass: Option<f64>,
+    /// Stature for --mannequin [m].
+    #[arg(long)]
+    pub height: Option<f64>,
+    /// Walking scenarios (floating frame, ground contact).
+    #[command(flatten)]
+    pub walk: crate::commands::linkage_walk::WalkOptions,
 }
 
 /// Which mechanism to analyse.
@@ -89,6 +102,10 @@ pub struct Input {
     /// Also write the mechanism (e.g. the preset) as a TOML file.
     #[arg(long)]
     pub save_mechanism: Option<PathBuf>,
+    /// Set a link length [m] and assemble the pose from it, e.g. `--set l_FH=0.40` (the
+    /// distance of points F and H on their link; repeatable; adds to the file's `[lengths]`).
+    #[arg(long = "set", value_name = "l_PQ=METRES")]
+    pub set: Vec<String>,
 }
 
 /// Arguments of `exodyn linkage solve`.
@@ -147,15 +164,20 @@ fn build(input: &Input, spec: &MechanismSpec) -> anyhow::Result<Mechanism> {
 }
 
 /// Loads the mechanism spec named by `input`, with its provenance entry
-/// ([`exodyn_pipeline::linkage_input::mechanism_spec`]).
+/// and `--set` lengths ([`exodyn_pipeline::linkage_input::mechanism_spec_with_lengths`]).
 pub fn load_spec(input: &Input, prov: &mut Provenance) -> anyhow::Result<MechanismSpec> {
-    mechanism_spec(
+    let (spec, warnings) = exodyn_pipeline::linkage_input::mechanism_spec_with_lengths(
         input.mechanism.as_deref(),
         input.preset.as_deref(),
         input.density,
         input.steps,
+        &input.set,
         prov,
-    )
+    )?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(spec)
 }
 
 fn save_mechanism(input: &Input, spec: &MechanismSpec, force: bool) -> anyhow::Result<()> {
@@ -204,13 +226,41 @@ fn run_simulate(a: SimulateArgs) -> anyhow::Result<()> {
     let mut prov = Provenance::for_this_run();
     let spec = load_spec(&a.input, &mut prov)?;
     let mech = build(&a.input, &spec)?;
-    if !(a.dt > 0.0 && a.duration > 0.0 && a.duration / a.dt <= 1e7) {
+    let mannequin = match (a.mannequin, a.body_mass, a.height) {
+        (true, Some(m), Some(h)) => Some((m, h)),
+        (true, _, _) => {
+            return Err(UsageError("--mannequin needs --body-mass KG and --height M".into()).into());
+        }
+        (false, None, None) => None,
+        (false, _, _) => {
+            return Err(UsageError(
+                "--body-mass and --height are used only with --mannequin".into(),
+            )
+            .into());
+        }
+    };
+    if a.walk.scenario.is_some() {
+        return crate::commands::linkage_walk::run(crate::commands::linkage_walk::WalkRun {
+            mech: &mech,
+            opts: &a.walk,
+            mannequin,
+            duration: a.duration.unwrap_or(10.0),
+            dir: &a.output,
+            force: a.force,
+            prov,
+        });
+    }
+    if mannequin.is_some() {
+        return Err(UsageError("--mannequin is used only with --scenario".into()).into());
+    }
+    let duration = a.duration.unwrap_or(2.0);
+    if !(a.dt > 0.0 && duration > 0.0 && duration / a.dt <= 1e7) {
         return Err(
             UsageError("--dt and --duration must be positive, at most 1e7 steps".into()).into()
         );
     }
     let torque = a.torque.or(mech.driver.torque).unwrap_or(0.0);
-    let steps = (a.duration / a.dt).round() as usize;
+    let steps = (duration / a.dt).round() as usize;
     let states = exodyn_linkage::dynamics::simulate(
         &mech,
         torque,
@@ -496,6 +546,7 @@ pub fn demo(dir: &Path) -> anyhow::Result<String> {
         steps: 360,
         density: 1.2,
         save_mechanism: None,
+        set: Vec::new(),
     };
     run_solve(SolveArgs {
         input: input.clone(),
