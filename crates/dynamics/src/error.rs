@@ -24,6 +24,12 @@ pub enum DynamicsError {
         /// The joint.
         joint: String,
     },
+    /// A coordinate coupling cannot be applied to the model (names the coupling and coordinate).
+    #[error("{message}")]
+    Coupling {
+        /// What is wrong and what to do.
+        message: String,
+    },
     /// A frame or segment id is out of range.
     #[error("{what} id {id} is out of range for this model")]
     BadId {

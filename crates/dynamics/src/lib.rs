@@ -20,6 +20,7 @@
 mod aba;
 mod bias;
 mod com;
+mod coupled;
 mod crba;
 mod energy;
 mod error;
@@ -36,6 +37,7 @@ mod workspace;
 pub use aba::aba;
 pub use bias::{bias_forces, coriolis_forces, gravity_forces};
 pub use com::{center_of_mass, com_jacobian, com_velocity};
+pub use coupled::CoupledModel;
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;

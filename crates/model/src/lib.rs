@@ -32,7 +32,9 @@
 //! and free velocities are expressed in the child joint frame).
 
 pub mod anthropometry;
+pub mod argo;
 mod compile;
+mod coupling;
 mod error;
 pub mod format;
 mod function;
@@ -43,6 +45,7 @@ pub mod samples;
 pub mod scale;
 mod spec;
 
+pub use coupling::{CouplingLaw, CouplingSpec};
 pub use error::ModelError;
 pub use format::{LoadError, ModelFile, load};
 pub use function::{AxisFunction, NaturalCubicSpline, PiecewiseLinear, SimmSpline};

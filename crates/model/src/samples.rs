@@ -9,6 +9,7 @@
 //! | `lower_body_3d` | 6+3+3+1+1+2+2 = 18 | floating pelvis, spherical hips, hinge knees, universal ankles |
 //! | `planar7` | 7 | reference chain: 7 links in series, revolute about parallel z axes |
 //! | `spatial21` | 21 | reference chain: 7 links, each joined by revolutes about x, y, z |
+//! | `argo` | 7 (6 independent) | seed 001's 4-segment ARGO gait model, reciprocal hip cable ([`crate::argo`]; z up) |
 //!
 //! The biomechanical samples use OpenSim's frame convention (x forward, y up, z to the right,
 //! gravity along −y); joint signs follow CONVENTIONS.md (flexion positive at hip and knee,
@@ -25,6 +26,7 @@ pub const NAMES: &[&str] = &[
     "lower_body_3d",
     "planar7",
     "spatial21",
+    "argo",
 ];
 
 /// A sample model by name (see [`NAMES`]); `None` for an unknown name.
@@ -42,8 +44,17 @@ pub fn spec_by_name(name: &str) -> Option<ModelSpec> {
         "lower_body_3d" => lower_body_3d_spec(),
         "planar7" => planar7_spec(),
         "spatial21" => spatial21_spec(),
+        "argo" => crate::argo::seed001().spec(),
         _ => return None,
     })
+}
+
+/// The coordinate couplings of a sample model by name (empty for samples without any).
+pub fn couplings_by_name(name: &str) -> Vec<crate::CouplingSpec> {
+    match name {
+        "argo" => vec![crate::argo::coupling()],
+        _ => Vec::new(),
+    }
 }
 
 fn compiled(spec: ModelSpec) -> Model {

@@ -103,7 +103,14 @@ fn read_model(path: &Path, toml: Option<TomlModel>) -> anyhow::Result<(OsimModel
             });
         }
     }
-    let osim = OsimModel { spec, coordinates, version: 0, skipped: Vec::new(), notes: Vec::new() };
+    let osim = OsimModel {
+        spec,
+        coordinates,
+        version: 0,
+        skipped: Vec::new(),
+        notes: Vec::new(),
+        couplings: Vec::new(),
+    };
     Ok((osim, model))
 }
 

@@ -18,6 +18,8 @@ pub struct ModelFile {
     pub spec: ModelSpec,
     /// Human-readable notes (elements skipped, defaults assumed); empty when none.
     pub notes: Vec<String>,
+    /// Coordinate couplings (TOML `[[coupling]]`, `.osim` `CoordinateCouplerConstraint`).
+    pub couplings: Vec<crate::CouplingSpec>,
 }
 
 /// Why a model file was rejected. Every variant names the file; parse errors name the line.
@@ -54,6 +56,14 @@ pub enum LoadError {
     /// An OpenSim model was rejected (the error names the element and line).
     #[error(transparent)]
     Osim(#[from] crate::osim::OsimError),
+    /// A coordinate coupling names a coordinate the model lacks, or is malformed.
+    #[error("{path}: {message}")]
+    Coupling {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong (names the coupling and the coordinate).
+        message: String,
+    },
     /// The file parsed, but the model it describes is invalid.
     #[error("{path}: {source}")]
     Model {
@@ -97,12 +107,67 @@ pub fn load(path: &Path) -> Result<ModelFile, LoadError> {
             }
             notes.extend(m.skipped_note());
             notes.extend(m.notes.iter().cloned());
-            ModelFile { spec: m.spec, notes }
+            ModelFile { spec: m.spec, notes, couplings: m.couplings }
         }
         _ => return Err(LoadError::UnknownFormat { path: path.to_path_buf() }),
     };
-    file.spec.compile().map_err(|source| LoadError::Model { path: path.to_path_buf(), source })?;
+    let model = file
+        .spec
+        .compile()
+        .map_err(|source| LoadError::Model { path: path.to_path_buf(), source })?;
+    for c in &file.couplings {
+        check_coupling(&model, c)
+            .map_err(|message| LoadError::Coupling { path: path.to_path_buf(), message })?;
+    }
     Ok(file)
+}
+
+/// A coupling must name coordinates of the model, its dependent one among a linear law's terms
+/// with a non-zero coefficient, each coordinate once, and no coordinate it names may be the
+/// dependent of another coupling (chains are not resolved).
+pub fn check_coupling(model: &crate::Model, c: &crate::CouplingSpec) -> Result<(), String> {
+    let names = model.q_names();
+    let known = |n: &str| names.iter().any(|q| q == n);
+    let mut all: Vec<&str> = c.independents();
+    all.push(&c.dependent);
+    for n in &all {
+        if !known(n) {
+            return Err(format!(
+                "coupling `{}` names coordinate `{n}`, which is not in the model (coordinates: {})",
+                c.name,
+                names.join(", ")
+            ));
+        }
+    }
+    for (i, n) in all.iter().enumerate() {
+        if all[..i].contains(n) {
+            return Err(format!("coupling `{}` names coordinate `{n}` twice", c.name));
+        }
+    }
+    if let crate::CouplingLaw::Linear { terms, constant } = &c.law {
+        match terms.iter().find(|(n, _)| *n == c.dependent) {
+            None => {
+                return Err(format!(
+                    "coupling `{}`: the dependent coordinate `{}` is not among its coordinates",
+                    c.name, c.dependent
+                ));
+            }
+            Some((_, a)) if !(a.is_finite() && *a != 0.0) => {
+                return Err(format!(
+                    "coupling `{}`: the dependent coordinate `{}` has coefficient {a}; it must be non-zero",
+                    c.name, c.dependent
+                ));
+            }
+            _ => {}
+        }
+        if let Some((n, a)) = terms.iter().find(|(_, a)| !a.is_finite()) {
+            return Err(format!("coupling `{}`: coefficient of `{n}` is {a}", c.name));
+        }
+        if !constant.is_finite() {
+            return Err(format!("coupling `{}`: constant is {constant}", c.name));
+        }
+    }
+    Ok(())
 }
 
 /// Line and column (1-based) of byte `offset` in `text`.

@@ -7,8 +7,8 @@
 
 use super::{LoadError, ModelFile, dh, line_col};
 use crate::{
-    AxisFunction, CustomJoint, FrameKind, FrameSpec, JointKind, JointSpec, Mat3, ModelSpec,
-    NaturalCubicSpline, Pose, Rot3, SegmentSpec, TransformAxis, Vec3,
+    AxisFunction, CouplingLaw, CouplingSpec, CustomJoint, FrameKind, FrameSpec, JointKind,
+    JointSpec, Mat3, ModelSpec, NaturalCubicSpline, Pose, Rot3, SegmentSpec, TransformAxis, Vec3,
 };
 use serde::Deserialize;
 use std::path::Path;
@@ -27,6 +27,27 @@ struct FileToml {
     #[serde(default)]
     frame: Vec<FrameToml>,
     dh: Option<dh::DhToml>,
+    #[serde(default)]
+    coupling: Vec<CouplingToml>,
+}
+
+/// `[[coupling]]`: either linear (`coordinates` + `coefficients` [+ `constant`]:
+/// `Σ a_k q_k = c`) or a function (`independent` + `function` [+ `scale`]:
+/// `q_dep = scale · f(q_ind)`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CouplingToml {
+    name: Spanned<String>,
+    dependent: String,
+    #[serde(default)]
+    coordinates: Vec<String>,
+    #[serde(default)]
+    coefficients: Vec<f64>,
+    #[serde(default)]
+    constant: f64,
+    independent: Option<String>,
+    function: Option<FunctionToml>,
+    scale: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -147,7 +168,8 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelFile, LoadError> {
     for f in &file.frame {
         spec.frames.push(frame(f, &ctx)?);
     }
-    Ok(ModelFile { spec, notes: Vec::new() })
+    let couplings = file.coupling.iter().map(|c| coupling(c, &ctx)).collect::<Result<_, _>>()?;
+    Ok(ModelFile { spec, notes: Vec::new(), couplings })
 }
 
 /// An inertia tensor from 3 principal moments `[Ixx, Iyy, Izz]` or 6 components
@@ -269,6 +291,41 @@ fn custom(j: &JointToml, ctx: &Ctx) -> Result<CustomJoint, LoadError> {
     let r = |k: usize| axis(j.rotation.get(k), units[k]);
     let t = |k: usize| axis(j.translation.get(k), units[k]);
     Ok(CustomJoint { rotations: [r(0)?, r(1)?, r(2)?], translations: [t(0)?, t(1)?, t(2)?] })
+}
+
+fn coupling(c: &CouplingToml, ctx: &Ctx) -> Result<CouplingSpec, LoadError> {
+    let name = c.name.get_ref().clone();
+    let err = |m: String| ctx.err(c.name.span(), format!("coupling `{name}`: {m}"));
+    let law = match (&c.independent, &c.function) {
+        (Some(independent), Some(f)) => {
+            if !c.coordinates.is_empty() || !c.coefficients.is_empty() {
+                return Err(err("give either `coordinates` + `coefficients` (linear) or `independent` + `function`, not both".into()));
+            }
+            CouplingLaw::Function {
+                independent: independent.clone(),
+                function: function(f).map_err(err)?,
+                scale: c.scale.unwrap_or(1.0),
+            }
+        }
+        (None, None) => {
+            if c.coordinates.len() != c.coefficients.len() || c.coordinates.len() < 2 {
+                return Err(err(format!(
+                    "a linear coupling needs as many `coefficients` as `coordinates` (at least 2); found {} and {}",
+                    c.coordinates.len(),
+                    c.coefficients.len()
+                )));
+            }
+            if c.scale.is_some() {
+                return Err(err("`scale` belongs to a function coupling".into()));
+            }
+            CouplingLaw::Linear {
+                terms: c.coordinates.iter().cloned().zip(c.coefficients.iter().copied()).collect(),
+                constant: c.constant,
+            }
+        }
+        _ => return Err(err("a function coupling needs both `independent` and `function`".into())),
+    };
+    Ok(CouplingSpec { name, dependent: c.dependent.clone(), law })
 }
 
 fn function(f: &FunctionToml) -> Result<AxisFunction, String> {

@@ -251,7 +251,7 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelFile, LoadError> {
             skipped.into_iter().collect::<Vec<_>>().join(", ")
         )]
     };
-    Ok(ModelFile { spec, notes })
+    Ok(ModelFile { spec, notes, couplings: Vec::new() })
 }
 
 fn link(ctx: &Ctx, n: Node, skipped: &mut BTreeSet<String>) -> Result<Link, LoadError> {

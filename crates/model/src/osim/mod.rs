@@ -37,7 +37,10 @@ mod marker_set;
 mod prune;
 mod xml;
 
-use crate::{FrameKind, FrameSpec, Mat3, ModelError, ModelSpec, Pose, SegmentSpec, Vec3};
+use crate::{
+    CouplingLaw, CouplingSpec, FrameKind, FrameSpec, Mat3, ModelError, ModelSpec, Pose,
+    SegmentSpec, Vec3,
+};
 use roxmltree::{Document, Node};
 use std::collections::HashMap;
 use std::path::Path;
@@ -103,6 +106,8 @@ pub struct OsimModel {
     pub skipped: Vec<(String, usize)>,
     /// Remarks on what was read (approximations, ignored settings).
     pub notes: Vec<String>,
+    /// The enabled `CoordinateCouplerConstraint`s, as couplings (dependent = scale · f(independent)).
+    pub couplings: Vec<CouplingSpec>,
 }
 
 impl OsimModel {
@@ -363,14 +368,16 @@ fn read_model(
         Some((_, n)) => *n += by,
         None => skipped.push((tag.to_string(), by)),
     };
-    for set in [
-        "ForceSet",
-        "ConstraintSet",
-        "ContactGeometrySet",
-        "ProbeSet",
-        "ControllerSet",
-        "ComponentSet",
-    ] {
+    let mut couplings = Vec::new();
+    if let Some(set) = xml::child(model, "ConstraintSet") {
+        for o in xml::objects(set) {
+            match coupler(cx, o)? {
+                Some(c) => couplings.push(c),
+                None => count(o.tag_name().name(), 1),
+            }
+        }
+    }
+    for set in ["ForceSet", "ContactGeometrySet", "ProbeSet", "ControllerSet", "ComponentSet"] {
         if let Some((_, list)) = counted.iter().find(|(s, _)| *s == set) {
             for (tag, n) in list {
                 count(tag, *n);
@@ -391,7 +398,54 @@ fn read_model(
     }
 
     spec.compile().map_err(|source| OsimError::Model { path: cx.path.to_string(), source })?;
-    Ok(OsimModel { spec, coordinates, version, skipped, notes })
+    Ok(OsimModel { spec, coordinates, version, skipped, notes, couplings })
+}
+
+/// An enabled `CoordinateCouplerConstraint` as a coupling; `None` for any other constraint or a
+/// disabled one (counted as skipped).
+fn coupler(cx: &Ctx, o: Node) -> Result<Option<CouplingSpec>, OsimError> {
+    if !o.has_tag_name("CoordinateCouplerConstraint") {
+        return Ok(None);
+    }
+    let disabled = match xml::child(o, "isDisabled").or_else(|| xml::child(o, "isEnforced")) {
+        Some(n) if n.has_tag_name("isDisabled") => cx.boolean(n)?,
+        Some(n) => !cx.boolean(n)?,
+        None => false,
+    };
+    if disabled {
+        return Ok(None);
+    }
+    let name = o.attribute("name").unwrap_or("coupler").to_string();
+    let text_of = |tag: &str| -> Result<String, OsimError> {
+        let n = xml::child(o, tag).ok_or_else(|| cx.err(o, &format!("has no <{tag}>")))?;
+        Ok(cx.text(n).trim().to_string())
+    };
+    let independent = text_of("independent_coordinate_names")?;
+    if independent.split_whitespace().count() != 1 {
+        return Err(cx.err(
+            o,
+            &format!(
+                "names {} independent coordinates ({independent}); OpenSim and exodyn take exactly one",
+                independent.split_whitespace().count()
+            ),
+        ));
+    }
+    let dependent = text_of("dependent_coordinate_name")?;
+    let holder = xml::child(o, "coupled_coordinates_function")
+        .ok_or_else(|| cx.err(o, "has no <coupled_coordinates_function>"))?;
+    let f = holder.children().find(|c| c.is_element()).ok_or_else(|| {
+        cx.err(holder, "is empty (hint: give a function such as <LinearFunction>)")
+    })?;
+    let function = function::read_function(cx, f)?;
+    let scale = match xml::child(o, "scale_factor") {
+        Some(n) => cx.number(n)?,
+        None => 1.0,
+    };
+    Ok(Some(CouplingSpec {
+        name,
+        dependent,
+        law: CouplingLaw::Function { independent, function, scale },
+    }))
 }
 
 /// Lowers the largest principal moment to the sum of the other two when the triangle
