@@ -11,13 +11,16 @@
 //! - [`prosthesis`]: a knee linear actuator between thigh and shank attachment points
 //!   (seed 004): length, velocity, moment arm, force and stroke check;
 //! - [`balance`]: peak joint forces and moments per stage of a balance-recovery motion
-//!   (seed 002).
+//!   (seed 002);
+//! - [`effort`]: the static total muscular effort TME = Σ τᵢ² and its 2ᵏ response-surface
+//!   study (seed 001).
 //!
 //! Units are SI; angles in rad; signs as in CONVENTIONS.md (internal joint moments, hip and
 //! knee flexion positive, ankle dorsiflexion positive).
 
 pub mod actuator;
 pub mod balance;
+pub mod effort;
 pub mod error;
 pub mod passive;
 pub mod prosthesis;

@@ -19,7 +19,7 @@ pub enum Action {
     Show {
         /// Model file (.toml, .urdf, .osim) or a built-in sample as `sample:NAME`
         /// (pendulum, double_pendulum, seven_segment, seven_segment_swing, lower_body_3d,
-        /// planar7, spatial21).
+        /// planar7, spatial21, argo).
         model: String,
     },
 }
@@ -32,6 +32,8 @@ pub struct LoadedModel {
     pub model: Model,
     /// Notes from the reader (what was skipped or assumed).
     pub notes: Vec<String>,
+    /// Coordinate couplings (TOML `[[coupling]]`, `.osim` coupler constraints, the sample's own).
+    pub couplings: Vec<exodyn_model::CouplingSpec>,
 }
 
 /// Loads `arg`: `sample:NAME` for a built-in sample, otherwise a model file by extension.
@@ -44,11 +46,12 @@ pub fn load_model(arg: &str) -> anyhow::Result<LoadedModel> {
             )
         })?;
         let model = spec.compile().with_context(|| format!("sample model `{name}`"))?;
-        return Ok(LoadedModel { spec, model, notes: Vec::new() });
+        let couplings = exodyn_model::samples::couplings_by_name(name);
+        return Ok(LoadedModel { spec, model, notes: Vec::new(), couplings });
     }
     let file = exodyn_model::load(&PathBuf::from(arg))?;
     let model = file.spec.compile().with_context(|| format!("model file {arg}"))?;
-    Ok(LoadedModel { spec: file.spec, model, notes: file.notes })
+    Ok(LoadedModel { spec: file.spec, model, notes: file.notes, couplings: file.couplings })
 }
 
 /// Runs `exodyn model`.
@@ -99,6 +102,17 @@ pub fn describe(m: &LoadedModel) -> String {
     if m.model.nq() != m.model.nv() {
         let _ =
             writeln!(s, "configuration coordinates (q order): {}", m.model.q_names().join(", "));
+    }
+    if !m.couplings.is_empty() {
+        let _ = writeln!(
+            s,
+            "\ncouplings ({}; {} independent coordinates):",
+            m.couplings.len(),
+            m.model.nv() - m.couplings.len()
+        );
+        for c in &m.couplings {
+            let _ = writeln!(s, "  {}", c.describe());
+        }
     }
     if !spec.frames.is_empty() {
         let _ = writeln!(s, "\nframes: {}", spec.frames.len());
