@@ -118,6 +118,16 @@ const SUBCOMMANDS: &[Sub] = &[
         scale,
         "Scale a generic OpenSim model to a subject as OpenSim's Scale tool does (setup XML, static trial)"
     ),
+    sub!(
+        "angles",
+        angles,
+        "Segment frames from marker triads and their Cardan angles (to each other, the lab, the progression frame)"
+    ),
+    sub!(
+        "effort",
+        effort,
+        "Static muscular effort TME = Σ τ² of a (coupled) model, and seed 001's 2^k response-surface study"
+    ),
 ];
 
 /// The whole command line: `exodyn <SUBCOMMAND> ...`.

@@ -270,8 +270,8 @@ impl CoupledModel {
         self.complete_state(model, q, v, None)?;
         let h = rnea(model, ws, &self.q, &self.v, &self.a, f_ext_world)?;
         fill_jacobian(&self.couplings, &self.independent, &self.q, &mut self.g);
-        for col in 0..ny {
-            self.rhs[col] = tau_y[col] - (0..h.len()).map(|r| self.g[(r, col)] * h[r]).sum::<f64>();
+        for (col, t) in tau_y.iter().enumerate() {
+            self.rhs[col] = t - (0..h.len()).map(|r| self.g[(r, col)] * h[r]).sum::<f64>();
         }
         let m = crba(model, ws, &self.q)?;
         self.mg.gemm(1.0, m, &self.g, 0.0);
@@ -320,19 +320,19 @@ impl CoupledModel {
         complete_vel(&self.couplings, q, v);
         let ny = self.independent.len();
         const C: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
-        for k in 0..4 {
+        for (k, &ck) in C.iter().enumerate() {
             self.stage_q.copy_from_slice(q);
             self.stage_v.copy_from_slice(v);
             if k > 0 {
                 for (j, &d) in self.independent.iter().enumerate() {
-                    self.stage_q[d] += C[k] * dt * self.stage_yd[k - 1][j];
-                    self.stage_v[d] += C[k] * dt * self.stage_ydd[k - 1][j];
+                    self.stage_q[d] += ck * dt * self.stage_yd[k - 1][j];
+                    self.stage_v[d] += ck * dt * self.stage_ydd[k - 1][j];
                 }
             }
             complete_pos(&self.couplings, &mut self.stage_q);
             complete_vel(&self.couplings, &self.stage_q, &mut self.stage_v);
             let mut tau = std::mem::take(&mut self.stage_tau);
-            tau_y(t + C[k] * dt, &self.stage_q, &self.stage_v, &mut tau);
+            tau_y(t + ck * dt, &self.stage_q, &self.stage_v, &mut tau);
             let (sq, sv) = (std::mem::take(&mut self.stage_q), std::mem::take(&mut self.stage_v));
             let r = self.forward_dynamics(model, ws, &sq, &sv, &tau, None).map(|_| ());
             self.stage_q = sq;
@@ -445,7 +445,7 @@ fn cholesky_solve(a: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
         for k in 0..j {
             d -= a[(j, k)] * a[(j, k)];
         }
-        if !(d > 1e-14 * (1.0 + a[(j, j)].abs())) {
+        if d.is_nan() || d <= 1e-14 * (1.0 + a[(j, j)].abs()) {
             return false;
         }
         let d = d.sqrt();

@@ -25,6 +25,7 @@ pub mod presets;
 pub mod sagittal;
 pub mod scale_factors;
 pub mod scale_setup;
+pub mod segment_angles;
 pub mod segment_frame;
 pub mod segment_kinematics;
 pub mod setup_xml;

@@ -1,0 +1,269 @@
+//! CLI tests of seed 001's study (built binary): `exodyn angles` against scipy on a real C3D
+//! trial, `exodyn effort tme|study` against closed forms, coupled models in TOML and .osim,
+//! and the errors the issue names (missing coupled coordinate, collinear triad, instant outside
+//! swing).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn exodyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_exodyn")).args(args).output().expect("runs the binary")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("exodyn-argo-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+/// (columns, rows) of an STO written by exodyn (header up to `endheader`, then a tab table).
+fn read_sto(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let t = std::fs::read_to_string(path).unwrap();
+    let body = t.split_once("endheader\n").unwrap().1;
+    let mut lines = body.lines();
+    let cols = lines.next().unwrap().split('\t').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split('\t').map(|x| x.trim().parse().unwrap_or(f64::NAN)).collect())
+        .collect();
+    (cols, rows)
+}
+
+#[test]
+fn cardan_angles_from_marker_triads_equal_scipy_for_all_twelve_sequences() {
+    let Some(c3d) = exodyn_testdata::require("btkdata/Input/C3DSamples/PiG/PiG_Motion3_FF.c3d")
+    else {
+        return;
+    };
+    let fixture = format!("{}/tests/data/angles_pig_scipy.csv", env!("CARGO_MANIFEST_DIR"));
+    let reference = std::fs::read_to_string(fixture).unwrap();
+    let dir = tmp("scipy");
+    let mut worst: f64 = 0.0;
+    let mut compared = 0;
+    for seq in ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ"]
+    {
+        let out = dir.join(format!("{seq}.sto"));
+        // raw markers: no gap filling, no filter (as the fixture)
+        let o = exodyn(&["angles", s(&c3d), "-o", s(&out), "--sequence", seq, "--fill-gaps", "0"]);
+        assert!(o.status.success(), "{}", text(&o));
+        let (cols, rows) = read_sto(&out);
+        for line in reference.lines().skip(1) {
+            let f: Vec<&str> = line.split(',').collect();
+            if f[3] != seq {
+                continue;
+            }
+            let frame: usize = f[0].parse().unwrap();
+            let want: Vec<f64> = f[4..7].iter().map(|x| x.parse().unwrap()).collect();
+            let axes: Vec<char> = seq.to_ascii_lowercase().chars().collect();
+            for k in 0..3 {
+                let name = format!("{}_{}_{}", f[2], k + 1, axes[k]);
+                let c = cols.iter().position(|x| *x == name).unwrap_or_else(|| panic!("{name}"));
+                let got = rows[frame][c].to_radians();
+                // angles differing by 2π are the same angle
+                let mut d = (got - want[k]).abs();
+                d = d.min((d - std::f64::consts::TAU).abs());
+                worst = worst.max(d);
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared > 1000, "only {compared} angles compared");
+    assert!(worst < 1e-9, "largest difference from scipy: {worst} rad");
+}
+
+#[test]
+fn a_collinear_triad_is_an_error_naming_the_segment_and_frame() {
+    let dir = tmp("collinear");
+    let trc = dir.join("line.trc");
+    // three markers on one line in frame 2
+    let mut t = String::from(
+        "PathFileType\t4\t(X/Y/Z)\tline.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n100\t100\t3\t3\tmm\t100\t1\t3\nFrame#\tTime\tO\t\t\tA\t\t\tP\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\tX3\tY3\tZ3\n",
+    );
+    t.push_str("1\t0.00\t10\t10\t10\t10\t10\t110\t60\t10\t30\n");
+    t.push_str("2\t0.01\t10\t10\t10\t10\t10\t110\t10\t10\t210\n");
+    t.push_str("3\t0.02\t10\t10\t10\t10\t10\t110\t60\t10\t30\n");
+    std::fs::write(&trc, t).unwrap();
+    let defs = dir.join("defs.toml");
+    std::fs::write(
+        &defs,
+        "[[segment]]\nname = \"shank\"\norigin = [\"O\"]\naxis = [\"A\"]\nplane = [\"P\"]\nprimary = \"z\"\nsecondary = \"x\"\n\n[[angle]]\nname = \"tilt\"\nsegment = \"shank\"\nreference = \"lab\"\n",
+    )
+    .unwrap();
+    let out = dir.join("a.sto");
+    let o = exodyn(&["angles", s(&trc), "--segments", s(&defs), "-o", s(&out), "--fill-gaps", "0"]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let e = text(&o);
+    assert!(e.contains("frame 2") && e.contains("shank") && e.contains("collinear"), "{e}");
+    assert!(!out.exists());
+    // an angle naming an undefined segment
+    std::fs::write(
+        &defs,
+        "[[segment]]\nname = \"shank\"\norigin = [\"O\"]\naxis = [\"A\"]\nplane = [\"P\"]\nprimary = \"z\"\nsecondary = \"x\"\n\n[[angle]]\nname = \"knee\"\nsegment = \"shank\"\nreference = \"thigh\"\n",
+    )
+    .unwrap();
+    let o = exodyn(&["angles", s(&trc), "--segments", s(&defs), "-o", s(&out)]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("`thigh`"), "{}", text(&o));
+}
+
+#[test]
+fn effort_tme_matches_the_pendulums_closed_form_and_reads_degrees_from_the_header() {
+    let dir = tmp("tme");
+    let sto = dir.join("q.sto");
+    let angles = [-30.0f64, 0.0, 45.0, 90.0];
+    let mut t =
+        String::from("q\nversion=1\nnRows=4\nnColumns=2\ninDegrees=yes\nendheader\ntime\thinge\n");
+    for (i, a) in angles.iter().enumerate() {
+        t.push_str(&format!("{}\t{a}\n", i as f64 * 0.1));
+    }
+    std::fs::write(&sto, t).unwrap();
+    let out = dir.join("tme.csv");
+    let o = exodyn(&["effort", "tme", "-m", "sample:pendulum", "-i", s(&sto), "-o", s(&out)]);
+    assert!(o.status.success(), "{}", text(&o));
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let mgl = 1.0 * 9.80665 * 1.0;
+    for (line, a) in csv.lines().skip(1).zip(angles) {
+        let tme: f64 = line.split(',').nth(1).unwrap().parse().unwrap();
+        let want = (mgl * a.to_radians().sin()).powi(2);
+        assert!((tme - want).abs() < 1e-9 * (1.0 + want), "{tme} vs {want}");
+    }
+    assert!(dir.join("tme.csv.json").exists());
+}
+
+#[test]
+fn effort_study_coefficients_reproduce_the_design_and_hold_theta6() {
+    let dir = tmp("study");
+    let out = dir.join("study");
+    let o = exodyn(&[
+        "effort",
+        "study",
+        "-m",
+        "sample:argo",
+        "--factors",
+        "theta2=-5:5,theta3=0:10,theta4=-5:5,theta5=-5:5",
+        "--fixed",
+        "theta6=20",
+        "--instants",
+        "50",
+        "-o",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let coef = std::fs::read_to_string(out.join("coefficients.csv")).unwrap();
+    let design = std::fs::read_to_string(out.join("design.csv")).unwrap();
+    let b: Vec<f64> =
+        coef.lines().skip(1).map(|l| l.split(',').nth(3).unwrap().parse().unwrap()).collect();
+    assert_eq!(b.len(), 5);
+    let mut lines = design.lines();
+    let h: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let idx = |n: &str| h.iter().position(|x| *x == n).unwrap();
+    let rows: Vec<Vec<f64>> =
+        lines.map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect()).collect();
+    assert_eq!(rows.len(), 16);
+    // the natural-unit model at each design point, against the TME written there: the
+    // residuals have zero sum (least squares with an intercept)
+    let mut resid_sum = 0.0;
+    let mut tme_sum = 0.0;
+    for r in &rows {
+        let pred = b[0]
+            + ["theta2", "theta3", "theta4", "theta5"]
+                .iter()
+                .enumerate()
+                .map(|(i, n)| b[i + 1] * r[idx(n)])
+                .sum::<f64>();
+        resid_sum += r[idx("tme")] - pred;
+        tme_sum += r[idx("tme")];
+        // θ6 held at 20°: θp = (θ6 − θ3)/2
+        let theta_p = r[idx("adjusted_for:theta6")];
+        assert!((theta_p - (20.0 - r[idx("theta3")]) / 2.0).abs() < 1e-9, "{theta_p}");
+    }
+    assert!(resid_sum.abs() < 1e-9 * tme_sum, "residual sum {resid_sum}");
+}
+
+#[test]
+fn study_errors_instant_outside_swing_and_bad_couplings_exit_1() {
+    let dir = tmp("errors");
+    let o = exodyn(&[
+        "effort",
+        "study",
+        "-m",
+        "sample:argo",
+        "--factors",
+        "theta2=-5:5",
+        "--instants",
+        "120",
+        "-o",
+        s(&dir.join("x")),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("outside the swing phase"), "{}", text(&o));
+    // a swing window outside the trial
+    let sto = dir.join("trial.sto");
+    std::fs::write(
+        &sto,
+        "q\nversion=1\nnRows=2\nnColumns=2\ninDegrees=yes\nendheader\ntime\ttheta3\n0\t5\n1\t-5\n",
+    )
+    .unwrap();
+    let o = exodyn(&[
+        "effort",
+        "study",
+        "-m",
+        "sample:argo",
+        "--factors",
+        "theta2=-5:5",
+        "--trial",
+        s(&sto),
+        "--swing",
+        "0.5:3",
+        "-o",
+        s(&dir.join("y")),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("outside the trial"), "{}", text(&o));
+    // a coupling naming a coordinate the model lacks
+    let toml = dir.join("bad.toml");
+    std::fs::write(
+        &toml,
+        "name = \"two\"\n[[segment]]\nname = \"a\"\nmass = 1.0\ninertia = [0.1, 0.1, 0.1]\njoint = { name = \"j1\", type = \"revolute\", axis = [0, 0, 1] }\n\n[[coupling]]\nname = \"cable\"\ndependent = \"j2\"\ncoordinates = [\"j2\", \"j1\"]\ncoefficients = [1.0, -1.0]\n",
+    )
+    .unwrap();
+    let o = exodyn(&["model", "show", s(&toml)]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let e = text(&o);
+    assert!(e.contains("cable") && e.contains("`j2`") && e.contains("bad.toml"), "{e}");
+}
+
+#[test]
+fn couplings_are_read_from_toml_and_osim_and_listed() {
+    let dir = tmp("couplings");
+    let toml = dir.join("geared.toml");
+    std::fs::write(
+        &toml,
+        "name = \"geared\"\n[[segment]]\nname = \"a\"\nmass = 1.0\ncom = [0, -0.5, 0]\ninertia = [0.1, 0.1, 0.1]\njoint = { name = \"j1\", type = \"revolute\", axis = [0, 0, 1] }\n[[segment]]\nname = \"b\"\nparent = \"a\"\nmass = 1.0\ncom = [0, -0.5, 0]\ninertia = [0.1, 0.1, 0.1]\njoint = { name = \"j2\", type = \"revolute\", axis = [0, 0, 1], origin = { xyz = [0, -1, 0] } }\n\n[[coupling]]\nname = \"gear\"\ndependent = \"j2\"\ncoordinates = [\"j2\", \"j1\"]\ncoefficients = [1.0, -2.0]\n",
+    )
+    .unwrap();
+    let o = exodyn(&["model", "show", s(&toml)]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("gear: j2 = 2·j1 (linear)"), "{}", text(&o));
+    let Some(osim) = exodyn_testdata::require(
+        "bmclab-opensim-running/Mod&Sim2018/Scale/Rajagopal2015_scaled.osim",
+    ) else {
+        return;
+    };
+    let o = exodyn(&["model", "show", s(&osim)]);
+    assert!(o.status.success(), "{}", text(&o));
+    let t = text(&o);
+    assert!(
+        t.contains("patellofemoral_knee_angle_r_con: knee_angle_r_beta = f(knee_angle_r)"),
+        "{t}"
+    );
+    assert!(t.contains("couplings (2;"), "{t}");
+}
