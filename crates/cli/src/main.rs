@@ -124,6 +124,11 @@ const SUBCOMMANDS: &[Sub] = &[
         "Segment frames from marker triads and their Cardan angles (to each other, the lab, the progression frame)"
     ),
     sub!(
+        "fk-compare",
+        fk_compare,
+        "Forward kinematics of a model's markers against a trial's: RMSE per marker (lab or a segment's frame)"
+    ),
+    sub!(
         "effort",
         effort,
         "Static muscular effort TME = Σ τ² of a (coupled) model, and seed 001's 2^k response-surface study"

@@ -267,3 +267,130 @@ fn couplings_are_read_from_toml_and_osim_and_listed() {
     );
     assert!(t.contains("couplings (2;"), "{t}");
 }
+
+/// Writes a TRC (mm) of the given marker trajectories [m] at `rate` Hz starting at time 0.
+fn write_trc(path: &Path, names: &[String], frames: &[Vec<[f64; 3]>], rate: f64) {
+    let mut t = format!(
+        "PathFileType\t4\t(X/Y/Z)\tfk.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n{rate}\t{rate}\t{}\t{}\tmm\t{rate}\t1\t{}\nFrame#\tTime",
+        frames.len(),
+        names.len(),
+        frames.len()
+    );
+    for n in names {
+        t.push_str(&format!("\t{n}\t\t"));
+    }
+    t.push_str("\n\t");
+    for i in 0..names.len() {
+        t.push_str(&format!("\tX{0}\tY{0}\tZ{0}", i + 1));
+    }
+    t.push('\n');
+    for (f, row) in frames.iter().enumerate() {
+        t.push_str(&format!("{}\t{}", f + 1, f as f64 / rate));
+        for p in row {
+            t.push_str(&format!("\t{}\t{}\t{}", 1e3 * p[0], 1e3 * p[1], 1e3 * p[2]));
+        }
+        t.push('\n');
+    }
+    std::fs::write(path, t).unwrap();
+}
+
+#[test]
+fn fk_compare_recovers_a_known_marker_offset_and_aligns_on_the_pelvis() {
+    let dir = tmp("fk");
+    let swing = format!("{}/../../examples/argo/swing.sto", env!("CARGO_MANIFEST_DIR"));
+    // the model's own marker positions over the swing, from `exodyn dyn fk` on a radian CSV
+    let sto = std::fs::read_to_string(&swing).unwrap();
+    let body = sto.split_once("endheader\n").unwrap().1;
+    let mut lines = body.lines();
+    let cols: Vec<&str> = lines.next().unwrap().split('\t').collect();
+    let mut csv = String::from("time");
+    for c in &cols[1..] {
+        csv.push_str(&format!(",q:{c}"));
+    }
+    csv.push('\n');
+    for l in lines {
+        let v: Vec<f64> = l.split('\t').map(|x| x.parse().unwrap()).collect();
+        csv.push_str(&format!("{}", v[0]));
+        for x in &v[1..] {
+            csv.push_str(&format!(",{}", x.to_radians()));
+        }
+        csv.push('\n');
+    }
+    let states = dir.join("states.csv");
+    std::fs::write(&states, csv).unwrap();
+    let fk = dir.join("fk.csv");
+    let o = exodyn(&["dyn", "fk", "-m", "sample:argo", "-i", s(&states), "-o", s(&fk)]);
+    assert!(o.status.success(), "{}", text(&o));
+    let fk_text = std::fs::read_to_string(&fk).unwrap();
+    let mut fl = fk_text.lines();
+    let h: Vec<&str> = fl.next().unwrap().split(',').collect();
+    let names: Vec<String> = ["C7", "LHeel", "RHeel", "RASIS", "LASIS", "RPSIS", "LPSIS"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let rows: Vec<Vec<f64>> =
+        fl.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    let at = |r: &Vec<f64>, n: &str, a: &str| {
+        r[h.iter().position(|c| *c == format!("frame:{n}:{a}")).unwrap()]
+    };
+    let frames = |shift: &dyn Fn([f64; 3], &str) -> [f64; 3]| -> Vec<Vec<[f64; 3]>> {
+        rows.iter()
+            .map(|r| {
+                names
+                    .iter()
+                    .map(|n| shift([at(r, n, "x"), at(r, n, "y"), at(r, n, "z")], n))
+                    .collect()
+            })
+            .collect()
+    };
+    // 1. C7 measured 12 mm too far forward (lab x), the others exact
+    let trc = dir.join("offset.trc");
+    write_trc(
+        &trc,
+        &names,
+        &frames(&|p, n| if n == "C7" { [p[0] + 0.012, p[1], p[2]] } else { p }),
+        50.0,
+    );
+    let out = dir.join("rmse.csv");
+    let o =
+        exodyn(&["fk-compare", s(&trc), "-m", "sample:argo", "--states", &swing, "-o", s(&out)]);
+    assert!(o.status.success(), "{}", text(&o));
+    let r = std::fs::read_to_string(&out).unwrap();
+    for l in r.lines().skip(1) {
+        let f: Vec<&str> = l.split(',').collect();
+        let (x, total): (f64, f64) = (f[1].parse().unwrap(), f[4].parse().unwrap());
+        let frames_used: usize = f[5].parse().unwrap();
+        assert_eq!(frames_used, 71, "{l}");
+        if f[0] == "C7" {
+            // the model is 12 mm behind the measurement: rmse 0.012 m in x alone
+            assert!((x - 0.012).abs() < 1e-9 && (total - 0.012).abs() < 1e-9, "{l}");
+        } else {
+            assert!(total < 1e-9, "{l}");
+        }
+    }
+    // 2. the whole trial in another lab frame (rotated 30° about z, moved): large lab errors,
+    // none once aligned on the pelvis markers
+    let (c, sn) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+    let moved =
+        frames(&|p, _| [c * p[0] - sn * p[1] + 1.0, sn * p[0] + c * p[1] - 2.0, p[2] + 0.3]);
+    let trc2 = dir.join("moved.trc");
+    write_trc(&trc2, &names, &moved, 50.0);
+    let out2 = dir.join("rmse_pelvis.csv");
+    let o = exodyn(&[
+        "fk-compare",
+        s(&trc2),
+        "-m",
+        "sample:argo",
+        "--states",
+        &swing,
+        "--reference",
+        "pelvis",
+        "-o",
+        s(&out2),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    for l in std::fs::read_to_string(&out2).unwrap().lines().skip(1) {
+        let total: f64 = l.split(',').nth(4).unwrap().parse().unwrap();
+        assert!(total < 1e-9, "{l}");
+    }
+}

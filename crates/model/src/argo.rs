@@ -32,10 +32,12 @@
 //! orthosis's own mass is not included (the paper gives none); add it to the segments' masses if
 //! known.
 //!
-//! Markers (seed 001 Table 1 names) are frames of kind marker: `R_Heel`, `L_Heel`, `R_Toe`,
-//! `L_Toe`, `R_Ankle`, `L_Ankle`, `R_Hip`, `L_Hip`, `T10`, `C7`, `Top_Head`, `R_Shoulder`,
-//! `L_Shoulder`, placed from the same proportions (heel 0.05 m behind and 0.07 m below the
-//! ankle, toe 0.15 m ahead of it).
+//! Markers (seed 001 Table 1 names without spaces, as `exodyn angles --segments seed001`
+//! expects) are frames of kind marker: `RHeel`, `LHeel`, `RToe`, `LToe`, `RAnkle`, `LAnkle`,
+//! `RHip`, `LHip`, `RASIS`, `LASIS`, `RPSIS`, `LPSIS`, `T10`, `C7`, `TopHead`, `RShoulder`,
+//! `LShoulder`, placed by assumed offsets (heel 0.05 m behind and 0.07 m below the ankle, toe
+//! 0.15 m ahead of it; ASIS 0.06 m ahead and 0.12 m to each side of the pelvis midline, PSIS
+//! 0.10 m behind and 0.04 m to each side).
 
 use crate::anthropometry::{BspTable, Sex, Subject};
 use crate::{
@@ -268,29 +270,25 @@ impl Argo {
             s.frame(name, seg, p, FrameKind::Marker);
         };
         let (l, w) = (self.leg_length, self.hip_width);
-        marker(&mut s, "R_Ankle", "stance_leg", Vec3::new(0.0, -0.05, 0.0));
-        marker(&mut s, "R_Heel", "stance_leg", Vec3::new(-0.05, 0.0, -0.07));
-        marker(&mut s, "R_Toe", "stance_leg", Vec3::new(0.15, 0.0, -0.07));
-        marker(&mut s, "R_Hip", "stance_leg", Vec3::new(0.0, -0.05, l));
-        marker(&mut s, "L_Ankle", "swing_leg", Vec3::new(0.0, 0.05, 0.0));
-        marker(&mut s, "L_Heel", "swing_leg", Vec3::new(-0.05, 0.0, -0.07));
-        marker(&mut s, "L_Toe", "swing_leg", Vec3::new(0.15, 0.0, -0.07));
-        marker(&mut s, "L_Hip", "pelvis", Vec3::new(0.0, w + 0.05, 0.0));
+        let mid = w / 2.0;
+        marker(&mut s, "RAnkle", "stance_leg", Vec3::new(0.0, -0.05, 0.0));
+        marker(&mut s, "RHeel", "stance_leg", Vec3::new(-0.05, 0.0, -0.07));
+        marker(&mut s, "RToe", "stance_leg", Vec3::new(0.15, 0.0, -0.07));
+        marker(&mut s, "RHip", "stance_leg", Vec3::new(0.0, -0.05, l));
+        marker(&mut s, "LAnkle", "swing_leg", Vec3::new(0.0, 0.05, 0.0));
+        marker(&mut s, "LHeel", "swing_leg", Vec3::new(-0.05, 0.0, -0.07));
+        marker(&mut s, "LToe", "swing_leg", Vec3::new(0.15, 0.0, -0.07));
+        marker(&mut s, "LHip", "pelvis", Vec3::new(0.0, w + 0.05, 0.0));
+        marker(&mut s, "RASIS", "pelvis", Vec3::new(0.06, mid - 0.12, 0.08));
+        marker(&mut s, "LASIS", "pelvis", Vec3::new(0.06, mid + 0.12, 0.08));
+        marker(&mut s, "RPSIS", "pelvis", Vec3::new(-0.10, mid - 0.04, 0.10));
+        marker(&mut s, "LPSIS", "pelvis", Vec3::new(-0.10, mid + 0.04, 0.10));
         marker(&mut s, "T10", "hat", Vec3::new(-0.10, 0.0, 0.0));
         marker(&mut s, "C7", "hat", Vec3::new(-0.08, 0.0, self.c7_height));
-        marker(&mut s, "Top_Head", "hat", Vec3::new(0.0, 0.0, self.c7_height + 0.23));
-        marker(
-            &mut s,
-            "R_Shoulder",
-            "hat",
-            Vec3::new(0.0, -self.shoulder_half_width, self.c7_height - 0.02),
-        );
-        marker(
-            &mut s,
-            "L_Shoulder",
-            "hat",
-            Vec3::new(0.0, self.shoulder_half_width, self.c7_height - 0.02),
-        );
+        marker(&mut s, "TopHead", "hat", Vec3::new(0.0, 0.0, self.c7_height + 0.23));
+        let sh = self.shoulder_half_width;
+        marker(&mut s, "RShoulder", "hat", Vec3::new(0.0, -sh, self.c7_height - 0.02));
+        marker(&mut s, "LShoulder", "hat", Vec3::new(0.0, sh, self.c7_height - 0.02));
         s
     }
 }

@@ -149,14 +149,20 @@ fn is_rotational(model: &Model, qi: usize) -> bool {
     }
 }
 
-/// States of a model read from a table: one full q per row (SI), missing coordinates 0.
-struct StateRows {
-    time: Vec<f64>,
-    q: Vec<Vec<f64>>,
-    path: PathBuf,
+/// States of a model read from a table: one full q per row (SI), missing coordinates at the
+/// model's neutral value.
+pub struct StateRows {
+    /// Time of each row [s].
+    pub time: Vec<f64>,
+    /// Coordinates of each row (rad, m).
+    pub q: Vec<Vec<f64>>,
+    /// The file.
+    pub path: PathBuf,
 }
 
-fn read_states(path: &Path, model: &Model, degrees_flag: bool) -> anyhow::Result<StateRows> {
+/// Reads a states file: STO/MOT (angles in degrees when its header says `inDegrees=yes`) or
+/// CSV (rad unless `degrees_flag`), columns `q:<coordinate>` or `<coordinate>`.
+pub fn read_states(path: &Path, model: &Model, degrees_flag: bool) -> anyhow::Result<StateRows> {
     let table = exodyn_mocap::read_table(path)?;
     if table.time.is_empty() {
         bail!("{}: the file has no data rows", path.display());

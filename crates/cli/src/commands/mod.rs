@@ -15,6 +15,7 @@ pub mod device;
 pub mod doe;
 pub mod r#dyn;
 pub mod effort;
+pub mod fk_compare;
 pub mod gait;
 pub mod grf;
 pub mod id;
