@@ -13,7 +13,9 @@
 //! - [`exo`]: seed 000's whole study on a gait trial: phase constraint sets, torques, Eq. 8
 //!   bands and Monte Carlo, correction factors, ANFIS training data;
 //! - [`balance`]: peak joint forces and moments per stage of a balance-recovery motion
-//!   (seed 002).
+//!   (seed 002);
+//! - [`effort`]: the static total muscular effort TME = Σ τᵢ² and its 2ᵏ response-surface
+//!   study (seed 001).
 //!
 //! Units are SI; angles in rad; signs as in CONVENTIONS.md (internal joint moments, hip and
 //! knee flexion positive, ankle dorsiflexion positive).
@@ -22,6 +24,7 @@ pub mod actuator;
 pub mod balance;
 pub mod balance_stages;
 pub mod balance_study;
+pub mod effort;
 pub mod error;
 pub mod exo;
 pub mod passive;

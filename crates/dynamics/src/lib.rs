@@ -23,6 +23,7 @@ mod com;
 mod constrained_fd;
 mod constrained_id;
 mod constraint;
+mod coupled;
 mod crba;
 mod dense_lu;
 mod energy;
@@ -47,6 +48,7 @@ pub use constrained_id::{
     Resolution, constrained_inverse_dynamics, constrained_inverse_dynamics_of,
 };
 pub use constraint::{Constraint, ConstraintSet, ConstraintWorkspace};
+pub use coupled::CoupledModel;
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;

@@ -32,8 +32,10 @@
 //! and free velocities are expressed in the child joint frame).
 
 pub mod anthropometry;
+pub mod argo;
 mod compile;
 pub mod constraint_spec;
+mod coupling;
 mod error;
 pub mod format;
 mod function;
@@ -45,6 +47,7 @@ pub mod scale;
 mod spec;
 
 pub use constraint_spec::{Axes, ConstraintSetSpec, ConstraintSpec, FootContact, PointSpec};
+pub use coupling::{CouplingLaw, CouplingSpec};
 pub use error::ModelError;
 pub use format::{LoadError, ModelFile, load};
 pub use function::{AxisFunction, NaturalCubicSpline, PiecewiseLinear, SimmSpline};

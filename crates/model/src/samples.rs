@@ -10,6 +10,7 @@
 //! | `planar7` | 7 | reference chain: 7 links in series, revolute about parallel z axes |
 //! | `spatial21` | 21 | reference chain: 7 links, each joined by revolutes about x, y, z |
 //! | `balance_leg5` | 3+4 = 7 | seed 002's 5-link sagittal leg (phalanges, talus, tibia, femur, hip bone), DH chain |
+//! | `argo` | 7 (6 independent) | seed 001's 4-segment ARGO gait model, reciprocal hip cable ([`crate::argo`]; z up) |
 //!
 //! The biomechanical samples use OpenSim's frame convention (x forward, y up, z to the right,
 //! gravity along −y); joint signs follow CONVENTIONS.md (flexion positive at hip and knee,
@@ -27,6 +28,7 @@ pub const NAMES: &[&str] = &[
     "planar7",
     "spatial21",
     "balance_leg5",
+    "argo",
 ];
 
 /// A sample model by name (see [`NAMES`]); `None` for an unknown name.
@@ -45,8 +47,17 @@ pub fn spec_by_name(name: &str) -> Option<ModelSpec> {
         "planar7" => planar7_spec(),
         "spatial21" => spatial21_spec(),
         "balance_leg5" => balance_leg5_spec(),
+        "argo" => crate::argo::seed001().spec(),
         _ => return None,
     })
+}
+
+/// The coordinate couplings of a sample model by name (empty for samples without any).
+pub fn couplings_by_name(name: &str) -> Vec<crate::CouplingSpec> {
+    match name {
+        "argo" => vec![crate::argo::coupling()],
+        _ => Vec::new(),
+    }
 }
 
 fn compiled(spec: ModelSpec) -> Model {

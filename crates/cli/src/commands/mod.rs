@@ -3,6 +3,7 @@
 #[path = "analyze_command.rs"]
 pub mod analyze;
 pub mod anfis;
+pub mod angles;
 pub mod bench;
 pub mod body_load_args;
 pub mod compare;
@@ -16,6 +17,8 @@ pub mod device_balance;
 pub mod doe;
 pub mod r#dyn;
 pub mod exo;
+pub mod effort;
+pub mod fk_compare;
 pub mod gait;
 pub mod grf;
 pub mod id;
