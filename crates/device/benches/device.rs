@@ -39,6 +39,20 @@ fn bench(c: &mut Criterion) {
     c.bench_function("prosthesis_plan_1001_samples", |b| {
         b.iter(|| plan(black_box(&g), &t, &th, &m, 0.053, 1e-3))
     });
+    // attachment search: a 10^4-geometry grid (10 per coordinate) on a 101-point cycle, then
+    // the compass refinement from the best 8 (docs/performance.md: target < 50 ms)
+    use exodyn_device::attachment_search::{Motion, PointBox, SearchOptions, search};
+    let t: Vec<f64> = (0..=100).map(|i| i as f64 / 100.0 * 1.1).collect();
+    let w = std::f64::consts::TAU / 1.1;
+    let th: Vec<f64> = t.iter().map(|t| 0.6 - 0.5 * (w * t).cos()).collect();
+    let m: Vec<f64> = t.iter().map(|t| 40.0 * (w * t).sin() + 15.0 * (2.0 * w * t).sin()).collect();
+    let motion = Motion::new(&t, &th, &m).expect("valid cycle");
+    let tb = PointBox { x: (-0.04, -0.01), y: (0.02, 0.05) };
+    let sb = PointBox { x: (-0.04, -0.01), y: (-0.07, -0.04) };
+    let options = SearchOptions { stroke_m: 0.035, ..SearchOptions::default() };
+    c.bench_function("attachment_search_1e4_geometries_101_points", |b| {
+        b.iter(|| search(black_box(&motion), &tb, &sb, &options))
+    });
 }
 
 criterion_group!(benches, bench);

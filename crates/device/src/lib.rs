@@ -10,6 +10,8 @@
 //!   torque–speed envelope);
 //! - [`prosthesis`]: a knee linear actuator between thigh and shank attachment points
 //!   (seed 004): length, velocity, moment arm, force and stroke check;
+//! - [`attachment_search`]: the knee actuator's thigh and shank attachment points searched
+//!   within two boxes for the lowest peak force (or rated power) within the stroke (seed 004);
 //! - [`balance`]: peak joint forces and moments per stage of a balance-recovery motion
 //!   (seed 002).
 //!
@@ -17,6 +19,7 @@
 //! knee flexion positive, ankle dorsiflexion positive).
 
 pub mod actuator;
+pub mod attachment_search;
 pub mod balance;
 pub mod error;
 pub mod passive;

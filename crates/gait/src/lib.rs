@@ -11,6 +11,8 @@
 //!   the trial's plate contacts, so the plates' timing carries to the strides off the plates.
 //! - [`cycles`]: gait cycles (foot strike to the next foot strike of the same foot) with the
 //!   opposite foot's events.
+//! - [`phases`]: Perry's eight gait phases of a cycle from both feet's events (seed 004 §2.6).
+//! - [`cycle_window`]: the samples of a cycle in a series and the 101-point mean cycle.
 //! - [`spatiotemporal`]: stride and step length, stride time, cadence, speed, stance, swing,
 //!   single and double support, base width (seed 001 Table 2, seed 004 Table 1).
 //!
@@ -18,6 +20,7 @@
 //! `docs/theory/gait-kinematics-kinetics.md`, section "Gait events".
 
 pub mod calibrated_events;
+pub mod cycle_window;
 pub mod cycles;
 pub mod error;
 pub mod foot_velocity;
@@ -25,6 +28,7 @@ pub mod ghoussayni;
 pub mod hreljac_marshall;
 pub mod kinematic_events;
 pub mod kinematic_method;
+pub mod phases;
 pub mod plate_events;
 pub mod spatiotemporal;
 pub mod trial_analysis;

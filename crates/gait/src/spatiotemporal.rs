@@ -5,8 +5,10 @@
 //! direction of progression and `l` the horizontal unit vector across it:
 //! stance % = (FO − FS)/T; swing % = 100 − stance; double support % = [(FO′ − FS) + (FO − FS′)]/T;
 //! single support % = (FS′ − FO′)/T; cadence = 120/T steps/min; stride length = (heel(FS_next) −
-//! heel(FS))·d; step length = (heel(FS) − heel′(FS))·d; speed = stride length/T; base width =
-//! |(heel′(FS′) − heel(FS))·l|.
+//! heel(FS))·d; step length of this foot = (heel(FS_next) − heel′(FS′))·d and of the opposite
+//! foot = (heel′(FS′) − heel(FS))·d, each heel taken at its own foot's strike (Eq. G7), so the
+//! two steps of a cycle add up to its stride; speed = stride length/T; base width =
+//! |(heel′(FS′) − heel(FS))·l|; stance = FO − FS and swing = FS_next − FO in seconds.
 
 use crate::cycles::Cycle;
 use crate::{GaitError, Side};
@@ -24,14 +26,23 @@ pub struct CycleParameters {
     pub cadence_steps_per_min: f64,
     /// Stride length [m].
     pub stride_length_m: Option<f64>,
-    /// Step length ending with this cycle's foot strike [m].
+    /// Step length of this foot: from the opposite heel at its strike inside the cycle to this
+    /// heel at the cycle's closing strike [m].
     pub step_length_m: Option<f64>,
+    /// Step length of the opposite foot inside the cycle: from this heel at the cycle's opening
+    /// strike to the opposite heel at its strike [m]. `step_length_m +
+    /// opposite_step_length_m` is the stride length.
+    pub opposite_step_length_m: Option<f64>,
     /// Walking speed [m/s].
     pub speed_m_per_s: Option<f64>,
     /// Stance [% cycle].
     pub stance_pct: Option<f64>,
     /// Swing [% cycle].
     pub swing_pct: Option<f64>,
+    /// Stance duration, foot strike to foot off [s].
+    pub stance_s: Option<f64>,
+    /// Swing duration, foot off to the next foot strike [s].
+    pub swing_s: Option<f64>,
     /// Double support, initial + terminal [% cycle].
     pub double_support_pct: Option<f64>,
     /// Single support [% cycle].
@@ -116,7 +127,10 @@ pub fn cycle_parameters(
     let h0 = heel.at(cycle.start);
     let h1 = heel.at(cycle.end);
     let stride_length = h0.zip(h1).map(|(a, b)| dot(sub(b, a), direction));
-    let step_length = h0.zip(opposite_heel.at(cycle.start)).map(|(a, o)| dot(sub(a, o), direction));
+    // each heel where its own foot struck: the steps add up to the stride
+    let opposite_strike = cycle.opposite_foot_strike.and_then(|t| opposite_heel.at(t));
+    let step_length = h1.zip(opposite_strike).map(|(b, o)| dot(sub(b, o), direction));
+    let opposite_step = opposite_strike.zip(h0).map(|(o, a)| dot(sub(o, a), direction));
     let base_width = cycle
         .opposite_foot_strike
         .and_then(|t| opposite_heel.at(t))
@@ -129,9 +143,12 @@ pub fn cycle_parameters(
         cadence_steps_per_min: 120.0 / stride,
         stride_length_m: stride_length,
         step_length_m: step_length,
+        opposite_step_length_m: opposite_step,
         speed_m_per_s: stride_length.map(|l| l / stride),
         stance_pct: stance,
         swing_pct: stance.map(|s| 100.0 - s),
+        stance_s: cycle.foot_off.map(|fo| fo - cycle.start),
+        swing_s: cycle.foot_off.map(|fo| cycle.end - fo),
         double_support_pct: double,
         single_support_pct: single,
         base_width_m: base_width,

@@ -177,6 +177,13 @@ pub struct GaitReport {
     pub cycles: Vec<Cycle>,
     /// Spatio-temporal parameters per cycle.
     pub parameters: Vec<CycleParameters>,
+    /// Perry's gait phases of each cycle whose four inner events are known
+    /// ([`crate::phases::perry_phases`]).
+    pub phases: Vec<crate::phases::CyclePhases>,
+    /// Time of the trial's first frame in this report's time base [s]: 0 as [`analyze_trial`]
+    /// returns it (times from the first frame), the trial's own time of that frame after
+    /// [`GaitReport::in_trial_time`].
+    pub first_frame_time_s: f64,
     /// Mean ± SD per side and both sides.
     pub summary: Vec<SummaryRow>,
     /// Things the user should know (gaps left, plates unassigned, too few cycles).
@@ -582,6 +589,7 @@ pub fn analyze_trial(
             .push("no complete gait cycle (two foot strikes of the same foot) in the trial".into());
     }
     let summary = summarize(&params);
+    let phases = all_cycles.iter().filter_map(crate::phases::perry_phases).collect();
     let [left, right] = [events[0].clone(), events[1].clone()];
     let [left_kinematic, right_kinematic] = [kin[0].clone(), kin[1].clone()];
     Ok(GaitReport {
@@ -598,9 +606,53 @@ pub fn analyze_trial(
         plate_contacts: plate_reports,
         cycles: all_cycles,
         parameters: params,
+        phases,
+        first_frame_time_s: 0.0,
         summary,
         warnings,
     })
+}
+
+impl GaitReport {
+    /// The report with every time moved to the trial's own time base, in which the first frame
+    /// is at `first_frame_time_s` [s] (a C3D's `(first_frame − 1) / rate`, as the STO files of
+    /// `exodyn analyze` use): events, plate contacts, cycles, parameters' start times, phases.
+    /// Durations and percentages are unchanged.
+    pub fn in_trial_time(&self, first_frame_time_s: f64) -> GaitReport {
+        let dt = first_frame_time_s - self.first_frame_time_s;
+        let shift = |e: &FootEvents| FootEvents {
+            foot_strikes: e.foot_strikes.iter().map(|t| t + dt).collect(),
+            foot_offs: e.foot_offs.iter().map(|t| t + dt).collect(),
+        };
+        let mut r = self.clone();
+        r.left = shift(&self.left);
+        r.right = shift(&self.right);
+        r.left_kinematic = shift(&self.left_kinematic);
+        r.right_kinematic = shift(&self.right_kinematic);
+        for c in &mut r.plate_contacts {
+            c.strike_s = c.strike_s.map(|t| t + dt);
+            c.off_s = c.off_s.map(|t| t + dt);
+        }
+        for c in &mut r.cycles {
+            c.start += dt;
+            c.end += dt;
+            for t in [&mut c.foot_off, &mut c.opposite_foot_off, &mut c.opposite_foot_strike] {
+                *t = t.map(|t| t + dt);
+            }
+        }
+        for p in &mut r.parameters {
+            p.start_s += dt;
+        }
+        for c in &mut r.phases {
+            c.start_s += dt;
+            for p in &mut c.phases {
+                p.start_s += dt;
+                p.end_s += dt;
+            }
+        }
+        r.first_frame_time_s = first_frame_time_s;
+        r
+    }
 }
 
 /// Horizontal distance from `p` to the segment `a`–`b`.
@@ -636,6 +688,13 @@ fn belt_correction(
         };
         let (Some(x0), Some(x1)) = (at(t0), at(t1)) else { continue };
         let v_belt = -(x1 - x0) / (t1 - t0);
+        // each step gains the belt travel over its own duration, so they still add up
+        if let (Some(l), Some(ofs)) = (p.step_length_m.as_mut(), c.opposite_foot_strike) {
+            *l += v_belt * (c.end - ofs);
+        }
+        if let (Some(l), Some(ofs)) = (p.opposite_step_length_m.as_mut(), c.opposite_foot_strike) {
+            *l += v_belt * (ofs - c.start);
+        }
         if let Some(l) = p.stride_length_m.as_mut() {
             *l += v_belt * p.stride_time_s;
             p.speed_m_per_s = Some(*l / p.stride_time_s);
@@ -669,14 +728,19 @@ fn replace_or_insert(times: &mut Vec<f64>, t: f64, window: f64) {
 
 fn summarize(params: &[CycleParameters]) -> Vec<SummaryRow> {
     type Getter = fn(&CycleParameters) -> Option<f64>;
-    let quantities: [(&str, &str, Getter); 10] = [
+    let quantities: [(&str, &str, Getter); 13] = [
         ("stride_time", "s", |p| Some(p.stride_time_s)),
         ("cadence", "steps/min", |p| Some(p.cadence_steps_per_min)),
         ("stride_length", "m", |p| p.stride_length_m),
         ("step_length", "m", |p| p.step_length_m),
+        ("step_length_pct_stride", "% stride", |p| {
+            p.step_length_m.zip(p.stride_length_m).map(|(s, l)| 100.0 * s / l)
+        }),
         ("speed", "m/s", |p| p.speed_m_per_s),
         ("stance", "% cycle", |p| p.stance_pct),
         ("swing", "% cycle", |p| p.swing_pct),
+        ("stance_time", "s", |p| p.stance_s),
+        ("swing_time", "s", |p| p.swing_s),
         ("double_support", "% cycle", |p| p.double_support_pct),
         ("single_support", "% cycle", |p| p.single_support_pct),
         ("base_width", "m", |p| p.base_width_m),

@@ -79,10 +79,8 @@ fn opensim_walk_plate_and_kinematic_events() {
         }
     }
     assert!(compared >= 1);
-    // Treadmill: with the belt travel added, a stride is about the sum of the two steps within
-    // it; the sum is shorter by the forward travel of the trailing heel during heel rise (the
-    // step is measured at the leading foot's strike, when the trailing heel is already up),
-    // a few centimetres.
+    // Treadmill: with the belt travel added to each step over its own duration, the two steps
+    // of a cycle (each heel where its foot struck) add up to the stride.
     let both =
         |q: &str| report.summary.iter().find(|r| r.side == "Both" && r.quantity == q).unwrap().mean;
     eprintln!(
@@ -91,6 +89,14 @@ fn opensim_walk_plate_and_kinematic_events() {
         both("step_length"),
         both("speed")
     );
-    let gap = both("stride_length") - 2.0 * both("step_length");
-    assert!((0.0..0.1).contains(&gap), "stride − 2 steps = {gap:.3} m");
+    let mut sums = 0;
+    for p in &report.parameters {
+        if let (Some(l), Some(a), Some(b)) =
+            (p.stride_length_m, p.step_length_m, p.opposite_step_length_m)
+        {
+            assert!((a + b - l).abs() <= 0.01 * l, "steps {a:.4} + {b:.4} m, stride {l:.4} m");
+            sums += 1;
+        }
+    }
+    assert!(sums >= 1);
 }

@@ -465,7 +465,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .convention("joint angles: hip flexion, knee flexion, ankle dorsiflexion positive (sagittal plane of progression); ankle relative to the heel-toe line")
             .convention("moments: internal joint moments, flexion / dorsiflexion positive")
     };
-    let doc = serde_json::json!({ "provenance": prov, "gait": report });
+    // gait.json in the trial's own time, as the STO files (report stays frame-relative here)
+    let t0 = exodyn_mocap::io::frame_time(&trial, 0);
+    let doc = serde_json::json!({ "provenance": prov, "gait": report.in_trial_time(t0) });
     // every output of the run is written at its end, together (`OutputSet`)
     let mut out = OutputSet::new(args.force);
     out.add(args.output.join("gait.json"), serde_json::to_string_pretty(&doc)?)?;

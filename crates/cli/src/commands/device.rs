@@ -1,13 +1,21 @@
 //! `exodyn device <passive|uncertainty|actuator|prosthesis|balance>`: assistive-device
 //! requirements from joint angles and moments (seeds 000, 002, 004; docs/theory/device.md).
 //!
-//! Inputs are tables (CSV with `time` first, or OpenSim STO/MOT; columns matched by name) or,
-//! for `uncertainty`, an `exodyn dyn` states CSV. Outputs are CSV with a provenance sidecar
-//! `<output>.json`; a summary goes to stdout.
+//! Inputs are tables (CSV with `time` first, or OpenSim STO/MOT; columns matched by name), an
+//! `exodyn analyze` output folder (`--analysis DIR` with `--side`; `commands::analysis_input`)
+//! or, for `uncertainty`, an `exodyn dyn` states CSV or a coordinates STO/MOT. Angles carry
+//! their unit: an STO/MOT file's `inDegrees=yes|no` header decides, a CSV is in rad unless
+//! `--degrees`; everything is converted to SI before the analysis. A window (`--start/--end` in
+//! the input's own time, `--cycle N` or `--mean-cycle` of an analysis) selects the samples;
+//! kinetics unknown inside it are an error naming the cycles that have them. Outputs are CSV
+//! with a provenance sidecar `<output>.json`; a summary goes to stdout.
 
+use super::analysis_input::{AnalysisCycle, AnalysisFolder, read_analysis};
 use super::r#dyn::{States, load_model};
+use crate::exit::UsageError;
 use anyhow::{Context, bail};
 use exodyn_device::actuator::requirements;
+use exodyn_device::attachment_search::{Objective, PointBox, SearchOptions, search};
 use exodyn_device::balance::stage_peaks;
 use exodyn_device::passive::{
     SagittalAngles, SagittalJoint, anderson_pandy, riener_edrich_1999, seed000_table1,
@@ -56,12 +64,42 @@ pub enum PassiveForm {
     Table1,
 }
 
+/// Where a device command's series come from (`--input` or `--analysis`) and which samples.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct WindowArgs {
+    /// An `exodyn analyze` output folder instead of --input: angles from its kinematics.sto,
+    /// moments from moments.sto, cycles from gait.json; a joint NAME is read from the columns
+    /// `NAME_<side>` and `NAME_<side>_moment`.
+    #[arg(long, conflicts_with = "input")]
+    pub analysis: Option<PathBuf>,
+    /// Side of the joint in --analysis: l or r.
+    #[arg(long, value_parser = ["l", "r", "left", "right"])]
+    pub side: Option<String>,
+    /// Only the N-th gait cycle of --side (1-based, gait.json order); needs --analysis.
+    #[arg(long, conflicts_with_all = ["mean_cycle", "start", "end"])]
+    pub cycle: Option<usize>,
+    /// The mean cycle of --side (needs --analysis): every cycle whose needed values are all
+    /// known, normalised to 101 points (0..100 %), mean and SD across them; time = percent x
+    /// the mean cycle duration [s].
+    #[arg(long, conflicts_with_all = ["start", "end"])]
+    pub mean_cycle: bool,
+    /// Window start [s], in the input's own time (for analyze outputs: the trial's time).
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: Option<f64>,
+    /// Window end [s], in the input's own time.
+    #[arg(long, allow_hyphen_values = true)]
+    pub end: Option<f64>,
+}
+
 /// Arguments of `exodyn device passive`.
 #[derive(clap::Args, Debug)]
 pub struct PassiveArgs {
     /// Input table (CSV with `time` first, STO or MOT) holding the three joint angles.
-    #[arg(short, long)]
-    pub input: PathBuf,
+    #[arg(short, long, required_unless_present = "analysis")]
+    pub input: Option<PathBuf>,
+    /// Analysis folder and window.
+    #[command(flatten)]
+    pub window: WindowArgs,
     /// Output CSV: time, hip_passive_moment, knee_passive_moment, ankle_passive_moment [N m].
     #[arg(short, long)]
     pub output: PathBuf,
@@ -81,7 +119,8 @@ pub struct PassiveArgs {
     /// Multiplies the knee column (−1 for OpenSim's knee_angle, which is negative in flexion).
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub knee_sign: f64,
-    /// Angles are in degrees (default: rad; an STO with inDegrees=yes is converted anyway).
+    /// CSV angles are in degrees (default: rad). An STO/MOT file's inDegrees header decides
+    /// for it.
     #[arg(long)]
     pub degrees: bool,
     /// Overwrite existing output files.
@@ -95,9 +134,15 @@ pub struct UncertaintyArgs {
     /// The model: a model file or `sample:<name>` (e.g. sample:seven_segment_swing).
     #[arg(short, long)]
     pub model: String,
-    /// States CSV as for `exodyn dyn rnea`: time, q:<coordinate>, v:<dof>, a:<dof> (SI units).
+    /// States CSV as for `exodyn dyn rnea`: time, q:<coordinate>, v:<dof>, a:<dof> (SI units,
+    /// or degrees with --degrees); or a coordinates STO/MOT (columns named by the model's
+    /// coordinates, angles in degrees when its header says inDegrees=yes; velocities and
+    /// accelerations by finite differences).
     #[arg(short, long)]
     pub input: PathBuf,
+    /// A states CSV's rotational q, v, a are in deg, deg/s, deg/s^2 (default: rad).
+    #[arg(long)]
+    pub degrees: bool,
     /// Output CSV: time, tau:<dof> (nominal), then lower<P>:<dof> and upper<P>:<dof> per fraction.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -116,14 +161,23 @@ pub struct UncertaintyArgs {
 #[derive(clap::Args, Debug)]
 pub struct ActuatorArgs {
     /// Input table with the moment columns (CSV/STO, e.g. an `exodyn dyn rnea` output).
-    #[arg(short, long)]
-    pub input: PathBuf,
+    #[arg(short, long, required_unless_present = "analysis")]
+    pub input: Option<PathBuf>,
     /// Table with the angle columns, if not in --input (same rows and times).
     #[arg(long)]
     pub angles: Option<PathBuf>,
-    /// A joint as NAME=ANGLE_COLUMN,MOMENT_COLUMN (angle in rad, moment in N m); repeat per joint.
+    /// Analysis folder and window.
+    #[command(flatten)]
+    pub window: WindowArgs,
+    /// A joint as NAME=ANGLE_COLUMN,MOMENT_COLUMN (angle in rad, or deg as the file's header or
+    /// --degrees says; moment in N m); with --analysis also just NAME (columns NAME_<side> and
+    /// NAME_<side>_moment). Repeat per joint.
     #[arg(long = "joint", required = true)]
     pub joints: Vec<String>,
+    /// CSV angles are in degrees (default: rad). An STO/MOT file's inDegrees header decides
+    /// for it.
+    #[arg(long)]
+    pub degrees: bool,
     /// Correction (safety) factor applied to the torque, e.g. a factor from `device uncertainty`.
     #[arg(long, default_value_t = 1.0)]
     pub factor: f64,
@@ -142,24 +196,51 @@ pub struct ActuatorArgs {
 #[derive(clap::Args, Debug)]
 pub struct ProsthesisArgs {
     /// Input table with the knee moment (and angle) columns (CSV/STO).
-    #[arg(short, long)]
-    pub input: PathBuf,
+    #[arg(short, long, required_unless_present = "analysis")]
+    pub input: Option<PathBuf>,
     /// Table with the angle column, if not in --input (same rows and times).
     #[arg(long)]
     pub angles: Option<PathBuf>,
-    /// Column of the knee flexion angle [rad], flexion positive.
+    /// Analysis folder and window.
+    #[command(flatten)]
+    pub window: WindowArgs,
+    /// Column of the knee flexion angle, flexion positive (rad, or deg as the file's header or
+    /// --degrees says). Default with --analysis: `<joint>_<side>`.
+    #[arg(long, required_unless_present = "analysis")]
+    pub angle: Option<String>,
+    /// Column of the internal knee moment [N m], flexion positive. Default with --analysis:
+    /// `<joint>_<side>_moment`.
+    #[arg(long, required_unless_present = "analysis")]
+    pub moment: Option<String>,
+    /// The knee joint's name in --analysis (flexion positive, as analyze's sagittal and 3-D
+    /// models write it).
+    #[arg(long, default_value = "knee_flexion")]
+    pub joint: String,
+    /// CSV angles are in degrees (default: rad). An STO/MOT file's inDegrees header decides
+    /// for it.
     #[arg(long)]
-    pub angle: String,
-    /// Column of the internal knee moment [N m], flexion positive.
-    #[arg(long)]
-    pub moment: String,
+    pub degrees: bool,
     /// Attachment point D on the thigh, x,y [m] from the knee centre (x anterior, y proximal).
-    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-    pub thigh_point: [f64; 2],
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true, required_unless_present = "search")]
+    pub thigh_point: Option<[f64; 2]>,
     /// Attachment point E on the shank, x,y [m] from the knee centre (x anterior, y proximal,
     /// so negative below the knee).
-    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-    pub shank_point: [f64; 2],
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true, required_unless_present = "search")]
+    pub shank_point: Option<[f64; 2]>,
+    /// Search the attachment points instead: `thigh=X0:X1,Y0:Y1 shank=X0:X1,Y0:Y1` [m], boxes
+    /// in the segments' axes as --thigh-point and --shank-point (docs/theory/device.md).
+    #[arg(long, num_args = 2, value_names = ["thigh=X0:X1,Y0:Y1", "shank=X0:X1,Y0:Y1"], allow_hyphen_values = true, conflicts_with_all = ["thigh_point", "shank_point"])]
+    pub search: Vec<String>,
+    /// What the search minimises: the peak force, or the rated power (peak force x peak
+    /// velocity, what a drive must deliver).
+    #[arg(long, value_enum, default_value = "peak-force")]
+    pub objective: SearchObjective,
+    /// Grid points per coordinate of the search (grid^4 geometries before the local refinement).
+    #[arg(long, default_value_t = 10)]
+    pub grid: usize,
+    /// The search's ranked candidates CSV (default: <output stem>_candidates.csv).
+    #[arg(long)]
+    pub candidates: Option<PathBuf>,
     /// Available stroke [m] (seed 004: 5.3 cm).
     #[arg(long, default_value_t = exodyn_device::prosthesis::SEED004_STROKE_M)]
     pub stroke: f64,
@@ -174,6 +255,15 @@ pub struct ProsthesisArgs {
     pub force: bool,
 }
 
+/// Objective of the attachment search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SearchObjective {
+    /// Peak |force| [N].
+    PeakForce,
+    /// Peak |force| x peak |velocity| [W].
+    PeakPower,
+}
+
 /// Arguments of `exodyn device balance`.
 #[derive(clap::Args, Debug)]
 pub struct BalanceArgs {
@@ -186,6 +276,11 @@ pub struct BalanceArgs {
     /// Columns to analyse (default: every column but time).
     #[arg(long, value_delimiter = ',')]
     pub columns: Vec<String>,
+    /// CSV columns are angles in degrees, converted to rad (default: as they are). An STO/MOT
+    /// file with inDegrees=yes is converted anyway (every column but OpenSim translations
+    /// `*_tx`, `*_ty`, `*_tz`).
+    #[arg(long)]
+    pub degrees: bool,
     /// Output CSV: stage, column, start, end, max, t_max, min, t_min, peak, t_peak.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -221,11 +316,14 @@ fn parse_point(s: &str) -> Result<[f64; 2], String> {
 }
 
 /// A table read for a device analysis, with the file's data lines for error messages.
+#[derive(Clone)]
 struct Input {
     path: PathBuf,
     table: Table,
     /// 1-based file line of each data row (CSV); empty for STO/MOT.
     lines: Vec<usize>,
+    /// A CSV (no unit header) rather than an STO/MOT.
+    is_csv: bool,
 }
 
 impl Input {
@@ -245,7 +343,54 @@ impl Input {
         } else {
             Vec::new()
         };
-        Ok(Input { path: path.to_path_buf(), table, lines })
+        Ok(Input { path: path.to_path_buf(), table, lines, is_csv })
+    }
+
+    /// From an analysis folder's table.
+    fn from_table(path: &Path, table: Table) -> Input {
+        Input { path: path.to_path_buf(), table, lines: Vec::new(), is_csv: false }
+    }
+
+    /// Factor taking this file's angles to rad: an STO/MOT header's `inDegrees` decides (a
+    /// `--degrees` that contradicts `inDegrees=no` is a usage error); a CSV is in rad unless
+    /// `degrees`.
+    fn angle_scale(&self, degrees: bool) -> anyhow::Result<f64> {
+        let deg = std::f64::consts::PI / 180.0;
+        if self.is_csv {
+            return Ok(if degrees { deg } else { 1.0 });
+        }
+        if degrees && !self.table.in_degrees {
+            return Err(UsageError(format!(
+                "--degrees: {} says inDegrees=no in its header; the header gives an STO/MOT file's unit (hint: drop --degrees)",
+                self.path.display()
+            ))
+            .into());
+        }
+        Ok(if self.table.in_degrees { deg } else { 1.0 })
+    }
+
+    /// A column as stored (NaN where unknown); an error names the file and the columns present.
+    fn raw(&self, name: &str) -> anyhow::Result<Vec<f64>> {
+        let Some(c) = self.table.column_index(name) else {
+            bail!(
+                "{}: line 1: missing column `{name}` (hint: columns are matched by name; present: {})",
+                self.path.display(),
+                self.table.columns.join(", ")
+            );
+        };
+        Ok(self.table.column(c).unwrap_or_default())
+    }
+
+    /// Where data row `r` is, for messages: the CSV line, or the row and its time.
+    fn at(&self, r: usize) -> String {
+        match self.lines.get(r) {
+            Some(l) => format!("line {l}"),
+            None => format!(
+                "data row {} (time {} s)",
+                r + 1,
+                self.table.time.get(r).copied().unwrap_or(f64::NAN)
+            ),
+        }
     }
 
     /// A column as a finite series; an error names file, line (or row and time) and column.
@@ -318,6 +463,18 @@ fn write_with_sidecar(
     Ok(())
 }
 
+/// The files a run read: --input (and --angles), or the analysis folder's files.
+fn input_paths(
+    input: &Option<PathBuf>,
+    angles: &Option<PathBuf>,
+    analysis: Option<&Analysis>,
+) -> Vec<PathBuf> {
+    match analysis {
+        Some(a) => a.paths(),
+        None => input.iter().chain(angles.iter()).cloned().collect(),
+    }
+}
+
 fn provenance(inputs: &[&Path]) -> anyhow::Result<Provenance> {
     let mut p = Provenance::for_this_run();
     for i in inputs {
@@ -326,16 +483,264 @@ fn provenance(inputs: &[&Path]) -> anyhow::Result<Provenance> {
     Ok(p)
 }
 
-fn passive(args: PassiveArgs) -> anyhow::Result<()> {
-    let input = Input::read(&args.input)?;
-    let time = input.time()?;
-    let scale =
-        if args.degrees || input.table.in_degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
-    let col = |n: &str, s: f64| -> anyhow::Result<Vec<f64>> {
-        Ok(input.column(n)?.into_iter().map(|x| x * scale * s).collect())
+/// A column a command needs: the input it is read from, its name, the factor to SI, and
+/// whether it is kinetics (unknown outside plate contact in an analysis).
+struct Want<'a> {
+    input: &'a Input,
+    name: String,
+    scale: f64,
+    kinetics: bool,
+}
+
+/// The samples a command works on, in SI.
+struct Selection {
+    time: Vec<f64>,
+    /// Per wanted column.
+    values: Vec<Vec<f64>>,
+    /// Mean cycle only: percent of the cycle and the SD of each column.
+    mean: Option<(Vec<f64>, Vec<Vec<f64>>)>,
+    /// The window, said for stdout and provenance.
+    describe: String,
+}
+
+/// An analysis folder with the side chosen.
+struct Analysis {
+    folder: AnalysisFolder,
+    left: bool,
+}
+
+impl Analysis {
+    fn open(w: &WindowArgs) -> anyhow::Result<Option<Analysis>> {
+        let Some(dir) = &w.analysis else {
+            if w.side.is_some() || w.cycle.is_some() || w.mean_cycle {
+                return Err(UsageError(
+                    "--side, --cycle and --mean-cycle need --analysis DIR (an `exodyn analyze` output folder)".into(),
+                )
+                .into());
+            }
+            return Ok(None);
+        };
+        let Some(side) = &w.side else {
+            return Err(UsageError("--analysis needs --side l or r".into()).into());
+        };
+        Ok(Some(Analysis { folder: read_analysis(dir)?, left: side.starts_with('l') }))
+    }
+
+    fn suffix(&self) -> &'static str {
+        if self.left { "l" } else { "r" }
+    }
+
+    fn side_name(&self) -> &'static str {
+        if self.left { "left" } else { "right" }
+    }
+
+    /// kinematics.sto, or an error saying the folder has none.
+    fn kinematics(&self) -> anyhow::Result<Input> {
+        let (p, t) = self.folder.kinematics.as_ref().with_context(|| {
+            format!(
+                "{}: no kinematics.sto (hint: analyze wrote no joint angles for this trial; see its summary.json messages)",
+                self.folder.dir.display()
+            )
+        })?;
+        Ok(Input::from_table(p, t.clone()))
+    }
+
+    /// moments.sto, or an error saying the trial had no kinetics.
+    fn moments(&self) -> anyhow::Result<Input> {
+        let (p, t) = self.folder.moments.as_ref().with_context(|| {
+            format!(
+                "{}: no moments.sto: the trial had no kinetics (no force plate assigned to a foot)",
+                self.folder.dir.display()
+            )
+        })?;
+        Ok(Input::from_table(p, t.clone()))
+    }
+
+    fn cycles(&self) -> Vec<AnalysisCycle> {
+        self.folder.side_cycles(self.left)
+    }
+
+    fn paths(&self) -> Vec<PathBuf> {
+        let mut v = vec![self.folder.gait.clone()];
+        v.extend(self.folder.kinematics.iter().map(|k| k.0.clone()));
+        v.extend(self.folder.moments.iter().map(|k| k.0.clone()));
+        v
+    }
+}
+
+fn cycle_list(cycles: &[(usize, AnalysisCycle)]) -> String {
+    if cycles.is_empty() {
+        return "none".into();
+    }
+    cycles
+        .iter()
+        .map(|(k, c)| format!("{k} ({:.3}..{:.3} s)", c.start, c.end))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Selects the window of `wants` (all read at the same times).
+fn select(
+    wants: &[Want],
+    w: &WindowArgs,
+    analysis: Option<&Analysis>,
+) -> anyhow::Result<Selection> {
+    let first = wants.first().context("no column requested")?;
+    let time = first.input.time()?;
+    for x in wants.iter().skip(1) {
+        first.input.same_times(x.input)?;
+    }
+    let mut cols = Vec::with_capacity(wants.len());
+    for x in wants {
+        cols.push(x.input.raw(&x.name)?.into_iter().map(|v| v * x.scale).collect::<Vec<f64>>());
+    }
+    let refs: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
+    // numbered cycles of the side, and those with every wanted value known
+    let numbered: Vec<(usize, AnalysisCycle)> =
+        analysis.map(|a| a.cycles().into_iter().enumerate().map(|(k, c)| (k + 1, c)).collect()).unwrap_or_default();
+    let complete: Vec<(usize, AnalysisCycle)> = numbered
+        .iter()
+        .copied()
+        .filter(|(_, c)| exodyn_gait::cycle_window::cycle_complete(&time, &refs, c.start, c.end))
+        .collect();
+    let needs_kinetics = wants.iter().any(|x| x.kinetics);
+    let side = analysis.map_or("", |a| a.side_name());
+    // rows a..=b, checked for unknown values
+    let check = |a: usize, b: usize, describe: &str| -> anyhow::Result<()> {
+        for (x, c) in wants.iter().zip(&cols) {
+            if let Some(r) = (a..=b).find(|&r| !c[r].is_finite()) {
+                let hint = if analysis.is_some() && x.kinetics {
+                    format!(
+                        "kinetics are unknown outside plate contact; cycles of the {side} side with full kinetics: {} (hint: --cycle N of those, or --mean-cycle)",
+                        cycle_list(&complete)
+                    )
+                } else if analysis.is_some() {
+                    format!(
+                        "cycles of the {side} side with every value known: {}",
+                        cycle_list(&complete)
+                    )
+                } else {
+                    "hint: fill gaps first (e.g. `exodyn convert --fill-gaps`) or choose a window with --start/--end".into()
+                };
+                bail!(
+                    "{}: {}: column `{}`: value is missing or not finite in the window ({describe}); {hint}",
+                    x.input.path.display(),
+                    x.input.at(r),
+                    x.name
+                );
+            }
+        }
+        Ok(())
     };
-    let (hip, knee, ankle) =
-        (col(&args.hip, 1.0)?, col(&args.knee, args.knee_sign)?, col(&args.ankle, 1.0)?);
+    let slice = |a: usize, b: usize, describe: String| -> anyhow::Result<Selection> {
+        check(a, b, &describe)?;
+        Ok(Selection {
+            time: time[a..=b].to_vec(),
+            values: cols.iter().map(|c| c[a..=b].to_vec()).collect(),
+            mean: None,
+            describe,
+        })
+    };
+    if let Some(n) = w.cycle {
+        let Some((_, c)) = numbered.iter().find(|(k, _)| *k == n) else {
+            return Err(UsageError(format!(
+                "--cycle {n}: the {side} side has {} cycle(s) in {}",
+                numbered.len(),
+                analysis.map_or_else(String::new, |a| a.folder.gait.display().to_string())
+            ))
+            .into());
+        };
+        let r = exodyn_gait::cycle_window::cycle_samples(&time, c.start, c.end).with_context(
+            || format!("cycle {n} ({:.3}..{:.3} s) is not inside {}", c.start, c.end, first.input.path.display()),
+        )?;
+        return slice(*r.start(), *r.end(), format!("{side} cycle {n}, {:.3}..{:.3} s", c.start, c.end));
+    }
+    if w.mean_cycle {
+        if complete.is_empty() {
+            bail!(
+                "--mean-cycle: no cycle of the {side} side ({} in all) has every needed value known{} (cycles: {})",
+                numbered.len(),
+                if needs_kinetics { " (kinetics are unknown outside plate contact)" } else { "" },
+                cycle_list(&numbered)
+            );
+        }
+        let spans: Vec<(f64, f64)> = complete.iter().map(|(_, c)| (c.start, c.end)).collect();
+        let m = exodyn_gait::cycle_window::mean_cycle(&time, &refs, &spans, 101)?;
+        let t: Vec<f64> = m.percent.iter().map(|p| p / 100.0 * m.duration_s).collect();
+        let used: Vec<String> = complete.iter().map(|(k, _)| k.to_string()).collect();
+        let dropped: Vec<String> = numbered
+            .iter()
+            .filter(|(k, _)| !complete.iter().any(|(j, _)| j == k))
+            .map(|(k, _)| k.to_string())
+            .collect();
+        let describe = format!(
+            "mean of {} {side} cycle(s) [{}]{}, 101 points, mean duration {:.4} s",
+            m.cycles,
+            used.join(", "),
+            if dropped.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; cycles {} left out: {} unknown",
+                    dropped.join(", "),
+                    if needs_kinetics { "kinetics" } else { "values" }
+                )
+            },
+            m.duration_s
+        );
+        return Ok(Selection { time: t, values: m.mean, mean: Some((m.percent, m.sd)), describe });
+    }
+    if w.start.is_some() || w.end.is_some() {
+        let (a, b) = (w.start.unwrap_or(f64::NEG_INFINITY), w.end.unwrap_or(f64::INFINITY));
+        if a.is_nan() || b.is_nan() || b <= a {
+            return Err(UsageError(format!("--start {a} --end {b}: the end must follow the start (s)")).into());
+        }
+        let tol = |t: f64| 1e-9 * (1.0 + t.abs());
+        let rows: Vec<usize> =
+            (0..time.len()).filter(|&r| time[r] >= a - tol(a) && time[r] <= b + tol(b)).collect();
+        if rows.len() < 3 {
+            bail!(
+                "{}: the window {a}..{b} s holds {} row(s) of the file's {:.4}..{:.4} s; at least 3 are needed (hint: times are the file's own, for analyze outputs the trial's time)",
+                first.input.path.display(),
+                rows.len(),
+                time[0],
+                time[time.len() - 1]
+            );
+        }
+        let (r0, r1) = (rows[0], rows[rows.len() - 1]);
+        return slice(r0, r1, format!("{:.4}..{:.4} s", time[r0], time[r1]));
+    }
+    let n = time.len();
+    slice(0, n - 1, format!("all {n} rows, {:.4}..{:.4} s", time[0], time[n - 1]))
+}
+
+/// The angle source of a command: its --input, or the analysis folder's kinematics.sto (with
+/// the side's suffix added to each column name).
+fn angle_input(
+    input: &Option<PathBuf>,
+    analysis: Option<&Analysis>,
+) -> anyhow::Result<(Input, Option<&'static str>)> {
+    match (analysis, input) {
+        (Some(a), _) => Ok((a.kinematics()?, Some(a.suffix()))),
+        (None, Some(p)) => Ok((Input::read(p)?, None)),
+        (None, None) => Err(UsageError("give --input FILE or --analysis DIR".into()).into()),
+    }
+}
+
+fn passive(args: PassiveArgs) -> anyhow::Result<()> {
+    let analysis = Analysis::open(&args.window)?;
+    let (input, suffix) = angle_input(&args.input, analysis.as_ref())?;
+    let scale = input.angle_scale(args.degrees)?;
+    let name = |n: &str| suffix.map_or_else(|| n.to_string(), |s| format!("{n}_{s}"));
+    let want = |n: &str, sign: f64| Want { input: &input, name: name(n), scale: scale * sign, kinetics: false };
+    let sel = select(
+        &[want(&args.hip, 1.0), want(&args.knee, args.knee_sign), want(&args.ankle, 1.0)],
+        &args.window,
+        analysis.as_ref(),
+    )?;
+    let time = sel.time;
+    let [hip, knee, ankle]: [Vec<f64>; 3] =
+        sel.values.try_into().map_err(|_| anyhow::anyhow!("three angle columns expected"))?;
     let n = time.len();
     let mut out =
         String::from("time,hip_passive_moment,knee_passive_moment,ankle_passive_moment\n");
@@ -367,8 +772,10 @@ fn passive(args: PassiveArgs) -> anyhow::Result<()> {
     }
     let form = clap::ValueEnum::to_possible_value(&args.form)
         .map_or_else(|| format!("{:?}", args.form), |v| v.get_name().to_string());
-    let prov = provenance(&[&args.input])?
+    let ins = input_paths(&args.input, &None, analysis.as_ref());
+    let prov = provenance(&ins.iter().map(PathBuf::as_path).collect::<Vec<_>>())?
         .setting("form", &form)
+        .setting("window", &sel.describe)
         .setting("columns", format!("hip={} knee={} (x{}) ankle={}", args.hip, args.knee, args.knee_sign, args.ankle))
         .setting("input_angles_in", if scale != 1.0 { "deg" } else { "rad" })
         .unit("moment", "N m")
@@ -379,12 +786,65 @@ fn passive(args: PassiveArgs) -> anyhow::Result<()> {
             _ => "passive elastic moment exerted on the joint, positive in the direction of the joint's positive angle",
         });
     write_with_sidecar(&args.output, &out, &prov, args.force)?;
-    println!("passive moments ({form}) of {n} rows from {}", args.input.display());
+    println!("passive moments ({form}) of {n} rows from {} ({})", input.path.display(), sel.describe);
     for (k, j) in SagittalJoint::ALL.iter().enumerate() {
         println!("  {:<6} peak {:>9.3} N m at t = {:.3} s", j.name(), peak[k].0, peak[k].1);
     }
     println!("wrote {}", args.output.display());
     Ok(())
+}
+
+/// Per DOF, whether it is a rotation (rad) rather than a translation (m); the model's
+/// coordinates must be scalar (no ball or free joint, whose quaternions have no degrees).
+fn rotational_dofs(model: &exodyn_model::Model, input: &Path) -> anyhow::Result<Vec<bool>> {
+    use exodyn_model::JointModel;
+    if model.nq() != model.nv() {
+        bail!(
+            "{}: model `{}` has ball or free joints (quaternion coordinates): give its states in rad as a states CSV (q:, v:, a: columns) without --degrees",
+            input.display(),
+            model.name()
+        );
+    }
+    let mut rot = vec![false; model.nv()];
+    for j in model.joints() {
+        for k in 0..j.nv {
+            rot[j.v_offset + k] = match &j.model {
+                JointModel::Revolute { .. } => true,
+                JointModel::Planar => k == 2,
+                JointModel::Custom(c) => c.rotations.iter().any(|r| r.coordinate == Some(k)),
+                _ => false,
+            };
+        }
+    }
+    Ok(rot)
+}
+
+/// States from a coordinates STO/MOT: each model coordinate a column, rotational ones in
+/// degrees when the header says inDegrees=yes; v and a by second-order finite differences.
+#[allow(clippy::type_complexity)] // the four state arrays and the unit flag, used once
+fn coordinate_states(
+    model: &exodyn_model::Model,
+    path: &Path,
+    degrees: bool,
+) -> anyhow::Result<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, bool)> {
+    let input = Input::read(path)?;
+    let scale = input.angle_scale(degrees)?;
+    let rot = rotational_dofs(model, path)?;
+    let time = input.time()?;
+    let (n, nv) = (time.len(), model.nv());
+    let (mut q, mut v, mut a) = (vec![0.0; n * nv], vec![0.0; n * nv], vec![0.0; n * nv]);
+    for (d, name) in model.q_names().iter().enumerate() {
+        let k = if rot[d] { scale } else { 1.0 };
+        let x: Vec<f64> = input.column(name)?.into_iter().map(|x| x * k).collect();
+        let xd = exodyn_device::actuator::derivative(&time, &x)?;
+        let xdd = exodyn_device::actuator::derivative(&time, &xd)?;
+        for r in 0..n {
+            q[r * nv + d] = x[r];
+            v[r * nv + d] = xd[r];
+            a[r * nv + d] = xdd[r];
+        }
+    }
+    Ok((time, q, v, a, scale != 1.0))
 }
 
 fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
@@ -414,24 +874,45 @@ fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
             })
             .collect::<anyhow::Result<_>>()?
     };
-    let states = States::read(&args.input)?;
     let (nq, nv) = (model.nq(), model.nv());
-    let qc = states.columns("q:", model.q_names())?;
-    let vc = states.columns("v:", model.dof_names())?;
-    let ac = states.columns("a:", model.dof_names())?;
-    let rows = states.n_rows();
-    let (mut q, mut v, mut a) = (vec![0.0; rows * nq], vec![0.0; rows * nv], vec![0.0; rows * nv]);
-    let tcol = states.column("time").ok();
-    let mut time = vec![0.0; rows];
-    for r in 0..rows {
-        states.fill(r, &qc, &mut q[r * nq..(r + 1) * nq])?;
-        states.fill(r, &vc, &mut v[r * nv..(r + 1) * nv])?;
-        states.fill(r, &ac, &mut a[r * nv..(r + 1) * nv])?;
-        match tcol {
-            Some(c) => states.fill(r, &[c], &mut time[r..r + 1])?,
-            None => time[r] = r as f64,
+    let is_table = args.input.extension().is_some_and(|e| {
+        e.eq_ignore_ascii_case("sto") || e.eq_ignore_ascii_case("mot")
+    });
+    let (time, q, v, a, in_degrees) = if is_table {
+        coordinate_states(&model, &args.input, args.degrees)?
+    } else {
+        let states = States::read(&args.input)?;
+        let qc = states.columns("q:", model.q_names())?;
+        let vc = states.columns("v:", model.dof_names())?;
+        let ac = states.columns("a:", model.dof_names())?;
+        let rows = states.n_rows();
+        let (mut q, mut v, mut a) =
+            (vec![0.0; rows * nq], vec![0.0; rows * nv], vec![0.0; rows * nv]);
+        let tcol = states.column("time").ok();
+        let mut time = vec![0.0; rows];
+        for r in 0..rows {
+            states.fill(r, &qc, &mut q[r * nq..(r + 1) * nq])?;
+            states.fill(r, &vc, &mut v[r * nv..(r + 1) * nv])?;
+            states.fill(r, &ac, &mut a[r * nv..(r + 1) * nv])?;
+            match tcol {
+                Some(c) => states.fill(r, &[c], &mut time[r..r + 1])?,
+                None => time[r] = r as f64,
+            }
         }
-    }
+        if args.degrees {
+            let rot = rotational_dofs(&model, &args.input)?;
+            let k = std::f64::consts::PI / 180.0;
+            for x in [&mut q, &mut v, &mut a] {
+                for (i, x) in x.iter_mut().enumerate() {
+                    if rot[i % nv] {
+                        *x *= k;
+                    }
+                }
+            }
+        }
+        (time, q, v, a, args.degrees)
+    };
+    let rows = time.len();
     let bands = uncertainty_bands(&model, &q, &v, &a, &segments)
         .with_context(|| format!("{}: model `{}`", args.input.display(), model.name()))?;
     let names = model.dof_names();
@@ -470,6 +951,7 @@ fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
         segments.iter().map(|s| model.segments()[s.index()].name.as_str()).collect();
     let prov = provenance(&[&args.input])?
         .setting("model", &args.model)
+        .setting("input_angles_in", if in_degrees { "deg (converted to rad)" } else { "rad" })
         .setting("fractions", args.fractions.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(","))
         .setting("uncertain_segments", seg_names.join(","))
         .setting("method", "first-order propagation, seed 000 Eq. 8; sensitivities from the inertial-parameter regressor (exact: tau is linear in mass and inertia)")
@@ -504,51 +986,97 @@ fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Reads the moment table and, if given, the separate angle table.
-fn inputs(input: &Path, angles: &Option<PathBuf>) -> anyhow::Result<(Input, Option<Input>)> {
+/// The moment table and the angle table of a command: --input (and --angles, same times), or
+/// the analysis folder's moments.sto and kinematics.sto. With an analysis the moments are read
+/// only when `moments` (a command may need only angles).
+fn inputs(
+    input: &Option<PathBuf>,
+    angles: &Option<PathBuf>,
+    analysis: Option<&Analysis>,
+) -> anyhow::Result<(Input, Input)> {
+    if let Some(a) = analysis {
+        if input.is_some() || angles.is_some() {
+            return Err(UsageError("--analysis replaces --input and --angles".into()).into());
+        }
+        let (m, k) = (a.moments()?, a.kinematics()?);
+        m.same_times(&k)?;
+        return Ok((m, k));
+    }
+    let Some(input) = input else {
+        return Err(UsageError("give --input FILE or --analysis DIR".into()).into());
+    };
     let m = Input::read(input)?;
     let a = match angles {
         Some(p) => {
             let a = Input::read(p)?;
             m.same_times(&a)?;
-            Some(a)
+            a
         }
-        None => None,
+        None => m.clone(),
     };
     Ok((m, a))
 }
 
+/// The input's name for messages: the file, or the analysis folder.
+fn source_name(input: &Option<PathBuf>, analysis: Option<&Analysis>) -> String {
+    match (analysis, input) {
+        (Some(a), _) => format!("{} ({} side)", a.folder.dir.display(), a.side_name()),
+        (None, Some(p)) => p.display().to_string(),
+        (None, None) => String::new(),
+    }
+}
+
 fn actuator(args: ActuatorArgs) -> anyhow::Result<()> {
-    let (min, ain) = inputs(&args.input, &args.angles)?;
-    let ang_src = ain.as_ref().unwrap_or(&min);
-    let time = min.time()?;
+    let analysis = Analysis::open(&args.window)?;
+    let (min, ain) = inputs(&args.input, &args.angles, analysis.as_ref())?;
+    let scale = ain.angle_scale(args.degrees)?;
+    let mut names = Vec::new();
+    let mut wants = Vec::new();
+    for spec in &args.joints {
+        let (name, ac, mc) = match (spec.split_once('='), &analysis) {
+            (Some((name, cols)), _) => {
+                let (ac, mc) = cols.split_once(',').unwrap_or(("", ""));
+                (name.to_string(), ac.to_string(), mc.to_string())
+            }
+            (None, Some(a)) => (
+                spec.clone(),
+                format!("{spec}_{}", a.suffix()),
+                format!("{spec}_{}_moment", a.suffix()),
+            ),
+            (None, None) => (String::new(), String::new(), String::new()),
+        };
+        if name.is_empty() || ac.is_empty() || mc.is_empty() {
+            return Err(UsageError(format!(
+                "--joint `{spec}`: expected NAME=ANGLE_COLUMN,MOMENT_COLUMN (or NAME with --analysis)"
+            ))
+            .into());
+        }
+        names.push(name);
+        wants.push(Want { input: &ain, name: ac, scale, kinetics: false });
+        wants.push(Want { input: &min, name: mc, scale: 1.0, kinetics: true });
+    }
+    let sel = select(&wants, &args.window, analysis.as_ref())?;
+    let time = &sel.time;
+    let source = source_name(&args.input, analysis.as_ref());
     let mut out = String::from(
         "joint,factor,max_torque,min_torque,peak_torque,t_peak_torque,rms_torque,peak_speed,t_peak_speed,peak_positive_power,t_peak_positive_power,peak_negative_power,t_peak_negative_power,positive_work,negative_work,net_work\n",
     );
     let mut env = String::from("joint,speed,torque\n");
     println!(
-        "actuator requirements from {} ({} rows, {:.3} s), factor {}",
-        args.input.display(),
+        "actuator requirements from {source} ({} rows, {:.3} s; {}), factor {}",
         time.len(),
         time[time.len() - 1] - time[0],
+        sel.describe,
         args.factor
     );
     println!(
         "  {:<10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
         "joint", "peak N m", "rms N m", "rad/s", "+W", "-W", "net J"
     );
-    for spec in &args.joints {
-        let (name, cols) = spec.split_once('=').unwrap_or(("", ""));
-        let (ac, mc) = cols.split_once(',').unwrap_or(("", ""));
-        if name.is_empty() || ac.is_empty() || mc.is_empty() {
-            return Err(crate::exit::UsageError(format!(
-                "--joint `{spec}`: expected NAME=ANGLE_COLUMN,MOMENT_COLUMN"
-            ))
-            .into());
-        }
-        let (angle, moment) = (ang_src.column(ac)?, min.column(mc)?);
-        let r = requirements(&time, &angle, &moment, None, args.factor)
-            .with_context(|| format!("{}: joint `{name}`", args.input.display()))?;
+    for (k, name) in names.iter().enumerate() {
+        let (angle, moment) = (&sel.values[2 * k], &sel.values[2 * k + 1]);
+        let r = requirements(time, angle, moment, None, args.factor)
+            .with_context(|| format!("{source}: joint `{name}`"))?;
         let _ = writeln!(
             out,
             "{name},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
@@ -581,11 +1109,10 @@ fn actuator(args: ActuatorArgs) -> anyhow::Result<()> {
             r.net_work
         );
     }
-    let mut ins: Vec<&Path> = vec![&args.input];
-    if let Some(a) = &args.angles {
-        ins.push(a);
-    }
-    let prov = provenance(&ins)?
+    let ins = input_paths(&args.input, &args.angles, analysis.as_ref());
+    let prov = provenance(&ins.iter().map(PathBuf::as_path).collect::<Vec<_>>())?
+        .setting("window", &sel.describe)
+        .setting("input_angles_in", if scale != 1.0 { "deg (converted to rad)" } else { "rad" })
         .setting("factor", args.factor)
         .setting("joints", args.joints.join(" "))
         .setting(
@@ -615,56 +1142,199 @@ fn actuator(args: ActuatorArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Parses `--search thigh=X0:X1,Y0:Y1 shank=X0:X1,Y0:Y1` into the two boxes [m].
+fn parse_boxes(specs: &[String]) -> anyhow::Result<(PointBox, PointBox)> {
+    let bad = |spec: &str, why: &str| -> anyhow::Error {
+        UsageError(format!(
+            "--search `{spec}`: {why} (expected thigh=X0:X1,Y0:Y1 shank=X0:X1,Y0:Y1, in m)"
+        ))
+        .into()
+    };
+    let (mut thigh, mut shank) = (None, None);
+    for spec in specs {
+        let (name, ranges) = spec.split_once('=').ok_or_else(|| bad(spec, "no `=`"))?;
+        let (xs, ys) = ranges.split_once(',').ok_or_else(|| bad(spec, "no `,` between the x and y ranges"))?;
+        let range = |r: &str| -> anyhow::Result<(f64, f64)> {
+            let (a, b) = r.split_once(':').ok_or_else(|| bad(spec, "a range is LOW:HIGH"))?;
+            let (a, b): (f64, f64) = (
+                a.trim().parse().map_err(|_| bad(spec, &format!("`{a}` is not a number")))?,
+                b.trim().parse().map_err(|_| bad(spec, &format!("`{b}` is not a number")))?,
+            );
+            if !(a.is_finite() && b.is_finite() && a <= b) {
+                return Err(bad(spec, "a range needs finite LOW <= HIGH"));
+            }
+            Ok((a, b))
+        };
+        let b = PointBox { x: range(xs)?, y: range(ys)? };
+        match name.trim() {
+            "thigh" => thigh = Some(b),
+            "shank" => shank = Some(b),
+            other => return Err(bad(spec, &format!("`{other}` is neither thigh nor shank"))),
+        }
+    }
+    match (thigh, shank) {
+        (Some(t), Some(s)) => Ok((t, s)),
+        _ => Err(bad(&specs.join(" "), "give one thigh box and one shank box")),
+    }
+}
+
 fn prosthesis(args: ProsthesisArgs) -> anyhow::Result<()> {
-    let (min, ain) = inputs(&args.input, &args.angles)?;
-    let time = min.time()?;
-    let angle = ain.as_ref().unwrap_or(&min).column(&args.angle)?;
-    let moment = min.column(&args.moment)?;
     if args.stroke.is_nan()
         || args.stroke <= 0.0
         || args.min_moment_arm.is_nan()
         || args.min_moment_arm < 0.0
     {
-        return Err(crate::exit::UsageError(format!(
+        return Err(UsageError(format!(
             "--stroke {} must be > 0 and --min-moment-arm {} >= 0 (m)",
             args.stroke, args.min_moment_arm
         ))
         .into());
     }
-    let g = KneeActuatorGeometry { thigh_point: args.thigh_point, shank_point: args.shank_point };
-    let p = plan(&g, &time, &angle, &moment, args.stroke, args.min_moment_arm)
-        .with_context(|| format!("{}: knee actuator", args.input.display()))?;
-    let mut out = String::from("time,knee_angle,knee_moment,length,velocity,moment_arm,force\n");
+    let boxes = if args.search.is_empty() { None } else { Some(parse_boxes(&args.search)?) };
+    if boxes.is_some() && !(2..=60).contains(&args.grid) {
+        return Err(UsageError(format!("--grid {}: give 2..=60 points per coordinate", args.grid)).into());
+    }
+    let analysis = Analysis::open(&args.window)?;
+    let (min, ain) = inputs(&args.input, &args.angles, analysis.as_ref())?;
+    let scale = ain.angle_scale(args.degrees)?;
+    let (angle_col, moment_col) = match (&analysis, &args.angle, &args.moment) {
+        (_, Some(a), Some(m)) => (a.clone(), m.clone()),
+        (Some(an), a, m) => (
+            a.clone().unwrap_or_else(|| format!("{}_{}", args.joint, an.suffix())),
+            m.clone().unwrap_or_else(|| format!("{}_{}_moment", args.joint, an.suffix())),
+        ),
+        _ => return Err(UsageError("give --angle and --moment columns".into()).into()),
+    };
+    let sel = select(
+        &[
+            Want { input: &ain, name: angle_col.clone(), scale, kinetics: false },
+            Want { input: &min, name: moment_col.clone(), scale: 1.0, kinetics: true },
+        ],
+        &args.window,
+        analysis.as_ref(),
+    )?;
+    let source = source_name(&args.input, analysis.as_ref());
+    let (time, angle, moment) = (&sel.time, &sel.values[0], &sel.values[1]);
+    let options = SearchOptions {
+        stroke_m: args.stroke,
+        min_moment_arm_m: args.min_moment_arm,
+        objective: match args.objective {
+            SearchObjective::PeakForce => Objective::PeakForce,
+            SearchObjective::PeakPower => Objective::PeakPower,
+        },
+        grid: args.grid,
+        ..SearchOptions::default()
+    };
+    let (g, found) = match (boxes, args.thigh_point, args.shank_point) {
+        (Some((tb, sb)), _, _) => {
+            let motion = exodyn_device::attachment_search::Motion::new(time, angle, moment)
+                .with_context(|| format!("{source}: knee actuator"))?;
+            let r = search(&motion, &tb, &sb, &options)
+                .with_context(|| format!("{source}: attachment search"))?;
+            (r.best.geometry, Some((r, tb, sb)))
+        }
+        (None, Some(t), Some(e)) => (KneeActuatorGeometry { thigh_point: t, shank_point: e }, None),
+        _ => {
+            return Err(UsageError(
+                "give --thigh-point and --shank-point, or --search thigh=... shank=...".into(),
+            )
+            .into());
+        }
+    };
+    let p = plan(&g, time, angle, moment, args.stroke, args.min_moment_arm)
+        .with_context(|| format!("{source}: knee actuator"))?;
+    let mean = sel.mean.as_ref();
+    let mut out = String::from("time,knee_angle,knee_moment,length,velocity,moment_arm,force");
+    if mean.is_some() {
+        out.push_str(",percent,knee_angle_sd,knee_moment_sd");
+    }
+    out.push('\n');
     for i in 0..time.len() {
-        let _ = writeln!(
+        let _ = write!(
             out,
             "{},{},{},{},{},{},{}",
             time[i], angle[i], moment[i], p.length[i], p.velocity[i], p.moment_arm[i], p.force[i]
         );
+        if let Some((pct, sd)) = mean {
+            let _ = write!(out, ",{},{},{}", pct[i], sd[0][i], sd[1][i]);
+        }
+        out.push('\n');
     }
-    let mut ins: Vec<&Path> = vec![&args.input];
-    if let Some(a) = &args.angles {
-        ins.push(a);
-    }
-    let prov = provenance(&ins)?
+    let ins = input_paths(&args.input, &args.angles, analysis.as_ref());
+    let mut prov = provenance(&ins.iter().map(PathBuf::as_path).collect::<Vec<_>>())?
         .setting("thigh_point_m", format!("{},{}", g.thigh_point[0], g.thigh_point[1]))
         .setting("shank_point_m", format!("{},{}", g.shank_point[0], g.shank_point[1]))
         .setting("stroke_limit_m", args.stroke)
         .setting("min_moment_arm_m", args.min_moment_arm)
-        .setting("angle_column", &args.angle)
-        .setting("moment_column", &args.moment)
+        .setting("angle_column", &angle_col)
+        .setting("moment_column", &moment_col)
+        .setting("input_angles_in", if scale != 1.0 { "deg (converted to rad)" } else { "rad" })
+        .setting("window", &sel.describe)
         .unit("length", "m")
         .unit("velocity", "m/s")
         .unit("moment_arm", "m (dL/dtheta)")
         .unit("force", "N")
         .unit("knee_angle", "rad")
         .unit("knee_moment", "N m")
+        .unit("time", "s")
         .convention("points relative to the knee centre in segment axes: x anterior, y proximal")
         .convention(
             "knee flexion positive; force = moment / moment_arm, positive pushing (lengthening)",
         );
+    if mean.is_some() {
+        prov = prov.unit("percent", "% gait cycle").convention(
+            "mean cycle: time = percent x mean cycle duration; *_sd = sample SD across the cycles",
+        );
+    }
+    if let Some((r, tb, sb)) = &found {
+        prov = prov
+            .setting(
+                "search",
+                format!(
+                    "thigh x {:?} y {:?}, shank x {:?} y {:?} m; grid {}^4 then compass refinement from the best {} to {} m (docs/theory/device.md)",
+                    tb.x, tb.y, sb.x, sb.y, options.grid, options.starts, options.tolerance_m
+                ),
+            )
+            .setting("objective", format!("{:?}", args.objective));
+        let cand_path = args.candidates.clone().unwrap_or_else(|| {
+            let stem = args.output.file_stem().map_or_else(|| "plan".into(), |s| s.to_string_lossy().into_owned());
+            args.output.with_file_name(format!("{stem}_candidates.csv"))
+        });
+        let mut c = String::from(
+            "rank,thigh_x,thigh_y,shank_x,shank_y,stroke,peak_force,peak_velocity,rated_power,min_moment_arm,objective\n",
+        );
+        for (k, x) in r.ranked.iter().enumerate() {
+            let _ = writeln!(
+                c,
+                "{},{},{},{},{},{},{},{},{},{},{}",
+                k + 1,
+                x.geometry.thigh_point[0],
+                x.geometry.thigh_point[1],
+                x.geometry.shank_point[0],
+                x.geometry.shank_point[1],
+                x.stroke_m,
+                x.peak_force_n,
+                x.peak_velocity_m_per_s,
+                x.peak_force_n * x.peak_velocity_m_per_s,
+                x.min_moment_arm_m,
+                x.objective
+            );
+        }
+        write_with_sidecar(&cand_path, &c, &prov, args.force)?;
+        println!(
+            "attachment search: {} geometries evaluated ({}^4 grid + refinement); grid rejected {} for the stroke, {} as singular (|moment arm| < {} m or a sign change); {} feasible ranked in {}",
+            r.evaluated,
+            options.grid,
+            r.rejected_stroke,
+            r.rejected_singular,
+            args.min_moment_arm,
+            r.ranked.len(),
+            cand_path.display()
+        );
+    }
     write_with_sidecar(&args.output, &out, &prov, args.force)?;
     let (lo, hi) = p.length_range;
+    println!("window: {}", sel.describe);
     println!(
         "knee linear actuator, D = ({}, {}) m on the thigh, E = ({}, {}) m on the shank",
         g.thigh_point[0], g.thigh_point[1], g.shank_point[0], g.shank_point[1]
@@ -702,8 +1372,17 @@ fn balance(args: BalanceArgs) -> anyhow::Result<()> {
     let time = input.table.time.clone();
     let names: Vec<String> =
         if args.columns.is_empty() { input.table.columns.clone() } else { args.columns.clone() };
-    let data: Vec<Vec<f64>> =
-        names.iter().map(|n| input.column(n)).collect::<anyhow::Result<_>>()?;
+    // angles carry their unit: an STO/MOT's inDegrees=yes (or --degrees for a CSV) means
+    // degrees, converted to rad, except OpenSim's translations
+    let scale = input.angle_scale(args.degrees)?;
+    let is_translation = |n: &str| n.ends_with("_tx") || n.ends_with("_ty") || n.ends_with("_tz");
+    let data: Vec<Vec<f64>> = names
+        .iter()
+        .map(|n| {
+            let k = if is_translation(n) { 1.0 } else { scale };
+            Ok(input.column(n)?.into_iter().map(|v| v * k).collect())
+        })
+        .collect::<anyhow::Result<_>>()?;
     let series: Vec<(&str, &[f64])> =
         names.iter().map(String::as_str).zip(data.iter().map(Vec::as_slice)).collect();
     let peaks = stage_peaks(&time, &series, &args.stages)
@@ -731,7 +1410,11 @@ fn balance(args: BalanceArgs) -> anyhow::Result<()> {
             args.stages.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(","),
         )
         .unit("time", "s")
-        .unit("values", "as in the input (N for forces, N m for moments)")
+        .unit("values", "as in the input (N for forces, N m for moments); angles in rad")
+        .setting(
+            "input_angles_in",
+            if scale != 1.0 { "deg, converted to rad (every column but *_tx, *_ty, *_tz)" } else { "rad" },
+        )
         .convention("stage k spans [t_(k-1), t_k]; a sample on a boundary belongs to both stages");
     write_with_sidecar(&args.output, &out, &prov, args.force)?;
     let n_st = args.stages.len() - 1;

@@ -222,7 +222,7 @@ pub fn analyze(
         .setting("plate_threshold_N", opts.threshold_n)
         .setting("kinematic_foot_strike", opts.strike_method.reference())
         .setting("kinematic_foot_off", opts.off_method.reference())
-        .convention("times are seconds from the first frame of the trial")
+        .convention("times are the trial's own time [s] (frame i at (first_frame - 1 + i) / rate, a C3D's frame numbering), the time base of every STO file exodyn analyze writes; gait.first_frame_time_s is the first frame's time")
         .convention("gait cycle: foot strike to the next foot strike of the same foot");
     prov = prov.setting("calibrate_events", calibration_setting(&opts, &report));
     prov.add_input(&args.trial)?;
@@ -331,7 +331,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             UsageError(format!("-o {}: give a .json or .csv file", args.output.display())).into()
         );
     }
-    let (report, _opts, prov, _trial) = analyze(&args)?;
+    let (report, _opts, prov, trial) = analyze(&args)?;
+    let report = report.in_trial_time(exodyn_mocap::io::frame_time(&trial, 0));
     if ext == "json" {
         let doc = serde_json::json!({ "provenance": prov, "gait": report });
         write_atomic(&args.output, serde_json::to_string_pretty(&doc)?.as_bytes(), args.force)?;

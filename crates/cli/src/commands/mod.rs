@@ -1,5 +1,6 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<()>`.
 
+pub mod analysis_input;
 pub mod analyze;
 pub mod analyze_3d;
 pub mod analyze_model;
