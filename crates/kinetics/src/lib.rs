@@ -6,6 +6,7 @@
 //! trial, moments about joint centres in lab axes unless resolved with
 //! [`newton_euler::JointLoad::moment_in`].
 
+pub mod anatomical_joint;
 pub mod cardan;
 pub mod configuration_rates;
 pub mod coordinate_id;

@@ -72,7 +72,13 @@ pub fn bipedal_7_segment_markers() -> Vec<String> {
 /// ankles: 3 rotations each, 24 velocity DOFs in all), as seed 004's model with spherical
 /// joints. Named `bipedal_7_segment`.
 pub fn bipedal_7_segment() -> ModelSpec {
-    let mut s = lower_body_3d();
+    to_bipedal_7_segment(lower_body_3d())
+}
+
+/// A model with the [`lower_body_3d`] segments (e.g. the preset scaled to a subject) turned
+/// into the seed 004 model: every joint below the root made spherical, named
+/// `bipedal_7_segment`; segments, masses, placements and markers unchanged.
+pub fn to_bipedal_7_segment(mut s: ModelSpec) -> ModelSpec {
     s.name = "bipedal_7_segment".into();
     for g in s.segments.iter_mut().filter(|g| g.parent.is_some()) {
         g.joint.kind = JointKind::Spherical;

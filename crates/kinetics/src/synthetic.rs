@@ -68,8 +68,28 @@ pub fn walk_configuration(model: &Model, t: f64) -> Result<Vec<f64>, KineticsErr
     set(&mut q, o + 3, &quat(compose(Sequence::ZXY, angles.pelvis)))?;
     for (k, side) in ["l", "r"].iter().enumerate() {
         set(&mut q, off(&format!("hip_{side}"))?, &quat(compose(Sequence::ZXY, angles.hip[k])))?;
-        set(&mut q, off(&format!("knee_{side}"))?, &[angles.knee[k]])?;
-        set(&mut q, off(&format!("ankle_{side}"))?, &angles.ankle[k])?;
+        // a spherical knee or ankle (the bipedal_7_segment preset) takes the same rotation as
+        // the hinge knee (about −z) and the universal ankle (z, then x) as a quaternion
+        let (knee, ankle) = (format!("knee_{side}"), format!("ankle_{side}"));
+        if spherical(model, &knee) {
+            let r = compose(Sequence::ZXY, [-angles.knee[k], 0.0, 0.0]);
+            set(&mut q, off(&knee)?, &quat(r))?;
+        } else {
+            set(&mut q, off(&knee)?, &[angles.knee[k]])?;
+        }
+        if spherical(model, &ankle) {
+            let [a, b] = angles.ankle[k];
+            set(&mut q, off(&ankle)?, &quat(compose(Sequence::ZXY, [a, b, 0.0])))?;
+        } else {
+            set(&mut q, off(&ankle)?, &angles.ankle[k])?;
+        }
     }
     Ok(q)
+}
+
+fn spherical(model: &Model, joint: &str) -> bool {
+    model
+        .joint_id(joint)
+        .and_then(|j| model.joints().get(j.0))
+        .is_some_and(|j| matches!(j.model, exodyn_model::JointModel::Spherical))
 }

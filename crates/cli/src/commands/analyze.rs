@@ -47,8 +47,14 @@ pub struct Args {
     /// inverse dynamics over its coordinates. A `.toml` with the lower_body_3d segments and
     /// joints (e.g. the lower_body_3d_scaled.toml an earlier run wrote) takes the 3-D path with
     /// that model as given, not rescaled.
+    /// `bipedal_7`: seed 004's 7-segment model, the lower_body_3d preset with spherical hips,
+    /// knees and ankles (angles by --cardan, moments in its JCS).
     #[arg(long, default_value = "sagittal")]
     pub model: String,
+    /// `--model bipedal_7` only: the Cardan sequence of the joint angles and the JCS of the
+    /// moments, over the preset's axes (z flexion, x ad/abduction or inversion, y rotation).
+    #[arg(long, default_value = "zxy")]
+    pub cardan: String,
     /// Model file only: OpenSim IK setup (InverseKinematicsTool XML) for the marker weights and
     /// coordinate tasks. Default: every model marker found in the trial at weight 1.
     #[arg(long)]
@@ -369,15 +375,33 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         )
         .into());
     }
-    if !model_file && args.model != "sagittal" && args.model != "lower_body_3d" {
+    let three_d = args.model == "lower_body_3d" || args.model == "bipedal_7";
+    if !model_file && args.model != "sagittal" && !three_d {
         return Err(UsageError(format!(
-            "--model {}: `sagittal` (Winter-like leg model), `lower_body_3d` (multibody IK and inverse dynamics) or a model file (.osim, .toml)",
+            "--model {}: `sagittal` (Winter-like leg model), `lower_body_3d` (multibody IK and inverse dynamics), `bipedal_7` (the same with spherical knees and ankles, seed 004) or a model file (.osim, .toml)",
             args.model
         ))
         .into());
     }
-    if args.static_trial.is_some() && args.model != "lower_body_3d" {
-        return Err(UsageError("--static needs --model lower_body_3d".into()).into());
+    match exodyn_kinetics::cardan::Sequence::parse(&args.cardan) {
+        Some(s) if s.is_proper_euler() || (args.model != "bipedal_7" && args.cardan != "zxy") => {
+            return Err(UsageError(format!(
+                "--cardan {}: a Cardan sequence of three distinct axes (e.g. zxy, flexion first), for --model bipedal_7",
+                args.cardan
+            ))
+            .into());
+        }
+        None => {
+            return Err(UsageError(format!(
+                "--cardan {}: a sequence such as zxy, xzy, zyx",
+                args.cardan
+            ))
+            .into());
+        }
+        Some(_) => {}
+    }
+    if args.static_trial.is_some() && !three_d {
+        return Err(UsageError("--static needs --model lower_body_3d or bipedal_7".into()).into());
     }
     if !(args.lowpass_hz.is_finite() && args.lowpass_hz > 0.0) {
         return Err(UsageError("--lowpass-hz must be positive".into()).into());
@@ -449,7 +473,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         force: args.force,
     };
     let (report, opts, gait_prov, trial) = gait::analyze(&gargs)?;
-    let prov = if args.model == "lower_body_3d" || model_file {
+    let prov = if three_d || model_file {
         gait_prov
     } else {
         gait_prov
@@ -472,7 +496,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut out = OutputSet::new(args.force);
     out.add(args.output.join("gait.json"), serde_json::to_string_pretty(&doc)?)?;
     let mut messages: Vec<String> = report.warnings.clone();
-    if args.model == "lower_body_3d" || model_file {
+    if three_d || model_file {
         let have_plates = !trial.force_plates.is_empty() || args.grf.is_some();
         let plates = if have_plates {
             plate_grfs(&trial, args.grf.as_deref(), report.vertical_axis, args.lowpass_hz)?

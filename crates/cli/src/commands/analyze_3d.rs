@@ -21,12 +21,12 @@ use anyhow::Context;
 use exodyn_dynamics::{Workspace, fk_positions};
 use exodyn_gait::Side;
 use exodyn_gait::trial_analysis::{GaitOptions, GaitReport, marker_trajectory};
+use exodyn_kinetics::anatomical_joint::anatomical_joint;
 use exodyn_kinetics::cardan::{Sequence, decompose};
 use exodyn_kinetics::configuration_rates::configuration_rates;
 use exodyn_kinetics::ik::{IkOptions, MarkerIk};
 use exodyn_kinetics::joint_centres::HipRegression;
 use exodyn_kinetics::model_dynamics::{ExternalLoad, ModelInverseDynamics};
-use exodyn_kinetics::moment_frame::{MomentFrame, resolve_moment};
 use exodyn_kinetics::preset_scaling::{
     NamedTrajectory, PresetScalingOptions, ScaledPreset, scale_lower_body_3d,
 };
@@ -387,10 +387,19 @@ pub(super) fn run(
     if !missing.is_empty() {
         messages.push(format!("markers not in the trial (IK without them): {}", missing.join(" ")));
     }
-    let subject = match given {
+    let mut subject = match given {
         Some(file) => given_subject(args, file),
         None => scaled_subject(args, trial, opts, &rot)?,
     };
+    // seed 004's model: the subject's preset with spherical knees and ankles
+    let bipedal = args.model == "bipedal_7";
+    let sequence = Sequence::parse(&args.cardan).unwrap_or(Sequence::ZXY);
+    if bipedal {
+        subject.spec = exodyn_kinetics::presets::to_bipedal_7_segment(subject.spec);
+        subject.model = subject.spec.compile().context("compiling the bipedal_7 model")?;
+        subject.described = format!("{} with spherical knees and ankles (bipedal_7)", subject.described);
+        subject.settings.push(("model_joints".into(), format!("bipedal_7 (seed 004): spherical hips, knees and ankles; angles {sequence:?} Cardan, moments in its JCS")));
+    }
     let model = &subject.model;
     let target = |m: usize, f: usize| -> Vector3<f64> {
         match tracks.get(m).and_then(|t| t.as_ref()).and_then(|t| t.get(f)) {
@@ -448,7 +457,7 @@ pub(super) fn run(
     }
 
     // 3. Angles, moments and powers per frame.
-    let mut cols = Columns3d::new(n);
+    let mut cols = Columns3d::new(n, if bipedal { &BIPEDAL_JOINTS } else { &JOINTS }, sequence);
     let mut ws = Workspace::new(model);
     let mut id = ModelInverseDynamics::new(model);
     let (nv, h) = (model.nv(), 1.0 / rate);
@@ -557,8 +566,9 @@ pub(super) fn run(
     if subject.digest.is_none() {
         let mut model_text: String = prov.sto_lines().iter().map(|l| format!("# {l}\n")).collect();
         model_text.push_str(&exodyn_model::format::toml::write(&subject.spec));
-        out.add(args.output.join("lower_body_3d_scaled.toml"), model_text)?;
-        extra.push("lower_body_3d_scaled.toml".to_string());
+        let name = if bipedal { "bipedal_7_scaled.toml" } else { "lower_body_3d_scaled.toml" };
+        out.add(args.output.join(name), model_text)?;
+        extra.push(name.to_string());
     }
     write_outputs(args, report, &prov, trial, cols.columns, extra, messages, out)
 }
@@ -571,20 +581,33 @@ fn side_index(side: Side) -> usize {
 struct Columns3d {
     columns: Vec<Column>,
     residuals: Vec<(String, Vec<f64>)>,
+    /// Per side: joint name, output names with their mirror sign on the left side.
+    joints: &'static Joints,
+    /// Cardan sequence of the spherical joints' angles (and their moments' JCS).
+    sequence: Sequence,
+    /// Angles per side (the moments as many).
+    dofs: usize,
 }
 
-/// Columns per side: 3 pelvis angles, 6 joint angles, 6 joint moments, 3 joint powers.
-const PER_SIDE: usize = 18;
-
 /// Per side: joint name, output names with their mirror sign on the left side.
-const JOINTS: [(&str, &[(&str, f64)]); 3] = [
+type Joints = [(&'static str, &'static [(&'static str, f64)]); 3];
+
+/// The 3-D preset's joints: spherical hip, hinge knee, universal ankle.
+const JOINTS: Joints = [
     ("hip", &[("flexion", 1.0), ("adduction", -1.0), ("rotation", -1.0)]),
     ("knee", &[("flexion", 1.0)]),
     ("ankle", &[("dorsiflexion", 1.0), ("inversion", -1.0)]),
 ];
 
+/// bipedal_7's joints: all spherical (exodyn_kinetics::anatomical_joint's names and order).
+const BIPEDAL_JOINTS: Joints = [
+    ("hip", &[("flexion", 1.0), ("adduction", -1.0), ("rotation", -1.0)]),
+    ("knee", &[("flexion", 1.0), ("adduction", -1.0), ("rotation", -1.0)]),
+    ("ankle", &[("dorsiflexion", 1.0), ("inversion", -1.0), ("rotation", -1.0)]),
+];
+
 impl Columns3d {
-    fn new(n: usize) -> Self {
+    fn new(n: usize, joints: &'static Joints, sequence: Sequence) -> Self {
         let mut columns = Vec::new();
         for side in [Side::Left, Side::Right] {
             let s = if side == Side::Left { "l" } else { "r" };
@@ -594,17 +617,17 @@ impl Columns3d {
             for p in ["tilt", "list", "rotation"] {
                 add(format!("pelvis_{p}_{s}"), Quantity::Angle);
             }
-            for (joint, dofs) in JOINTS {
-                for (dof, _) in dofs {
+            for (joint, dofs) in joints {
+                for (dof, _) in *dofs {
                     add(format!("{joint}_{dof}_{s}"), Quantity::Angle);
                 }
             }
-            for (joint, dofs) in JOINTS {
-                for (dof, _) in dofs {
+            for (joint, dofs) in joints {
+                for (dof, _) in *dofs {
                     add(format!("{joint}_{dof}_{s}_moment"), Quantity::Moment);
                 }
             }
-            for (joint, _) in JOINTS {
+            for (joint, _) in joints {
                 add(format!("{joint}_{s}_power"), Quantity::Power);
             }
         }
@@ -612,7 +635,8 @@ impl Columns3d {
             .iter()
             .map(|c| (format!("pelvis_residual_{c}"), vec![f64::NAN; n]))
             .collect();
-        Columns3d { columns, residuals }
+        let dofs = joints.iter().map(|(_, d)| d.len()).sum();
+        Columns3d { columns, residuals, joints, sequence, dofs }
     }
 
     fn set(&mut self, name: &str, f: usize, value: f64) {
@@ -622,9 +646,9 @@ impl Columns3d {
     }
 
     /// Column index of a side's (0 left, 1 right) item, in the order [`Columns3d::new`] makes
-    /// them: 3 pelvis angles, the 6 joint angles of [`JOINTS`], their 6 moments, 3 powers.
-    fn at(side: usize, offset: usize) -> usize {
-        side * PER_SIDE + offset
+    /// them: 3 pelvis angles, the joint angles, their moments, 3 powers.
+    fn at(&self, side: usize, offset: usize) -> usize {
+        side * (3 + 2 * self.dofs + 3) + offset
     }
 
     fn put(&mut self, column: usize, f: usize, value: f64) {
@@ -652,9 +676,9 @@ impl Columns3d {
         let pelvis = decompose(Sequence::ZXY, &world(0)).angles;
         for side in 0..2 {
             let sign = if side == 0 { -1.0 } else { 1.0 };
-            self.put(Self::at(side, 0), f, pelvis[0].to_degrees());
-            self.put(Self::at(side, 1), f, (sign * pelvis[1]).to_degrees());
-            self.put(Self::at(side, 2), f, (sign * pelvis[2]).to_degrees());
+            self.put(self.at(side, 0), f, pelvis[0].to_degrees());
+            self.put(self.at(side, 1), f, (sign * pelvis[1]).to_degrees());
+            self.put(self.at(side, 2), f, (sign * pelvis[2]).to_degrees());
         }
         if let (Some(tau), true) = (tau, known[0] && known[1]) {
             for (k, r) in self.residuals.iter_mut().enumerate() {
@@ -663,10 +687,11 @@ impl Columns3d {
         }
         for (i, joint) in model.joints().iter().enumerate() {
             let Some((kind, s)) = joint.name.split_once('_') else { continue };
-            let Some(j) = JOINTS.iter().position(|(name, _)| *name == kind) else { continue };
-            let dofs = JOINTS[j].1;
-            // first of this joint's angles among the side's six
-            let first: usize = JOINTS[..j].iter().map(|(_, d)| d.len()).sum();
+            let joints = self.joints;
+            let Some(j) = joints.iter().position(|(name, _)| *name == kind) else { continue };
+            let dofs = joints[j].1;
+            // first of this joint's angles among the side's
+            let first: usize = joints[..j].iter().map(|(_, d)| d.len()).sum();
             let side = usize::from(s != "l");
             let kinetics = tau.filter(|_| known[side]);
             let mirror = |k: usize| if side == 0 { dofs[k].1 } else { 1.0 };
@@ -678,17 +703,13 @@ impl Columns3d {
                         model.segments()[i].parent.map_or(Matrix3::identity(), |p| world(p.0));
                     let proximal = parent * joint.placement.rot.m;
                     let distal = world(i);
-                    angles = decompose(Sequence::ZXY, &(proximal.transpose() * distal)).angles;
-                    if let Some(t) = kinetics {
-                        // τ is the moment in the body (distal) axes; its JCS components.
-                        let lab = distal * Vector3::new(t[vo], t[vo + 1], t[vo + 2]);
-                        let jcs = resolve_moment(
-                            &lab,
-                            MomentFrame::Jcs(Sequence::ZXY),
-                            &proximal,
-                            &distal,
-                        );
-                        moments = [jcs.x, jcs.y, jcs.z];
+                    // τ is the moment in the body (distal) axes; its JCS components
+                    let lab = kinetics.map(|t| distal * Vector3::new(t[vo], t[vo + 1], t[vo + 2]));
+                    let (a, m) =
+                        anatomical_joint(kind, self.sequence, &proximal, &distal, lab.as_ref());
+                    angles = a;
+                    if let Some(m) = m {
+                        moments = m;
                     }
                 }
                 _ => {
@@ -699,15 +720,16 @@ impl Columns3d {
                     }
                 }
             }
+            let d = self.dofs;
             for k in 0..dofs.len() {
-                self.put(Self::at(side, 3 + first + k), f, (mirror(k) * angles[k]).to_degrees());
+                self.put(self.at(side, 3 + first + k), f, (mirror(k) * angles[k]).to_degrees());
                 if kinetics.is_some() {
-                    self.put(Self::at(side, 9 + first + k), f, mirror(k) * moments[k]);
+                    self.put(self.at(side, 3 + d + first + k), f, mirror(k) * moments[k]);
                 }
             }
             if let (Some(t), Some(v)) = (kinetics, v) {
                 let p: f64 = (vo..vo + joint.nv).map(|d| t[d] * v[d]).sum();
-                self.put(Self::at(side, 15 + j), f, p);
+                self.put(self.at(side, 3 + 2 * d + j), f, p);
             }
         }
     }
@@ -721,10 +743,11 @@ fn exact_columns(
     model: &Model,
     times: &[f64],
     loads: &[ExternalLoad],
+    joints: &'static Joints,
 ) -> anyhow::Result<Vec<(String, Vec<f64>)>> {
     use exodyn_kinetics::synthetic::{walk_angles, walk_configuration};
     let n = times.len();
-    let mut cols = Columns3d::new(n);
+    let mut cols = Columns3d::new(n, joints, Sequence::ZXY);
     let mut ws = Workspace::new(model);
     let mut id = ModelInverseDynamics::new(model);
     let nv = model.nv();
@@ -875,7 +898,12 @@ pub fn demo_part(dir: &std::path::Path) -> anyhow::Result<String> {
         exodyn_mocap::write_sto(&grf, &lines)?.as_bytes(),
         true,
     )?;
-    let exact = exact_columns(&model, &times, &loads)?;
+    let exact = exact_columns(&model, &times, &loads, &JOINTS)?;
+    // the same walk through seed 004's model (spherical knees and ankles turning only as the
+    // hinge and the universal joint do): its exact angles and JCS moments, for
+    // `exodyn analyze --model bipedal_7`
+    let bipedal = exodyn_kinetics::presets::to_bipedal_7_segment(demo_subject()?).compile()?;
+    let exact_b7 = exact_columns(&bipedal, &times, &loads, &BIPEDAL_JOINTS)?;
     let exact_path = dir.join("synthetic_exact.sto");
     let mut exact_out = OutputSet::new(true);
     write_sto_file(
@@ -883,6 +911,16 @@ pub fn demo_part(dir: &std::path::Path) -> anyhow::Result<String> {
         "Exact angles and moments",
         true,
         &exact,
+        rate,
+        0.0,
+        &Provenance::for_this_run(),
+        &mut exact_out,
+    )?;
+    write_sto_file(
+        &dir.join("synthetic_exact_bipedal_7.sto"),
+        "Exact angles and moments, bipedal_7",
+        true,
+        &exact_b7,
         rate,
         0.0,
         &Provenance::for_this_run(),
@@ -899,6 +937,7 @@ pub fn demo_part(dir: &std::path::Path) -> anyhow::Result<String> {
         mass,
         height: 1.75,
         model: "lower_body_3d".into(),
+        cardan: "zxy".into(),
         ik_setup: None,
         feet: None,
         heel: None,
