@@ -42,6 +42,7 @@ fn analysis() -> Option<&'static PathBuf> {
             &MASS.to_string(),
             "--height",
             "1.76",
+            "--report",
             "-o",
             s(&out),
         ]);
@@ -225,6 +226,9 @@ fn analysis_folder_windows_and_unknown_kinetics() {
         assert!(t >= kin.time[0] && t <= kin.time[kin.time.len() - 1], "cycle at {t} s");
     }
     assert!(!g["gait"]["phases"].as_array().unwrap().is_empty());
+    // Perry's phases shaded in the report, the summary's mean boundaries
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(html.contains("Perry") && html.contains(">MSt</text>"), "no phase bands");
     let cycles = right_cycles(dir);
     let with: Vec<usize> =
         cycles.iter().enumerate().filter(|(_, c)| c.2).map(|(k, _)| k + 1).collect();

@@ -126,3 +126,25 @@ pub fn perry_phases(cycle: &Cycle) -> Option<CyclePhases> {
         .collect();
     Some(CyclePhases { side: cycle.side, start_s: fs, phases })
 }
+
+/// The mean phase boundaries [% cycle] of one side's cycles: per phase, (phase, mean start,
+/// mean end, cycles averaged); `None` when the side has no cycle with phases.
+pub fn mean_phases(cycles: &[CyclePhases], side: Side) -> Option<Vec<(Phase, f64, f64, usize)>> {
+    let own: Vec<&CyclePhases> = cycles.iter().filter(|c| c.side == side).collect();
+    if own.is_empty() {
+        return None;
+    }
+    let n = own.len() as f64;
+    Some(
+        Phase::ALL
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| {
+                let (a, b) = own.iter().fold((0.0, 0.0), |(a, b), c| {
+                    (a + c.phases[k].start_pct, b + c.phases[k].end_pct) // ok: perry_phases gives all eight
+                });
+                (p, a / n, b / n, own.len())
+            })
+            .collect(),
+    )
+}

@@ -7,7 +7,7 @@
 
 use crate::Provenance;
 use crate::html::{MeanSd, Page, Panel, TableRow, page};
-use crate::svg::{Marker, Plot, Series, line_plot};
+use crate::svg::{Band, Marker, Plot, Series, line_plot};
 
 /// Why a report could not be made; names the file and line, and what to do.
 #[derive(Debug, thiserror::Error)]
@@ -241,6 +241,43 @@ pub fn gait_report(inp: &GaitReportInputs) -> Result<String, ReportError> {
     };
     let mut used_normative = vec![false; normative.len()];
 
+    // Perry's phases of summary.json (mean boundaries; the right side's when both are there)
+    // shaded in every panel
+    let phases: Vec<(String, String, f64, f64)> = summary
+        .get("phases")
+        .and_then(|v| v.as_array())
+        .map(|a| {
+            a.iter()
+                .filter_map(|p| {
+                    Some((
+                        p.get("side")?.as_str()?.to_string(),
+                        p.get("phase")?.as_str()?.to_string(),
+                        p.get("start_pct")?.as_f64()?,
+                        p.get("end_pct")?.as_f64()?,
+                    ))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let phase_side = if phases.iter().any(|p| p.0 == "Right") { "Right" } else { "Left" };
+    let bands: Vec<Band> = phases
+        .iter()
+        .filter(|p| p.0 == phase_side && p.3 > p.2)
+        .enumerate()
+        .map(|(k, p)| Band {
+            x0: p.2,
+            x1: p.3,
+            label: phase_abbreviation(&p.1).to_string(),
+            color: if k % 2 == 0 { "#9e9e9e" } else { "#e0e0e0" }.into(),
+        })
+        .collect();
+    if !bands.is_empty() {
+        notes.push(format!(
+            "shaded: Perry's gait phases of the {} side, mean boundaries (LR loading response, MSt mid stance, TSt terminal stance, PSw pre-swing, ISw initial swing, MSw mid swing, TSw terminal swing)",
+            phase_side.to_lowercase()
+        ));
+    }
+
     // panels: in the order of first appearance in cycles.csv
     let mut keys: Vec<String> = Vec::new();
     for c in &curves {
@@ -300,6 +337,7 @@ pub fn gait_report(inp: &GaitReportInputs) -> Result<String, ReportError> {
             x_range: Some((0.0, 100.0)),
             series,
             markers,
+            bands: bands.clone(),
         };
         panels.push(Panel { title: format!("{key} [{unit}]"), svg: line_plot(&plot) });
     }
@@ -343,3 +381,18 @@ pub fn gait_report(inp: &GaitReportInputs) -> Result<String, ReportError> {
 #[cfg(test)]
 #[path = "tests/gait_report_unit.rs"]
 mod tests;
+
+/// Perry's abbreviation of a phase name of summary.json.
+fn phase_abbreviation(phase: &str) -> &str {
+    match phase {
+        "initial_contact" => "IC",
+        "loading_response" => "LR",
+        "mid_stance" => "MSt",
+        "terminal_stance" => "TSt",
+        "pre_swing" => "PSw",
+        "initial_swing" => "ISw",
+        "mid_swing" => "MSw",
+        "terminal_swing" => "TSw",
+        other => other,
+    }
+}

@@ -58,6 +58,21 @@ pub struct Plot {
     pub series: Vec<Series>,
     /// Vertical markers.
     pub markers: Vec<Marker>,
+    /// Shaded x intervals under everything (e.g. gait phases).
+    pub bands: Vec<Band>,
+}
+
+/// A shaded x interval with a label at the bottom of the plot area, e.g. a gait phase.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    /// Start [x-axis unit].
+    pub x0: f64,
+    /// End [x-axis unit].
+    pub x1: f64,
+    /// Short text inside the band's bottom.
+    pub label: String,
+    /// SVG fill colour (drawn at low opacity).
+    pub color: String,
 }
 
 /// Escapes `&`, `<`, `>`, `"` and `'` for SVG/HTML text and attribute values.
@@ -293,6 +308,25 @@ pub fn line_plot(plot: &Plot) -> String {
         px(0.5 * (t + b)),
         escape(&plot.y_label)
     );
+    // shaded intervals (e.g. gait phases), clipped to the x range
+    for b0 in &plot.bands {
+        let (x0, x1) = (b0.x0.max(f.x.0), b0.x1.min(f.x.1));
+        if !(x0.is_finite() && x1.is_finite() && x1 > x0) {
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            r##"<rect x="{}" y="{}" width="{}" height="{}" fill="{}" fill-opacity="0.12" stroke="none"/><text x="{}" y="{}" font-size="8" fill="#555555" text-anchor="middle">{}</text>"##,
+            px(f.px(x0)),
+            px(t),
+            px(f.px(x1) - f.px(x0)),
+            px(b - t),
+            escape(&b0.color),
+            px(0.5 * (f.px(x0) + f.px(x1))),
+            px(b - 3.0),
+            escape(&b0.label)
+        );
+    }
     // bands, under every line
     for ser in &plot.series {
         let Some(sd) = &ser.sd else { continue };

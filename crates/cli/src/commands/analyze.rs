@@ -792,6 +792,7 @@ pub(super) fn write_outputs(
         "kinetics": kinetics,
         "spatiotemporal": report.summary,
         "curves": cycle_summary,
+        "phases": phase_summary(report),
         "messages": messages,
     });
     let summary = serde_json::to_string_pretty(&summary)?;
@@ -823,4 +824,16 @@ pub(super) fn write_outputs(
     }
     println!("wrote {} in {}", written.join(", "), args.output.display());
     Ok(())
+}
+
+/// Perry's phases for summary.json: per side, each phase's mean start and end [% cycle]
+/// (`exodyn_gait::phases::mean_phases`), which the report shades.
+fn phase_summary(report: &GaitReport) -> Vec<serde_json::Value> {
+    let mut v = Vec::new();
+    for side in [Side::Left, Side::Right] {
+        for (p, a, b, n) in exodyn_gait::phases::mean_phases(&report.phases, side).unwrap_or_default() {
+            v.push(serde_json::json!({ "side": side.name(), "phase": p.name(), "start_pct": a, "end_pct": b, "cycles": n }));
+        }
+    }
+    v
 }

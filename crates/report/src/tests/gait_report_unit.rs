@@ -112,3 +112,27 @@ fn panel_key_drops_the_side() {
     assert_eq!(panel_key("ankle_dorsiflexion_r_moment"), "ankle_dorsiflexion_moment");
     assert_eq!(panel_key("hip_l_power"), "hip_power");
 }
+
+#[test]
+fn perry_phases_of_the_summary_are_shaded_in_every_panel() {
+    let prov = Provenance::default();
+    let summary = SUMMARY.replace(
+        r#""messages":["a note"]"#,
+        r#""phases":[
+ {"side":"Left","phase":"initial_contact","start_pct":0.0,"end_pct":0.0,"cycles":2},
+ {"side":"Left","phase":"loading_response","start_pct":0.0,"end_pct":11.0,"cycles":2},
+ {"side":"Left","phase":"mid_stance","start_pct":11.0,"end_pct":31.0,"cycles":2},
+ {"side":"Left","phase":"terminal_swing","start_pct":87.0,"end_pct":100.0,"cycles":2}],
+"messages":["a note"]"#,
+    );
+    let html = gait_report(&GaitReportInputs { summary_json: &summary, ..inputs(Some(CYCLES), None, &prov) })
+        .unwrap();
+    well_formed(&html).unwrap();
+    // three bands (the instant of initial contact has no width) in each of the two panels
+    assert_eq!(html.matches(r#"fill-opacity="0.12""#).count(), 6);
+    assert!(html.contains(">LR</text>") && html.contains(">MSt</text>") && html.contains(">TSw</text>"));
+    assert!(html.contains("Perry"));
+    // without phases: no bands
+    let plain = gait_report(&inputs(Some(CYCLES), None, &prov)).unwrap();
+    assert_eq!(plain.matches(r#"fill-opacity="0.12""#).count(), 0);
+}

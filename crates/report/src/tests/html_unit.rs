@@ -74,6 +74,7 @@ fn sample() -> Page {
             dashed: false,
         }],
         markers: Vec::new(),
+        bands: Vec::new(),
     });
     Page {
         title: "Gait report <walk1>".into(),

@@ -11,6 +11,7 @@ fn plot(series: Vec<Series>) -> Plot {
         x_range: Some((0.0, 100.0)),
         series,
         markers: vec![Marker { x: 60.0, label: "FO".into(), color: "red".into() }],
+        bands: Vec::new(),
     }
 }
 
