@@ -80,7 +80,11 @@ fn bipedal_7_recovers_the_synthetic_trial() {
             let se: f64 = (lo..hi).map(|k| (got[k] - want[k]).powi(2)).sum();
             let sr: f64 = (lo..hi).map(|k| want[k].powi(2)).sum();
             let rel = (se / sr).sqrt();
-            eprintln!("{name}: RMS error {:.3} % of RMS {:.2} N m", 100.0 * rel, (sr / (hi - lo) as f64).sqrt());
+            eprintln!(
+                "{name}: RMS error {:.3} % of RMS {:.2} N m",
+                100.0 * rel,
+                (sr / (hi - lo) as f64).sqrt()
+            );
             if name.starts_with("knee_") {
                 assert!(sr > 0.0 && rel < 0.005, "{name}: {rel}");
                 n_knee += 1;

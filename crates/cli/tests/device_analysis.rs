@@ -137,23 +137,63 @@ fn every_device_command_reads_the_unit_from_the_header() {
         let mut runs: Vec<Vec<String>> = Vec::new();
         let v = |x: &[&str]| x.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         runs.push(v(&[
-            "device", "passive", "-i", s(file), "-o", s(&o("passive")), "--hip", "hip_flexion_r",
-            "--knee", "knee_flexion_r", "--ankle", "ankle_dorsiflexion_r",
+            "device",
+            "passive",
+            "-i",
+            s(file),
+            "-o",
+            s(&o("passive")),
+            "--hip",
+            "hip_flexion_r",
+            "--knee",
+            "knee_flexion_r",
+            "--ankle",
+            "ankle_dorsiflexion_r",
         ]));
         runs.push(v(&[
-            "device", "actuator", "-i", s(&moments), "--angles", s(file), "-o", s(&o("actuator")),
-            "--joint", "knee=knee_flexion_r,knee_flexion_r_moment",
-            "--joint", "hip=hip_flexion_r,hip_flexion_r_moment",
+            "device",
+            "actuator",
+            "-i",
+            s(&moments),
+            "--angles",
+            s(file),
+            "-o",
+            s(&o("actuator")),
+            "--joint",
+            "knee=knee_flexion_r,knee_flexion_r_moment",
+            "--joint",
+            "hip=hip_flexion_r,hip_flexion_r_moment",
         ]));
         runs.push(v(&[
-            "device", "prosthesis", "-i", s(&moments), "--angles", s(file), "-o",
-            s(&o("prosthesis")), "--angle", "knee_flexion_r", "--moment", "knee_flexion_r_moment",
-            "--thigh-point=-0.03,0.04", "--shank-point=-0.03,-0.06", "--stroke", "0.2",
+            "device",
+            "prosthesis",
+            "-i",
+            s(&moments),
+            "--angles",
+            s(file),
+            "-o",
+            s(&o("prosthesis")),
+            "--angle",
+            "knee_flexion_r",
+            "--moment",
+            "knee_flexion_r_moment",
+            "--thigh-point=-0.03,0.04",
+            "--shank-point=-0.03,-0.06",
+            "--stroke",
+            "0.2",
         ]));
         let mid = format!("{}", 0.5 * (a.parse::<f64>().unwrap() + b.parse::<f64>().unwrap()));
         runs.push(v(&[
-            "device", "balance", "-i", s(file), "-o", s(&o("balance")), "--stages",
-            &format!("{a},{mid},{b}"), "--columns", "knee_flexion_r,hip_flexion_r",
+            "device",
+            "balance",
+            "-i",
+            s(file),
+            "-o",
+            s(&o("balance")),
+            "--stages",
+            &format!("{a},{mid},{b}"),
+            "--columns",
+            "knee_flexion_r,hip_flexion_r",
         ]));
         for mut r in runs {
             if r[1] != "balance" {
@@ -173,8 +213,19 @@ fn every_device_command_reads_the_unit_from_the_header() {
     assert!(speed.iter().all(|v| *v > 1.0 && *v < 20.0), "{speed:?}");
     // --degrees against an STO header that says inDegrees=no: a usage error
     let x = exodyn(&[
-        "device", "passive", "-i", s(&rad), "-o", s(&out.join("x.csv")), "--degrees", "--hip",
-        "hip_flexion_r", "--knee", "knee_flexion_r", "--ankle", "ankle_dorsiflexion_r",
+        "device",
+        "passive",
+        "-i",
+        s(&rad),
+        "-o",
+        s(&out.join("x.csv")),
+        "--degrees",
+        "--hip",
+        "hip_flexion_r",
+        "--knee",
+        "knee_flexion_r",
+        "--ankle",
+        "ankle_dorsiflexion_r",
     ]);
     assert_eq!(x.status.code(), Some(2), "{}", text(&x));
     assert!(text(&x).contains("inDegrees=no"), "{}", text(&x));
@@ -203,7 +254,13 @@ fn uncertainty_reads_a_coordinates_sto_in_degrees_or_radians() {
         let p = out.join(format!("q_{deg}.sto"));
         std::fs::write(&p, exodyn_mocap::write_sto(&t, &[]).unwrap()).unwrap();
         let x = exodyn(&[
-            "device", "uncertainty", "-m", "sample:seven_segment_swing", "-i", s(&p), "-o",
+            "device",
+            "uncertainty",
+            "-m",
+            "sample:seven_segment_swing",
+            "-i",
+            s(&p),
+            "-o",
             s(&out.join(format!("u_{deg}.csv"))),
         ]);
         assert!(x.status.success(), "{}", text(&x));
@@ -235,8 +292,19 @@ fn analysis_folder_windows_and_unknown_kinetics() {
     assert!(!with.is_empty());
     let base = |o: &Path| -> Vec<String> {
         [
-            "device", "prosthesis", "--analysis", s(dir), "--side", "r", "-o", s(o),
-            "--thigh-point=-0.03,0.04", "--shank-point=-0.03,-0.06", "--stroke", "0.2", "--force",
+            "device",
+            "prosthesis",
+            "--analysis",
+            s(dir),
+            "--side",
+            "r",
+            "-o",
+            s(o),
+            "--thigh-point=-0.03,0.04",
+            "--shank-point=-0.03,-0.06",
+            "--stroke",
+            "0.2",
+            "--force",
         ]
         .iter()
         .map(|s| s.to_string())
@@ -280,8 +348,7 @@ fn analysis_folder_windows_and_unknown_kinetics() {
         let t = std::fs::read_to_string(dir.join("cycles.csv")).unwrap();
         let mut l = t.lines();
         let h: Vec<String> = l.next().unwrap().split(',').map(String::from).collect();
-        let rows: Vec<Vec<String>> =
-            l.map(|x| x.split(',').map(String::from).collect()).collect();
+        let rows: Vec<Vec<String>> = l.map(|x| x.split(',').map(String::from).collect()).collect();
         (h, rows)
     };
     let (vi, mi, si) = (
@@ -300,8 +367,18 @@ fn analysis_folder_windows_and_unknown_kinetics() {
     assert!(worst < 1e-6 * MASS * 2.0, "{worst}");
     // --mean-cycle without --analysis: a usage error
     let x = exodyn(&[
-        "device", "prosthesis", "-i", s(&dir.join("moments.sto")), "--angle", "a", "--moment",
-        "m", "--thigh-point=0,0.04", "--shank-point=0,-0.06", "-o", s(&out.join("q.csv")),
+        "device",
+        "prosthesis",
+        "-i",
+        s(&dir.join("moments.sto")),
+        "--angle",
+        "a",
+        "--moment",
+        "m",
+        "--thigh-point=0,0.04",
+        "--shank-point=0,-0.06",
+        "-o",
+        s(&out.join("q.csv")),
         "--mean-cycle",
     ]);
     assert_eq!(x.status.code(), Some(2), "{}", text(&x));
@@ -337,8 +414,18 @@ fn prosthesis_search_on_the_mean_cycle_of_a_btk_trial() {
     let plan = out.join("plan.csv");
     let (tb, sb) = ("thigh=-0.04:-0.01,0.02:0.05", "shank=-0.04:-0.01,-0.07:-0.04");
     let x = exodyn(&[
-        "device", "prosthesis", "--analysis", s(dir), "--side", "r", "--mean-cycle", "--search",
-        tb, sb, "-o", s(&plan),
+        "device",
+        "prosthesis",
+        "--analysis",
+        s(dir),
+        "--side",
+        "r",
+        "--mean-cycle",
+        "--search",
+        tb,
+        sb,
+        "-o",
+        s(&plan),
     ]);
     assert!(x.status.success(), "{}", text(&x));
     eprintln!("{}", text(&x));

@@ -297,9 +297,11 @@ pub fn search(
 }
 
 fn same_geometry(a: &KneeActuatorGeometry, b: &KneeActuatorGeometry) -> bool {
-    a.thigh_point.iter().chain(&a.shank_point).zip(b.thigh_point.iter().chain(&b.shank_point)).all(
-        |(x, y)| (x - y).abs() < 1e-9,
-    )
+    a.thigh_point
+        .iter()
+        .chain(&a.shank_point)
+        .zip(b.thigh_point.iter().chain(&b.shank_point))
+        .all(|(x, y)| (x - y).abs() < 1e-9)
 }
 
 /// Compass search from `start` inside the boxes; returns the best candidate and the number of
@@ -326,7 +328,8 @@ fn compass(
             for dir in [-1.0, 1.0] {
                 let mut x = coords(&best.geometry);
                 x[k] = (x[k] + dir * step[k]).clamp(boxes[k].0, boxes[k].1);
-                let g = KneeActuatorGeometry { thigh_point: [x[0], x[1]], shank_point: [x[2], x[3]] };
+                let g =
+                    KneeActuatorGeometry { thigh_point: [x[0], x[1]], shank_point: [x[2], x[3]] };
                 if same_geometry(&g, &best.geometry) {
                     continue;
                 }

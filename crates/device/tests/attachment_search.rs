@@ -17,7 +17,10 @@ fn cycle() -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 }
 
 fn boxes() -> (PointBox, PointBox) {
-    (PointBox { x: (-0.04, -0.01), y: (0.02, 0.05) }, PointBox { x: (-0.04, -0.01), y: (-0.07, -0.04) })
+    (
+        PointBox { x: (-0.04, -0.01), y: (0.02, 0.05) },
+        PointBox { x: (-0.04, -0.01), y: (-0.07, -0.04) },
+    )
 }
 
 #[test]

@@ -21,7 +21,11 @@ pub fn nearest_sample(time: &[f64], t: f64) -> usize {
 
 /// Sample range `a..=b` of the cycle `[start, end]` [s]; `None` when the cycle lies outside
 /// the series or covers fewer than 3 samples.
-pub fn cycle_samples(time: &[f64], start: f64, end: f64) -> Option<std::ops::RangeInclusive<usize>> {
+pub fn cycle_samples(
+    time: &[f64],
+    start: f64,
+    end: f64,
+) -> Option<std::ops::RangeInclusive<usize>> {
     let (first, last) = (*time.first()?, *time.last()?);
     let half = if time.len() > 1 { 0.5 * (last - first) / (time.len() - 1) as f64 } else { 0.0 };
     if !(start >= first - half && end <= last + half && end > start) {

@@ -733,7 +733,7 @@ fn summarize(params: &[CycleParameters]) -> Vec<SummaryRow> {
         ("cadence", "steps/min", |p| Some(p.cadence_steps_per_min)),
         ("stride_length", "m", |p| p.stride_length_m),
         ("step_length", "m", |p| p.step_length_m),
-        ("step_length_pct_stride", "% stride", |p| {
+        ("step_pct_stride", "% stride", |p| {
             p.step_length_m.zip(p.stride_length_m).map(|(s, l)| 100.0 * s / l)
         }),
         ("speed", "m/s", |p| p.speed_m_per_s),

@@ -77,8 +77,7 @@ pub fn read_analysis(dir: &Path) -> anyhow::Result<AnalysisFolder> {
         None => kinematics.as_ref().and_then(|k| k.1.time.first().copied()).unwrap_or(0.0),
     };
     let mut cycles = Vec::new();
-    for (k, c) in g["cycles"].as_array().map(Vec::as_slice).unwrap_or_default().iter().enumerate()
-    {
+    for (k, c) in g["cycles"].as_array().map(Vec::as_slice).unwrap_or_default().iter().enumerate() {
         let side = c["side"].as_str().unwrap_or_default();
         let (Some(start), Some(end)) = (c["start"].as_f64(), c["end"].as_f64()) else {
             anyhow::bail!("{}: gait.cycles[{k}] has no start/end times", gait.display());

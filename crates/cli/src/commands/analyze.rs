@@ -831,7 +831,9 @@ pub(super) fn write_outputs(
 fn phase_summary(report: &GaitReport) -> Vec<serde_json::Value> {
     let mut v = Vec::new();
     for side in [Side::Left, Side::Right] {
-        for (p, a, b, n) in exodyn_gait::phases::mean_phases(&report.phases, side).unwrap_or_default() {
+        for (p, a, b, n) in
+            exodyn_gait::phases::mean_phases(&report.phases, side).unwrap_or_default()
+        {
             v.push(serde_json::json!({ "side": side.name(), "phase": p.name(), "start_pct": a, "end_pct": b, "cycles": n }));
         }
     }

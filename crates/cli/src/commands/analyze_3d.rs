@@ -397,7 +397,8 @@ pub(super) fn run(
     if bipedal {
         subject.spec = exodyn_kinetics::presets::to_bipedal_7_segment(subject.spec);
         subject.model = subject.spec.compile().context("compiling the bipedal_7 model")?;
-        subject.described = format!("{} with spherical knees and ankles (bipedal_7)", subject.described);
+        subject.described =
+            format!("{} with spherical knees and ankles (bipedal_7)", subject.described);
         subject.settings.push(("model_joints".into(), format!("bipedal_7 (seed 004): spherical hips, knees and ankles; angles {sequence:?} Cardan, moments in its JCS")));
     }
     let model = &subject.model;

@@ -596,8 +596,9 @@ fn select(
     }
     let refs: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
     // numbered cycles of the side, and those with every wanted value known
-    let numbered: Vec<(usize, AnalysisCycle)> =
-        analysis.map(|a| a.cycles().into_iter().enumerate().map(|(k, c)| (k + 1, c)).collect()).unwrap_or_default();
+    let numbered: Vec<(usize, AnalysisCycle)> = analysis
+        .map(|a| a.cycles().into_iter().enumerate().map(|(k, c)| (k + 1, c)).collect())
+        .unwrap_or_default();
     let complete: Vec<(usize, AnalysisCycle)> = numbered
         .iter()
         .copied()
@@ -650,10 +651,20 @@ fn select(
             ))
             .into());
         };
-        let r = exodyn_gait::cycle_window::cycle_samples(&time, c.start, c.end).with_context(
-            || format!("cycle {n} ({:.3}..{:.3} s) is not inside {}", c.start, c.end, first.input.path.display()),
-        )?;
-        return slice(*r.start(), *r.end(), format!("{side} cycle {n}, {:.3}..{:.3} s", c.start, c.end));
+        let r =
+            exodyn_gait::cycle_window::cycle_samples(&time, c.start, c.end).with_context(|| {
+                format!(
+                    "cycle {n} ({:.3}..{:.3} s) is not inside {}",
+                    c.start,
+                    c.end,
+                    first.input.path.display()
+                )
+            })?;
+        return slice(
+            *r.start(),
+            *r.end(),
+            format!("{side} cycle {n}, {:.3}..{:.3} s", c.start, c.end),
+        );
     }
     if w.mean_cycle {
         if complete.is_empty() {
@@ -693,7 +704,10 @@ fn select(
     if w.start.is_some() || w.end.is_some() {
         let (a, b) = (w.start.unwrap_or(f64::NEG_INFINITY), w.end.unwrap_or(f64::INFINITY));
         if a.is_nan() || b.is_nan() || b <= a {
-            return Err(UsageError(format!("--start {a} --end {b}: the end must follow the start (s)")).into());
+            return Err(UsageError(format!(
+                "--start {a} --end {b}: the end must follow the start (s)"
+            ))
+            .into());
         }
         let tol = |t: f64| 1e-9 * (1.0 + t.abs());
         let rows: Vec<usize> =
@@ -732,7 +746,12 @@ fn passive(args: PassiveArgs) -> anyhow::Result<()> {
     let (input, suffix) = angle_input(&args.input, analysis.as_ref())?;
     let scale = input.angle_scale(args.degrees)?;
     let name = |n: &str| suffix.map_or_else(|| n.to_string(), |s| format!("{n}_{s}"));
-    let want = |n: &str, sign: f64| Want { input: &input, name: name(n), scale: scale * sign, kinetics: false };
+    let want = |n: &str, sign: f64| Want {
+        input: &input,
+        name: name(n),
+        scale: scale * sign,
+        kinetics: false,
+    };
     let sel = select(
         &[want(&args.hip, 1.0), want(&args.knee, args.knee_sign), want(&args.ankle, 1.0)],
         &args.window,
@@ -786,7 +805,11 @@ fn passive(args: PassiveArgs) -> anyhow::Result<()> {
             _ => "passive elastic moment exerted on the joint, positive in the direction of the joint's positive angle",
         });
     write_with_sidecar(&args.output, &out, &prov, args.force)?;
-    println!("passive moments ({form}) of {n} rows from {} ({})", input.path.display(), sel.describe);
+    println!(
+        "passive moments ({form}) of {n} rows from {} ({})",
+        input.path.display(),
+        sel.describe
+    );
     for (k, j) in SagittalJoint::ALL.iter().enumerate() {
         println!("  {:<6} peak {:>9.3} N m at t = {:.3} s", j.name(), peak[k].0, peak[k].1);
     }
@@ -875,9 +898,10 @@ fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
             .collect::<anyhow::Result<_>>()?
     };
     let (nq, nv) = (model.nq(), model.nv());
-    let is_table = args.input.extension().is_some_and(|e| {
-        e.eq_ignore_ascii_case("sto") || e.eq_ignore_ascii_case("mot")
-    });
+    let is_table = args
+        .input
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("sto") || e.eq_ignore_ascii_case("mot"));
     let (time, q, v, a, in_degrees) = if is_table {
         coordinate_states(&model, &args.input, args.degrees)?
     } else {
@@ -1153,7 +1177,8 @@ fn parse_boxes(specs: &[String]) -> anyhow::Result<(PointBox, PointBox)> {
     let (mut thigh, mut shank) = (None, None);
     for spec in specs {
         let (name, ranges) = spec.split_once('=').ok_or_else(|| bad(spec, "no `=`"))?;
-        let (xs, ys) = ranges.split_once(',').ok_or_else(|| bad(spec, "no `,` between the x and y ranges"))?;
+        let (xs, ys) =
+            ranges.split_once(',').ok_or_else(|| bad(spec, "no `,` between the x and y ranges"))?;
         let range = |r: &str| -> anyhow::Result<(f64, f64)> {
             let (a, b) = r.split_once(':').ok_or_else(|| bad(spec, "a range is LOW:HIGH"))?;
             let (a, b): (f64, f64) = (
@@ -1192,7 +1217,9 @@ fn prosthesis(args: ProsthesisArgs) -> anyhow::Result<()> {
     }
     let boxes = if args.search.is_empty() { None } else { Some(parse_boxes(&args.search)?) };
     if boxes.is_some() && !(2..=60).contains(&args.grid) {
-        return Err(UsageError(format!("--grid {}: give 2..=60 points per coordinate", args.grid)).into());
+        return Err(
+            UsageError(format!("--grid {}: give 2..=60 points per coordinate", args.grid)).into()
+        );
     }
     let analysis = Analysis::open(&args.window)?;
     let (min, ain) = inputs(&args.input, &args.angles, analysis.as_ref())?;
@@ -1297,7 +1324,10 @@ fn prosthesis(args: ProsthesisArgs) -> anyhow::Result<()> {
             )
             .setting("objective", format!("{:?}", args.objective));
         let cand_path = args.candidates.clone().unwrap_or_else(|| {
-            let stem = args.output.file_stem().map_or_else(|| "plan".into(), |s| s.to_string_lossy().into_owned());
+            let stem = args
+                .output
+                .file_stem()
+                .map_or_else(|| "plan".into(), |s| s.to_string_lossy().into_owned());
             args.output.with_file_name(format!("{stem}_candidates.csv"))
         });
         let mut c = String::from(
@@ -1413,7 +1443,11 @@ fn balance(args: BalanceArgs) -> anyhow::Result<()> {
         .unit("values", "as in the input (N for forces, N m for moments); angles in rad")
         .setting(
             "input_angles_in",
-            if scale != 1.0 { "deg, converted to rad (every column but *_tx, *_ty, *_tz)" } else { "rad" },
+            if scale != 1.0 {
+                "deg, converted to rad (every column but *_tx, *_ty, *_tz)"
+            } else {
+                "rad"
+            },
         )
         .convention("stage k spans [t_(k-1), t_k]; a sample on a boundary belongs to both stages");
     write_with_sidecar(&args.output, &out, &prov, args.force)?;

@@ -125,12 +125,17 @@ fn perry_phases_of_the_summary_are_shaded_in_every_panel() {
  {"side":"Left","phase":"terminal_swing","start_pct":87.0,"end_pct":100.0,"cycles":2}],
 "messages":["a note"]"#,
     );
-    let html = gait_report(&GaitReportInputs { summary_json: &summary, ..inputs(Some(CYCLES), None, &prov) })
-        .unwrap();
+    let html = gait_report(&GaitReportInputs {
+        summary_json: &summary,
+        ..inputs(Some(CYCLES), None, &prov)
+    })
+    .unwrap();
     well_formed(&html).unwrap();
     // three bands (the instant of initial contact has no width) in each of the two panels
     assert_eq!(html.matches(r#"fill-opacity="0.12""#).count(), 6);
-    assert!(html.contains(">LR</text>") && html.contains(">MSt</text>") && html.contains(">TSw</text>"));
+    assert!(
+        html.contains(">LR</text>") && html.contains(">MSt</text>") && html.contains(">TSw</text>")
+    );
     assert!(html.contains("Perry"));
     // without phases: no bands
     let plain = gait_report(&inputs(Some(CYCLES), None, &prov)).unwrap();
