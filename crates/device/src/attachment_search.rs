@@ -155,7 +155,9 @@ impl Motion {
         self.sin.is_empty()
     }
 
-    /// Evaluates one geometry (no allocation).
+    /// Evaluates one geometry (no allocation). A geometry is rejected at the first sample
+    /// that makes it singular or exceeds the stroke; a rejected candidate's figures are those
+    /// of the samples up to there.
     pub fn evaluate(&self, g: &KneeActuatorGeometry, options: &SearchOptions) -> Candidate {
         let [dx, dy] = g.thigh_point;
         let [ex, ey] = g.shank_point;
@@ -163,27 +165,36 @@ impl Motion {
         let (mut fmax, mut vmax, mut rmin) = (0.0f64, 0.0f64, f64::INFINITY);
         let mut sign = 0.0f64;
         let mut singular = false;
+        // the stroke with a margin of 1e-12 of it: the plan recomputed from the chosen
+        // geometry (prosthesis::plan, hypot instead of sqrt) must fit despite rounding
+        let stroke_max = options.stroke_m * (1.0 - 1e-12);
+        let r_min = options.min_moment_arm_m;
         for i in 0..self.sin.len() {
             let (s, c) = (self.sin[i], self.cos[i]);
             let (rx, ry) = (c * ex - s * ey, s * ex + c * ey);
             let (px, py) = (rx - dx, ry - dy);
-            let l = px.hypot(py);
+            let l = (px * px + py * py).sqrt();
             // dp/dθ = (ry, −rx)
             let r = if l > 0.0 { (px * ry - py * rx) / l } else { 0.0 };
             lo = lo.min(l);
             hi = hi.max(l);
-            rmin = rmin.min(r.abs());
-            if r.abs() < options.min_moment_arm_m || r == 0.0 || r * sign < 0.0 {
+            let ra = r.abs();
+            rmin = rmin.min(ra);
+            if ra < r_min || r == 0.0 || r * sign < 0.0 {
                 singular = true;
+                break;
             }
-            sign = r.signum();
-            fmax = fmax.max((self.moment[i] / r).abs());
+            sign = r;
+            fmax = fmax.max(self.moment[i].abs() / ra);
             vmax = vmax.max((r * self.omega[i]).abs());
+            if hi - lo > stroke_max {
+                break;
+            }
         }
         let stroke = hi - lo;
         let verdict = if singular {
             Verdict::Singular
-        } else if stroke > options.stroke_m {
+        } else if stroke > stroke_max {
             Verdict::Stroke
         } else {
             Verdict::Feasible
