@@ -477,4 +477,53 @@ fn prosthesis_search_on_the_mean_cycle_of_a_btk_trial() {
     eprintln!("search: peak force {peak:.3} N, stroke {stroke:.4} m; 1 mm grid best {best:.3} N");
     assert!(best.is_finite(), "no feasible geometry on the 1 mm grid");
     assert!(peak <= best * (1.0 + 1e-12), "search {peak} N > grid {best} N");
+
+    // two objectives: NSGA-II's front of peak force and peak velocity; the plan is the member
+    // with the lowest rated power, within the stroke, its force again moment / moment arm
+    let front = out.join("front.csv");
+    let x = exodyn(&[
+        "device",
+        "prosthesis",
+        "--analysis",
+        s(dir),
+        "--side",
+        "r",
+        "--mean-cycle",
+        "--search",
+        tb,
+        sb,
+        "--objective",
+        "pareto",
+        "-o",
+        s(&front),
+    ]);
+    assert!(x.status.success(), "{}", text(&x));
+    eprintln!("{}", text(&x));
+    let (ch, cr) = csv(&out.join("front_candidates.csv"));
+    let (pf, pv, rp) =
+        (col(&ch, &cr, "peak_force"), col(&ch, &cr, "peak_velocity"), col(&ch, &cr, "rated_power"));
+    assert!(pf.len() >= 5);
+    for i in 0..pf.len() {
+        for j in 0..pf.len() {
+            let dominates = pf[j] <= pf[i] && pv[j] <= pv[i] && (pf[j] < pf[i] || pv[j] < pv[i]);
+            assert!(!dominates, "front member {j} dominates {i}");
+        }
+    }
+    assert!(pf[0] <= 1.01 * peak, "front force end {} vs search {peak}", pf[0]);
+    let (h, rows) = csv(&front);
+    let (l, m, r, f, v) = (
+        col(&h, &rows, "length"),
+        col(&h, &rows, "knee_moment"),
+        col(&h, &rows, "moment_arm"),
+        col(&h, &rows, "force"),
+        col(&h, &rows, "velocity"),
+    );
+    let stroke = l.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - l.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(stroke <= 0.053);
+    assert!((0..f.len()).all(|i| f[i] == m[i] / r[i]));
+    let rated =
+        f.iter().fold(0.0f64, |a, x| a.max(x.abs())) * v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let least = rp.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!((rated - least).abs() <= 1e-9 * least, "plan {rated} W, front's least {least} W");
 }

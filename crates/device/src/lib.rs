@@ -12,6 +12,8 @@
 //!   (seed 004): length, velocity, moment arm, force and stroke check;
 //! - [`attachment_search`]: the knee actuator's thigh and shank attachment points searched
 //!   within two boxes for the lowest peak force (or rated power) within the stroke (seed 004);
+//! - [`attachment_pareto`]: the same points by NSGA-II for the Pareto front of peak force and
+//!   peak velocity;
 //! - [`balance`]: peak joint forces and moments per stage of a balance-recovery motion
 //!   (seed 002).
 //!
@@ -19,6 +21,7 @@
 //! knee flexion positive, ankle dorsiflexion positive).
 
 pub mod actuator;
+pub mod attachment_pareto;
 pub mod attachment_search;
 pub mod balance;
 pub mod error;

@@ -15,6 +15,7 @@ use super::r#dyn::{States, load_model};
 use crate::exit::UsageError;
 use anyhow::{Context, bail};
 use exodyn_device::actuator::requirements;
+use exodyn_device::attachment_pareto::pareto;
 use exodyn_device::attachment_search::{Objective, PointBox, SearchOptions, search};
 use exodyn_device::balance::stage_peaks;
 use exodyn_device::passive::{
@@ -229,7 +230,7 @@ pub struct ProsthesisArgs {
     pub shank_point: Option<[f64; 2]>,
     /// Search the attachment points instead: `thigh=X0:X1,Y0:Y1 shank=X0:X1,Y0:Y1` [m], boxes
     /// in the segments' axes as --thigh-point and --shank-point (docs/theory/device.md).
-    #[arg(long, num_args = 2, value_names = ["thigh=X0:X1,Y0:Y1", "shank=X0:X1,Y0:Y1"], allow_hyphen_values = true, conflicts_with_all = ["thigh_point", "shank_point"])]
+    #[arg(long, num_args = 2, value_names = ["thigh=X0:X1,Y0:Y1", "shank=X0:X1,Y0:Y1"], conflicts_with_all = ["thigh_point", "shank_point"])]
     pub search: Vec<String>,
     /// What the search minimises: the peak force, or the rated power (peak force x peak
     /// velocity, what a drive must deliver).
@@ -238,6 +239,9 @@ pub struct ProsthesisArgs {
     /// Grid points per coordinate of the search (grid^4 geometries before the local refinement).
     #[arg(long, default_value_t = 10)]
     pub grid: usize,
+    /// Seed of NSGA-II (--objective pareto).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// The search's ranked candidates CSV (default: <output stem>_candidates.csv).
     #[arg(long)]
     pub candidates: Option<PathBuf>,
@@ -262,6 +266,9 @@ pub enum SearchObjective {
     PeakForce,
     /// Peak |force| x peak |velocity| [W].
     PeakPower,
+    /// NSGA-II Pareto front of peak |force| and peak |velocity| (the candidates CSV); the plan
+    /// is the front member with the lowest rated power.
+    Pareto,
 }
 
 /// Arguments of `exodyn device balance`.
@@ -1248,6 +1255,7 @@ fn prosthesis(args: ProsthesisArgs) -> anyhow::Result<()> {
         objective: match args.objective {
             SearchObjective::PeakForce => Objective::PeakForce,
             SearchObjective::PeakPower => Objective::PeakPower,
+            SearchObjective::Pareto => Objective::PeakForce,
         },
         grid: args.grid,
         ..SearchOptions::default()
@@ -1256,9 +1264,51 @@ fn prosthesis(args: ProsthesisArgs) -> anyhow::Result<()> {
         (Some((tb, sb)), _, _) => {
             let motion = exodyn_device::attachment_search::Motion::new(time, angle, moment)
                 .with_context(|| format!("{source}: knee actuator"))?;
-            let r = search(&motion, &tb, &sb, &options)
-                .with_context(|| format!("{source}: attachment search"))?;
-            (r.best.geometry, Some((r, tb, sb)))
+            let found = if args.objective == SearchObjective::Pareto {
+                let settings = exodyn_optim::Nsga2Settings {
+                    pop_size: 100,
+                    generations: 100,
+                    seed: args.seed,
+                    ..Default::default()
+                };
+                let r = pareto(&motion, &tb, &sb, &options, &settings)
+                    .with_context(|| format!("{source}: attachment search (NSGA-II)"))?;
+                // the plan: the front member a drive sizes smallest (peak force x velocity)
+                let rated = |c: &exodyn_device::attachment_search::Candidate| {
+                    c.peak_force_n * c.peak_velocity_m_per_s
+                };
+                let best = r.front.iter().copied().min_by(|a, b| rated(a).total_cmp(&rated(b)));
+                let best = best.context("empty Pareto front")?;
+                let how = format!(
+                    "NSGA-II (population 100, 100 generations, seed {}) of peak force and peak velocity over thigh x {:?} y {:?}, shank x {:?} y {:?} m; the plan is the front member with the lowest rated power",
+                    args.seed, tb.x, tb.y, sb.x, sb.y
+                );
+                let said = format!(
+                    "attachment search (NSGA-II): {} geometries evaluated; {} on the Pareto front of peak force and peak velocity; the plan is the one with the lowest rated power ({:.1} W)",
+                    r.evaluations,
+                    r.front.len(),
+                    rated(&best)
+                );
+                (best, r.front, how, said)
+            } else {
+                let r = search(&motion, &tb, &sb, &options)
+                    .with_context(|| format!("{source}: attachment search"))?;
+                let how = format!(
+                    "thigh x {:?} y {:?}, shank x {:?} y {:?} m; grid {}^4 then compass refinement from the best {} to {} m (docs/theory/device.md)",
+                    tb.x, tb.y, sb.x, sb.y, options.grid, options.starts, options.tolerance_m
+                );
+                let said = format!(
+                    "attachment search: {} geometries evaluated ({}^4 grid + refinement); grid rejected {} for the stroke, {} as singular (|moment arm| < {} m or a sign change); {} feasible ranked",
+                    r.evaluated,
+                    options.grid,
+                    r.rejected_stroke,
+                    r.rejected_singular,
+                    args.min_moment_arm,
+                    r.ranked.len()
+                );
+                (r.best, r.ranked, how, said)
+            };
+            (found.0.geometry, Some(found))
         }
         (None, Some(t), Some(e)) => (KneeActuatorGeometry { thigh_point: t, shank_point: e }, None),
         _ => {
@@ -1313,16 +1363,8 @@ fn prosthesis(args: ProsthesisArgs) -> anyhow::Result<()> {
             "mean cycle: time = percent x mean cycle duration; *_sd = sample SD across the cycles",
         );
     }
-    if let Some((r, tb, sb)) = &found {
-        prov = prov
-            .setting(
-                "search",
-                format!(
-                    "thigh x {:?} y {:?}, shank x {:?} y {:?} m; grid {}^4 then compass refinement from the best {} to {} m (docs/theory/device.md)",
-                    tb.x, tb.y, sb.x, sb.y, options.grid, options.starts, options.tolerance_m
-                ),
-            )
-            .setting("objective", format!("{:?}", args.objective));
+    if let Some((_, ranked, how, said)) = &found {
+        prov = prov.setting("search", how).setting("objective", format!("{:?}", args.objective));
         let cand_path = args.candidates.clone().unwrap_or_else(|| {
             let stem = args
                 .output
@@ -1333,7 +1375,7 @@ fn prosthesis(args: ProsthesisArgs) -> anyhow::Result<()> {
         let mut c = String::from(
             "rank,thigh_x,thigh_y,shank_x,shank_y,stroke,peak_force,peak_velocity,rated_power,min_moment_arm,objective\n",
         );
-        for (k, x) in r.ranked.iter().enumerate() {
+        for (k, x) in ranked.iter().enumerate() {
             let _ = writeln!(
                 c,
                 "{},{},{},{},{},{},{},{},{},{},{}",
@@ -1351,16 +1393,7 @@ fn prosthesis(args: ProsthesisArgs) -> anyhow::Result<()> {
             );
         }
         write_with_sidecar(&cand_path, &c, &prov, args.force)?;
-        println!(
-            "attachment search: {} geometries evaluated ({}^4 grid + refinement); grid rejected {} for the stroke, {} as singular (|moment arm| < {} m or a sign change); {} feasible ranked in {}",
-            r.evaluated,
-            options.grid,
-            r.rejected_stroke,
-            r.rejected_singular,
-            args.min_moment_arm,
-            r.ranked.len(),
-            cand_path.display()
-        );
+        println!("{said} in {}", cand_path.display());
     }
     write_with_sidecar(&args.output, &out, &prov, args.force)?;
     let (lo, hi) = p.length_range;
