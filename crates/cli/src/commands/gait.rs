@@ -256,12 +256,12 @@ fn calibration_setting(opts: &GaitOptions, report: &GaitReport) -> String {
 
 fn csv_rows(report: &GaitReport) -> String {
     let mut s = String::from(
-        "side,start_s,stride_time_s,cadence_steps_per_min,stride_length_m,step_length_m,speed_m_per_s,stance_pct,swing_pct,double_support_pct,single_support_pct,base_width_m\n",
+        "side,start_s,stride_time_s,cadence_steps_per_min,stride_length_m,step_length_m,speed_m_per_s,stance_pct,swing_pct,double_support_pct,single_support_pct,base_width_m,opposite_step_length_m,stance_s,swing_s\n",
     );
     let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
     for p in &report.parameters {
         s.push_str(&format!(
-            "{},{:.6},{:.6},{:.4},{},{},{},{},{},{},{},{}\n",
+            "{},{:.6},{:.6},{:.4},{},{},{},{},{},{},{},{},{},{},{}\n",
             p.side.name(),
             p.start_s,
             p.stride_time_s,
@@ -273,7 +273,10 @@ fn csv_rows(report: &GaitReport) -> String {
             o(p.swing_pct),
             o(p.double_support_pct),
             o(p.single_support_pct),
-            o(p.base_width_m)
+            o(p.base_width_m),
+            o(p.opposite_step_length_m),
+            o(p.stance_s),
+            o(p.swing_s)
         ));
     }
     s
