@@ -12,6 +12,10 @@
 //!   (seed 004): length, velocity, moment arm, force and stroke check;
 //! - [`exo`]: seed 000's whole study on a gait trial: phase constraint sets, torques, Eq. 8
 //!   bands and Monte Carlo, correction factors, ANFIS training data;
+//! - [`attachment_search`]: the knee actuator's thigh and shank attachment points searched
+//!   within two boxes for the lowest peak force (or rated power) within the stroke (seed 004);
+//! - [`attachment_pareto`]: the same points by NSGA-II for the Pareto front of peak force and
+//!   peak velocity;
 //! - [`balance`]: peak joint forces and moments per stage of a balance-recovery motion
 //!   (seed 002);
 //! - [`effort`]: the static total muscular effort TME = Σ τᵢ² and its 2ᵏ response-surface
@@ -21,6 +25,8 @@
 //! knee flexion positive, ankle dorsiflexion positive).
 
 pub mod actuator;
+pub mod attachment_pareto;
+pub mod attachment_search;
 pub mod balance;
 pub mod balance_stages;
 pub mod balance_study;

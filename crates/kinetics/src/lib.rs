@@ -7,6 +7,7 @@
 //! [`newton_euler::JointLoad::moment_in`].
 
 pub mod body_load;
+pub mod anatomical_joint;
 pub mod cardan;
 pub mod configuration_rates;
 pub mod coordinate_id;

@@ -58,15 +58,33 @@ pub fn analyze(args: &AnalyzeOptions) -> anyhow::Result<Analysis> {
         )
         .into());
     }
-    if !model_file && args.model != "sagittal" && args.model != "lower_body_3d" {
+    let three_d = args.model == "lower_body_3d" || args.model == "bipedal_7";
+    if !model_file && args.model != "sagittal" && !three_d {
         return Err(UsageError(format!(
-            "--model {}: `sagittal` (Winter-like leg model), `lower_body_3d` (multibody IK and inverse dynamics) or a model file (.osim, .toml)",
+            "--model {}: `sagittal` (Winter-like leg model), `lower_body_3d` (multibody IK and inverse dynamics), `bipedal_7` (the same with spherical knees and ankles, seed 004) or a model file (.osim, .toml)",
             args.model
         ))
         .into());
     }
-    if args.static_trial.is_some() && args.model != "lower_body_3d" {
-        return Err(UsageError("--static needs --model lower_body_3d".into()).into());
+    match exodyn_kinetics::cardan::Sequence::parse(&args.cardan) {
+        Some(s) if s.is_proper_euler() || (args.model != "bipedal_7" && args.cardan != "zxy") => {
+            return Err(UsageError(format!(
+                "--cardan {}: a Cardan sequence of three distinct axes (e.g. zxy, flexion first), for --model bipedal_7",
+                args.cardan
+            ))
+            .into());
+        }
+        None => {
+            return Err(UsageError(format!(
+                "--cardan {}: a sequence such as zxy, xzy, zyx",
+                args.cardan
+            ))
+            .into());
+        }
+        Some(_) => {}
+    }
+    if args.static_trial.is_some() && !three_d {
+        return Err(UsageError("--static needs --model lower_body_3d or bipedal_7".into()).into());
     }
     if !(args.lowpass_hz.is_finite() && args.lowpass_hz > 0.0) {
         return Err(UsageError("--lowpass-hz must be positive".into()).into());
@@ -131,7 +149,7 @@ pub fn analyze(args: &AnalyzeOptions) -> anyhow::Result<Analysis> {
     };
     let GaitStep { report, options: opts, provenance: gait_prov, trial, read_warnings } =
         gait_step(&gargs)?;
-    let prov = if args.model == "lower_body_3d" || model_file {
+    let prov = if three_d || model_file {
         gait_prov
     } else {
         gait_prov
@@ -147,12 +165,14 @@ pub fn analyze(args: &AnalyzeOptions) -> anyhow::Result<Analysis> {
             .convention("joint angles: hip flexion, knee flexion, ankle dorsiflexion positive (sagittal plane of progression); ankle relative to the heel-toe line")
             .convention("moments: internal joint moments, flexion / dorsiflexion positive")
     };
-    let doc = serde_json::json!({ "provenance": prov, "gait": report });
+    // gait.json in the trial's own time, as the STO files (report stays frame-relative here)
+    let t0 = exodyn_mocap::io::frame_time(&trial, 0);
+    let doc = serde_json::json!({ "provenance": prov, "gait": report.in_trial_time(t0) });
     // every output of the run is made in memory; `Analysis::write` writes them together
     let mut out = Outputs::default();
     out.add("gait.json", serde_json::to_string_pretty(&doc)?)?;
     let messages: Vec<String> = report.warnings.clone();
-    if args.model == "lower_body_3d" || model_file {
+    if three_d || model_file {
         let have_plates = !trial.force_plates.is_empty() || args.grf.is_some();
         let plates = if have_plates {
             plate_grfs(&trial, args.grf.as_deref(), report.vertical_axis, args.lowpass_hz)?

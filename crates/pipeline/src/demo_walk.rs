@@ -15,7 +15,8 @@ use exodyn_report::Provenance;
 use nalgebra::Vector3;
 
 use crate::analyze::common::write_sto_file;
-use crate::analyze::lower_body_3d::Columns3d;
+use crate::analyze::lower_body_3d::{BIPEDAL_JOINTS, Columns3d, JOINTS, Joints};
+use exodyn_kinetics::cardan::Sequence;
 use crate::analyze::{AnalyzeOptions, Outputs, analyze};
 
 /// Exact angles (deg) and moments (N m) of the synthetic walk at the trial frames, in the
@@ -26,10 +27,11 @@ fn exact_columns(
     model: &Model,
     times: &[f64],
     loads: &[ExternalLoad],
+    joints: &'static Joints,
 ) -> anyhow::Result<Vec<(String, Vec<f64>)>> {
     use exodyn_kinetics::synthetic::{walk_angles, walk_configuration};
     let n = times.len();
-    let mut cols = Columns3d::new(n);
+    let mut cols = Columns3d::new(n, joints, Sequence::ZXY);
     let mut ws = Workspace::new(model);
     let mut id = ModelInverseDynamics::new(model);
     let nv = model.nv();
@@ -213,8 +215,12 @@ pub fn synthetic_check(dir: &std::path::Path) -> anyhow::Result<SyntheticCheck> 
         exodyn_mocap::write_sto(&grf, &lines)?.as_bytes(),
         true,
     )?;
-    let exact = exact_columns(&model, &times, &loads)?;
-    let exact_path = dir.join("synthetic_exact.sto");
+    let exact = exact_columns(&model, &times, &loads, &JOINTS)?;
+    // the same walk through seed 004's model (spherical knees and ankles turning only as the
+    // hinge and the universal joint do): its exact angles and JCS moments, for
+    // `exodyn analyze --model bipedal_7`
+    let bipedal = exodyn_kinetics::presets::to_bipedal_7_segment(demo_subject()?).compile()?;
+    let exact_b7 = exact_columns(&bipedal, &times, &loads, &BIPEDAL_JOINTS)?;
     let mut exact_out = Outputs::default();
     write_sto_file(
         "synthetic_exact.sto",
@@ -226,8 +232,18 @@ pub fn synthetic_check(dir: &std::path::Path) -> anyhow::Result<SyntheticCheck> 
         &Provenance::for_this_run(),
         &mut exact_out,
     )?;
+    write_sto_file(
+        "synthetic_exact_bipedal_7.sto",
+        "Exact angles and moments, bipedal_7",
+        true,
+        &exact_b7,
+        rate,
+        0.0,
+        &Provenance::for_this_run(),
+        &mut exact_out,
+    )?;
     for f in &exact_out.files {
-        exodyn_report::write_atomic(&exact_path, f.text.as_bytes(), true)?;
+        exodyn_report::write_atomic(&dir.join(&f.name), f.text.as_bytes(), true)?;
     }
 
     // The analysis itself, as the command runs it. Markers and loads are smooth to the

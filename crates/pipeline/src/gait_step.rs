@@ -228,7 +228,7 @@ pub fn gait_step(args: &GaitStepOptions) -> anyhow::Result<GaitStep> {
         .setting("plate_threshold_N", opts.threshold_n)
         .setting("kinematic_foot_strike", opts.strike_method.reference())
         .setting("kinematic_foot_off", opts.off_method.reference())
-        .convention("times are seconds from the first frame of the trial")
+        .convention("times are the trial's own time [s] (frame i at (first_frame - 1 + i) / rate, a C3D's frame numbering), the time base of every STO file exodyn analyze writes; gait.first_frame_time_s is the first frame's time")
         .convention("gait cycle: foot strike to the next foot strike of the same foot");
     prov = prov.setting("calibrate_events", calibration_setting(&opts, &report));
     prov.add_input(&args.trial)?;

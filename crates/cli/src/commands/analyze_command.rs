@@ -31,8 +31,14 @@ pub struct Args {
     /// inverse dynamics over its coordinates. A `.toml` with the lower_body_3d segments and
     /// joints (e.g. the lower_body_3d_scaled.toml an earlier run wrote) takes the 3-D path with
     /// that model as given, not rescaled.
+    /// `bipedal_7`: seed 004's 7-segment model, the lower_body_3d preset with spherical hips,
+    /// knees and ankles (angles by --cardan, moments in its JCS).
     #[arg(long, default_value = "sagittal")]
     pub model: String,
+    /// `--model bipedal_7` only: the Cardan sequence of the joint angles and the JCS of the
+    /// moments, over the preset's axes (z flexion, x ad/abduction or inversion, y rotation).
+    #[arg(long, default_value = "zxy")]
+    pub cardan: String,
     /// Model file only: OpenSim IK setup (InverseKinematicsTool XML) for the marker weights and
     /// coordinate tasks. Default: every model marker found in the trial at weight 1.
     #[arg(long)]
@@ -91,6 +97,7 @@ impl Args {
             mass: self.mass,
             height: self.height,
             model: self.model.clone(),
+            cardan: self.cardan.clone(),
             ik_setup: self.ik_setup.clone(),
             feet: self.feet.clone(),
             heel: self.heel.clone(),

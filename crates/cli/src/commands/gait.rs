@@ -169,7 +169,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             UsageError(format!("-o {}: give a .json or .csv file", args.output.display())).into()
         );
     }
-    let GaitStep { report, provenance: prov, read_warnings, .. } = gait_step(&step_options(&args))?;
+    let GaitStep { report, provenance: prov, read_warnings, trial, .. } =
+        gait_step(&step_options(&args))?;
+    let report = report.in_trial_time(exodyn_mocap::io::frame_time(&trial, 0));
     for w in &read_warnings {
         eprintln!("warning: {w}");
     }

@@ -41,7 +41,12 @@ pub struct AnalyzeOptions {
     /// inverse dynamics over its coordinates. A `.toml` with the lower_body_3d segments and
     /// joints (e.g. the lower_body_3d_scaled.toml an earlier run wrote) takes the 3-D path with
     /// that model as given, not rescaled.
+    /// `bipedal_7`: seed 004's 7-segment model, the lower_body_3d preset with spherical hips,
+    /// knees and ankles (angles by `cardan`, moments in its JCS).
     pub model: String,
+    /// `bipedal_7` only: the Cardan sequence of the joint angles and the JCS of the moments, over
+    /// the preset's axes (z flexion, x ad/abduction or inversion, y rotation); default `zxy`.
+    pub cardan: String,
     /// Model file only: OpenSim IK setup (InverseKinematicsTool XML) for the marker weights and
     /// coordinate tasks. Default: every model marker found in the trial at weight 1.
     pub ik_setup: Option<PathBuf>,
@@ -81,6 +86,7 @@ impl AnalyzeOptions {
             mass,
             height,
             model: "sagittal".into(),
+            cardan: "zxy".into(),
             ik_setup: None,
             feet: None,
             heel: None,
@@ -625,6 +631,7 @@ pub(super) fn write_outputs(
         "kinetics": kinetics,
         "spatiotemporal": report.summary,
         "curves": cycle_summary,
+        "phases": phase_summary(report),
         "messages": messages,
     });
     let summary = serde_json::to_string_pretty(&summary)?;
@@ -641,4 +648,18 @@ pub(super) fn write_outputs(
         listed: written,
         outputs: out,
     })
+}
+
+/// Perry's phases for summary.json: per side, each phase's mean start and end [% cycle]
+/// (`exodyn_gait::phases::mean_phases`), which the report shades.
+fn phase_summary(report: &GaitReport) -> Vec<serde_json::Value> {
+    let mut v = Vec::new();
+    for side in [Side::Left, Side::Right] {
+        for (p, a, b, n) in
+            exodyn_gait::phases::mean_phases(&report.phases, side).unwrap_or_default()
+        {
+            v.push(serde_json::json!({ "side": side.name(), "phase": p.name(), "start_pct": a, "end_pct": b, "cycles": n }));
+        }
+    }
+    v
 }
