@@ -5,7 +5,8 @@
 //! Layout read: `kinematics.sto` (joint angles, `inDegrees` in its header), `moments.sto`
 //! (internal joint moments [N m], NaN where the kinetics are unknown), `gait.json` (the cycles,
 //! in the trial's time as the STO files; a `gait.json` of an older exodyn, whose times start at
-//! the first frame, is moved to the STO files' time base).
+//! the first frame, is moved to the STO files' time base). The folder must be a committed
+//! output set (`exodyn_report::check_committed`).
 
 use anyhow::Context;
 use std::path::{Path, PathBuf};
@@ -50,6 +51,11 @@ pub fn read_analysis(dir: &Path) -> anyhow::Result<AnalysisFolder> {
         "--analysis {}: not a folder (hint: give the -o folder of `exodyn analyze`)",
         dir.display()
     );
+    // only a committed output set (its manifest matches every file) is trusted: a folder a
+    // killed run left, or one edited since, is refused (docs/reliability.md)
+    exodyn_report::check_committed(dir).with_context(|| {
+        format!("--analysis {}: not a complete exodyn analyze output (rerun exodyn analyze)", dir.display())
+    })?;
     let read = |name: &str| -> anyhow::Result<Option<(PathBuf, exodyn_mocap::Table)>> {
         let p = dir.join(name);
         if !p.is_file() {

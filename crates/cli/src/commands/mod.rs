@@ -1,7 +1,7 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<()>`.
 
-#[path = "analyze_command.rs"]
 pub mod analysis_input;
+#[path = "analyze_command.rs"]
 pub mod analyze;
 pub mod anfis;
 pub mod angles;
