@@ -45,7 +45,7 @@ impl Default for ContactModel {
 pub struct ContactForce {
     /// Normal force F_n ≥ 0 [N].
     pub normal: f64,
-    /// Tangential (friction) force along the tangent `t = ⊥n rotated −90°` [N].
+    /// Tangential (friction) force along the tangent `t = (n_y, −n_x)` (+x on level ground) [N].
     pub tangential: f64,
     /// The total force in world axes [N].
     pub force: Vec2,

@@ -6,8 +6,8 @@
 //!   (Vᵀ M V) φ̈ = τ + Vᵀ (Q − M A)                                              (Eq. 33)
 //!
 //! integrated by classical Runge–Kutta (RK4) with a fixed step (Eq. 34). This is the
-//! one-degree-of-freedom reduction of `[M Φ_qᵀ; Φ_q 0][q̈; λ] = [Q; γ]`; ground contact is not
-//! modelled.
+//! one-degree-of-freedom reduction of `[M Φ_qᵀ; Φ_q 0][q̈; λ] = [Q; γ]` on a fixed frame; a
+//! moving frame, ground contact and strapped human legs are in [`crate::walker`].
 
 use crate::analysis::Analysis;
 use crate::error::LinkageError;

@@ -1,8 +1,11 @@
 //! Planar linkages: mechanisms described in TOML, Assur-dyad and Newton–Raphson position
 //! analysis, velocities and accelerations, kinetostatics (joint reactions and drive torque),
-//! the seed 003 Chebyshev–pantograph exoskeleton leg, and link-length synthesis.
+//! the seed 003 Chebyshev–pantograph exoskeleton leg, and link-length synthesis; walking:
+//! floating-frame forward dynamics of legged copies of a mechanism with ground contact and
+//! strapped human legs ([`walker`], [`contact`], [`terrain`], [`ode`]); link lengths as
+//! parameters ([`lengths`]).
 //!
-//! Theory: docs/theory/linkage.md; file format: docs/linkage-format.md.
+//! Theory: docs/theory/linkage.md, docs/theory/walking.md; file format: docs/linkage-format.md.
 
 // `!(x > 0.0)` is used on purpose: it also rejects NaN. Index loops mirror the equations' rows.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
