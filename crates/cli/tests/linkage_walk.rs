@@ -60,17 +60,29 @@ fn level_scenario_writes_a_balanced_walk_and_load_cases() {
     assert!(s["max_closure_residual"] < 1e-9);
     // load cases: the magnitude column is |(Fu, Fv)|, one case per coupler joint at most
     let lc = std::fs::read_to_string(d.join("loadcases_coupler.csv")).unwrap();
+    // and each case (4 joints + the body row) is in equilibrium: ΣF = 0, Σ(r × F) + ΣM = 0
     let mut rows = 0;
+    let mut sums: std::collections::BTreeMap<String, [f64; 4]> = Default::default();
     for l in lc.lines().skip(1) {
+        let case = l.split(',').next().unwrap().to_string();
         let f: Vec<f64> = l.split(',').skip(5).map(|v| v.parse().unwrap()).collect();
         assert!((f[2].hypot(f[3]) - f[4]).abs() < 1e-9 * f[4].max(1.0), "{l}");
+        let e = sums.entry(case).or_default();
+        e[0] += f[2];
+        e[1] += f[3];
+        e[2] += f[0] * f[3] - f[1] * f[2] + f[5];
+        e[3] = e[3].max(f[4]);
         rows += 1;
     }
-    assert!(rows >= 4 && rows % 4 == 0, "{rows} rows (4 joints on the coupler per case)");
+    assert!(rows >= 5 && rows % 5 == 0, "{rows} rows (4 joints + body per case)");
+    for (case, [fx, fy, m, scale]) in &sums {
+        assert!(fx.abs() < 1e-6 * scale && fy.abs() < 1e-6 * scale, "{case}: ΣF = ({fx}, {fy})");
+        assert!(m.abs() < 1e-6 * scale, "{case}: ΣM = {m} N m (scale {scale} N)");
+    }
     // the peak of B's force in joints.csv equals the case "peak_B"'s B row
     let pk = s["peak_B_force"];
     let b_row = lc.lines().find(|l| l.contains("_peak_B,") && l.contains(",B,")).unwrap();
-    let fb: f64 = b_row.rsplit(',').next().unwrap().parse().unwrap();
+    let fb: f64 = b_row.rsplit(',').nth(1).unwrap().parse().unwrap();
     assert!((fb - pk).abs() < 1e-6 * pk, "{fb} vs {pk}");
 }
 

@@ -305,7 +305,9 @@ pub struct Walker<'m> {
     last_torque: f64,
     /// Accelerations z̈ of the last evaluation.
     zdd: [f64; MAX_DOF],
-    link_f: Vec<f64>,
+    /// Per leg: each link's `f = m g + F_ext − m a` (frame axes) and `n_ext − J α` of the last
+    /// [`Walker::leg_loads`].
+    link_f: Vec<Vec<f64>>,
 }
 
 fn rot(a: f64, v: Vec2) -> Vec2 {
@@ -396,7 +398,7 @@ impl<'m> Walker<'m> {
             last_power: 0.0,
             last_torque: 0.0,
             zdd: [0.0; MAX_DOF],
-            link_f: vec![0.0; nl],
+            link_f: vec![vec![0.0; nl]; spec.legs.len()],
             spec,
         })
     }
@@ -790,12 +792,12 @@ impl<'m> Walker<'m> {
                     Vec2::new(b.mass * (g.x - a[0]) + b.ext[0], b.mass * (g.y - a[1]) + b.ext[1]);
                 let fr = rot(-th, f);
                 let i = 3 * (l - 1);
-                self.link_f[i] = fr.x;
-                self.link_f[i + 1] = fr.y;
-                self.link_f[i + 2] = b.ext[2] - b.inertia * a[2];
+                self.link_f[k][i] = fr.x;
+                self.link_f[k][i + 1] = fr.y;
+                self.link_f[k][i + 2] = b.ext[2] - b.inertia * a[2];
             }
             let an = &mut self.legs[k];
-            an.solve_loads_given(&self.link_f);
+            an.solve_loads_given(&self.link_f[k]);
             if let Some(o) = out.get_mut(k) {
                 o.reactions.resize(self.mech.joints.len(), Vec2::ZERO);
                 for j in 0..self.mech.joints.len() {
@@ -803,6 +805,18 @@ impl<'m> Walker<'m> {
                 }
                 o.drive_torque = an.drive_torque();
             }
+        }
+    }
+
+    /// The body load of link `link` of leg `leg` at the last [`Walker::leg_loads`]: gravity,
+    /// inertia (d'Alembert) and the contact and cuff forces on it, as a force at its centre of
+    /// mass in the frame's axes [N] and a moment [N m]. With the joint forces on the link it sums
+    /// to zero (the link's equilibrium). Zero for unknown indices.
+    pub fn body_load(&self, leg: usize, link: LinkId) -> (Vec2, f64) {
+        let i = 3 * link.saturating_sub(1);
+        match self.link_f.get(leg) {
+            Some(f) if link >= 1 && i + 2 < f.len() => (Vec2::new(f[i], f[i + 1]), f[i + 2]),
+            _ => (Vec2::ZERO, 0.0),
         }
     }
 

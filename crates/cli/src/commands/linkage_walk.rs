@@ -517,6 +517,8 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
     let m_fe = fe_joints.len();
     let mut fe_times: Vec<(f64, f64)> = Vec::with_capacity(rows);
     let mut fe_flat: Vec<Vec2> = Vec::with_capacity(rows * m_fe);
+    let mut fe_body: Vec<(Vec2, f64)> = Vec::with_capacity(rows);
+    let com_at = (Vec2::ZERO - axes[fe_link].1).rotated(-axes[fe_link].0);
     let mut energy0 = None;
     let cpu0 = std::time::Instant::now();
     let stats = w.simulate(&mut y, r.duration, o.out_dt, &tol, |w, t, y| {
@@ -593,6 +595,11 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
         }
         jt_t.push(&jrow);
         fe_times.push((t, y[3]));
+        {
+            let (bf, bm) = w.body_load(0, fe_link);
+            let ang = mech.pose(&w.legs()[0].q, fe_link).angle + axes[fe_link].0;
+            fe_body.push((bf.rotated(-ang), bm));
+        }
         let mut i = 0;
         crow[i] = t;
         i += 1;
@@ -713,14 +720,14 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
         }
     }
     let lname = &mech.links[fe_link].name;
-    let mut fe = String::from("case,time,crank_angle,link,joint,u,v,Fu,Fv,F\n");
+    let mut fe = String::from("case,time,crank_angle,link,joint,u,v,Fu,Fv,F,M\n");
     for (ci, (cname, idx)) in cases.iter().enumerate() {
         let (t, phi) = fe_times[*idx];
         for (ji, (_, jn, at)) in fe_joints.iter().enumerate() {
             let on = fe_flat[idx * m_fe + ji];
             let _ = writeln!(
                 fe,
-                "{}_{cname},{t},{phi},{lname},{jn},{},{},{},{},{}",
+                "{}_{cname},{t},{phi},{lname},{jn},{},{},{},{},{},0",
                 ci + 1,
                 at.x,
                 at.y,
@@ -729,6 +736,18 @@ pub fn run(r: WalkRun) -> anyhow::Result<()> {
                 on.norm()
             );
         }
+        // gravity, inertia and contact/cuff loads at the COM: the case is self-equilibrated
+        let (bf, bm) = fe_body[*idx];
+        let _ = writeln!(
+            fe,
+            "{}_{cname},{t},{phi},{lname},body,{},{},{},{},{},{bm}",
+            ci + 1,
+            com_at.x,
+            com_at.y,
+            bf.x,
+            bf.y,
+            bf.norm()
+        );
     }
     // outputs
     let mut prov = Provenance::for_this_run()
