@@ -394,3 +394,71 @@ fn fk_compare_recovers_a_known_marker_offset_and_aligns_on_the_pelvis() {
         assert!(total < 1e-9, "{l}");
     }
 }
+
+#[test]
+fn effort_study_takes_the_swing_phase_from_a_gait_json() {
+    let dir = tmp("gaitjson");
+    let gait = dir.join("gait.json");
+    std::fs::write(
+        &gait,
+        r#"{"gait": {"cycles": [
+            {"side": "Right", "start": 0.0, "end": 2.0, "foot_off": 1.0},
+            {"side": "Left", "start": 0.1, "end": 1.3, "foot_off": 0.2},
+            {"side": "Left", "start": 1.3, "end": 3.0, "foot_off": 2.5}]}}"#,
+    )
+    .unwrap();
+    let swing = format!("{}/../../examples/argo/swing.sto", env!("CARGO_MANIFEST_DIR"));
+    let out = dir.join("study");
+    let o = exodyn(&[
+        "effort",
+        "study",
+        "-m",
+        "sample:argo",
+        "--factors",
+        "theta2=+-5,theta3=+-5",
+        "--trial",
+        &swing,
+        "--gait",
+        s(&gait),
+        "--side",
+        "l",
+        "--cycle",
+        "1",
+        "--instants",
+        "0,50,100",
+        "-o",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let coef = std::fs::read_to_string(out.join("coefficients.csv")).unwrap();
+    let times: Vec<f64> = coef
+        .lines()
+        .skip(1)
+        .filter(|l| l.contains(",intercept,"))
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    // the left cycle 1 swings from its foot off (0.2 s) to its closing strike (1.3 s)
+    for (t, want) in times.iter().zip([0.2, 0.75, 1.3]) {
+        assert!((t - want).abs() < 1e-12, "{t} vs {want}");
+    }
+    let o = exodyn(&[
+        "effort",
+        "study",
+        "-m",
+        "sample:argo",
+        "--factors",
+        "theta2=+-5",
+        "--trial",
+        &swing,
+        "--gait",
+        s(&gait),
+        "--side",
+        "l",
+        "--cycle",
+        "5",
+        "-o",
+        s(&dir.join("bad")),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("2 complete cycle(s)"), "{}", text(&o));
+}

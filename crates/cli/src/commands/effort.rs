@@ -78,6 +78,17 @@ pub struct StudyArgs {
     /// The swing phase in the trial's time [s], `T0:T1` (foot off to foot strike); needs --trial.
     #[arg(long, value_name = "T0:T1")]
     pub swing: Option<String>,
+    /// Take the swing phase from the events of a `gait.json` (`exodyn gait` or `exodyn analyze`
+    /// output, times in the trial's time): the foot off to the closing foot strike of cycle
+    /// --cycle of side --side. Instead of --swing; needs --trial.
+    #[arg(long, value_name = "GAIT.json")]
+    pub gait: Option<PathBuf>,
+    /// With --gait: the swinging side, `l` or `r`.
+    #[arg(long, default_value = "l", value_name = "l|r")]
+    pub side: String,
+    /// With --gait: the cycle of that side, 1-based.
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub cycle: usize,
     /// Values of coordinates not taken from a trial, `NAME=VALUE,...` (--angle-unit; others 0).
     #[arg(long, value_delimiter = ',', value_name = "NAME=VALUE,...")]
     pub fixed: Vec<String>,
@@ -393,7 +404,15 @@ fn study(args: StudyArgs) -> anyhow::Result<()> {
         Some(p) => Some(read_states(p, model, args.degrees)?),
         None => None,
     };
-    let window = match (&args.swing, &trial) {
+    let gait_swing = match &args.gait {
+        None => None,
+        Some(_) if args.swing.is_some() => {
+            return Err(UsageError("give --swing or --gait, not both".into()).into());
+        }
+        Some(g) => Some(swing_from_gait(g, &args.side, args.cycle)?),
+    };
+    let swing_text = gait_swing.map(|(a, b)| format!("{a}:{b}")).or_else(|| args.swing.clone());
+    let window = match (&swing_text, &trial) {
         (Some(s), Some(t)) => {
             let (a, b) = s
                 .split_once(':')
@@ -413,10 +432,10 @@ fn study(args: StudyArgs) -> anyhow::Result<()> {
             }
             Some((a, b))
         }
-        (Some(_), None) => return Err(UsageError("--swing needs --trial".into()).into()),
+        (Some(_), None) => return Err(UsageError("--swing and --gait need --trial".into()).into()),
         (None, Some(t)) => {
             bail!(
-                "{}: give the swing phase with --swing T0:T1 (foot off to foot strike, s)",
+                "{}: give the swing phase with --swing T0:T1 (foot off to foot strike, s) or --gait gait.json",
                 t.path.display()
             )
         }
@@ -547,12 +566,16 @@ fn study(args: StudyArgs) -> anyhow::Result<()> {
     if let Some(t) = &args.trial {
         inputs.push(t);
     }
+    if let Some(g) = &args.gait {
+        inputs.push(g);
+    }
     let prov = provenance(&inputs)?
         .setting("model", &args.model)
         .setting("couplings", c.coupled.names().join(", "))
         .setting("factors", args.factors.join(", "))
         .setting("instants_pct", args.instants.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", "))
         .setting("held", if hold.is_empty() { "none".into() } else { hold.join(", ") })
+        .setting("swing_s", swing_text.clone().unwrap_or_else(|| "none (no trial)".into()))
         .setting("angle_unit", format!("{:?}", args.angle_unit).to_lowercase())
         .unit("tme", "N^2 m^2")
         .convention("TME = sum of squared independent static torques (v = a = 0); regression TME = b0 + sum bi xi over a 2^k full factorial (seed 001 Eqs. 2-9); coded x = (level - centre)/half-range");
@@ -589,6 +612,48 @@ impl Coupled {
             .iter()
             .find(|j| qi >= j.q_offset && qi < j.q_offset + j.nq)
             .map_or(usize::MAX, |j| j.v_offset + (qi - j.q_offset).min(j.nv.saturating_sub(1)))
+    }
+}
+
+/// The swing phase `(foot off, closing foot strike)` [s] of cycle `cycle` (1-based) of `side`
+/// in a gait.json.
+fn swing_from_gait(path: &Path, side: &str, cycle: usize) -> anyhow::Result<(f64, f64)> {
+    let want = match side {
+        "l" | "left" => "Left",
+        "r" | "right" => "Right",
+        other => return Err(UsageError(format!("--side {other}: give l or r")).into()),
+    };
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the gait events", path.display()))?;
+    let doc: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+        anyhow::anyhow!(
+            "{}: not JSON ({e}); give the gait.json of exodyn gait or analyze",
+            path.display()
+        )
+    })?;
+    let cycles = doc
+        .get("gait")
+        .and_then(|g| g.get("cycles"))
+        .and_then(|c| c.as_array())
+        .ok_or_else(|| {
+            anyhow::anyhow!("{}: no gait.cycles list (is it exodyn's gait.json?)", path.display())
+        })?;
+    let of_side: Vec<&serde_json::Value> =
+        cycles.iter().filter(|c| c.get("side").and_then(|s| s.as_str()) == Some(want)).collect();
+    let c = of_side.get(cycle.wrapping_sub(1)).ok_or_else(|| {
+        anyhow::anyhow!(
+            "{}: side {want} has {} complete cycle(s); --cycle {cycle} is not one of them",
+            path.display(),
+            of_side.len()
+        )
+    })?;
+    let num = |k: &str| c.get(k).and_then(|v| v.as_f64());
+    match (num("foot_off"), num("end")) {
+        (Some(a), Some(b)) if a < b => Ok((a, b)),
+        _ => bail!(
+            "{}: cycle {cycle} of side {want} has no foot off before its closing strike, so no swing phase",
+            path.display()
+        ),
     }
 }
 
