@@ -462,3 +462,60 @@ fn effort_study_takes_the_swing_phase_from_a_gait_json() {
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("2 complete cycle(s)"), "{}", text(&o));
 }
+
+#[test]
+fn dyn_rnea_on_a_coupled_model_reports_independent_torques_and_the_share() {
+    use exodyn_dynamics::{Workspace, rnea};
+    let model = exodyn_model::samples::by_name("argo").unwrap();
+    let names = model.q_names().to_vec();
+    let dir = tmp("dyncoupled");
+    let states = dir.join("states.csv");
+    let mut csv = String::from("time");
+    for p in ["q", "v", "a"] {
+        for n in &names {
+            csv.push_str(&format!(",{p}:{n}"));
+        }
+    }
+    csv.push('\n');
+    let mut rows = Vec::new();
+    for k in 0..4 {
+        let t = 0.1 * k as f64;
+        let mut q: Vec<f64> = (0..7).map(|i| 0.05 * (i as f64 + 1.0) * (t + 0.3).sin()).collect();
+        let mut v: Vec<f64> = (0..7).map(|i| 0.2 * (i as f64 - 3.0) * (t + 0.1).cos()).collect();
+        let mut a: Vec<f64> = (0..7).map(|i| 0.7 * (i as f64 - 2.0)).collect();
+        // a consistent coupled state: hip_swing (index 4) = theta_p (index 3)
+        q[4] = q[3];
+        v[4] = v[3];
+        a[4] = a[3];
+        csv.push_str(&format!("{t}"));
+        for x in q.iter().chain(&v).chain(&a) {
+            csv.push_str(&format!(",{x}"));
+        }
+        csv.push('\n');
+        rows.push((q, v, a));
+    }
+    std::fs::write(&states, csv).unwrap();
+    let out = dir.join("tau.csv");
+    let o = exodyn(&["dyn", "rnea", "-m", "sample:argo", "-i", s(&states), "-o", s(&out)]);
+    assert!(o.status.success(), "{}", text(&o));
+    let text_out = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text_out.lines();
+    let h: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        h,
+        [
+            "time", "tau:theta1", "tau:theta2", "tau:theta3", "tau:theta_p", "tau:theta4",
+            "tau:theta5", "coupling_share:hip_swing"
+        ]
+    );
+    let mut ws = Workspace::new(&model);
+    for (line, (q, v, a)) in lines.zip(&rows) {
+        let got: Vec<f64> = line.split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+        let full = rnea(&model, &mut ws, q, v, a, None).unwrap().to_vec();
+        // G for hip_swing = theta_p: τ_y(θp) = τ(θp) + τ(hip_swing); the share is τ(hip_swing)
+        let want = [full[0], full[1], full[2], full[3] + full[4], full[5], full[6], full[4]];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-9 * (1.0 + w.abs()), "{g} vs {w}");
+        }
+    }
+}

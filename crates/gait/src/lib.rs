@@ -28,6 +28,7 @@ pub mod ghoussayni;
 pub mod hreljac_marshall;
 pub mod kinematic_events;
 pub mod kinematic_method;
+pub mod pelvis_excursion;
 pub mod phases;
 pub mod plate_events;
 pub mod spatiotemporal;

@@ -43,6 +43,13 @@ pub struct CycleParameters {
     pub stance_s: Option<f64>,
     /// Swing duration, foot off to the next foot strike [s].
     pub swing_s: Option<f64>,
+    /// Range of the pelvis centre across the walkway over the cycle [m] (seed 001 Table 2's
+    /// lateral hip displacement; [`crate::pelvis_excursion`]); `None` until set by the trial
+    /// analysis.
+    pub pelvis_lateral_m: Option<f64>,
+    /// Vertical range of the pelvis centre over the cycle [m] (Table 2's vertical hip
+    /// displacement).
+    pub pelvis_vertical_m: Option<f64>,
     /// Double support, initial + terminal [% cycle].
     pub double_support_pct: Option<f64>,
     /// Single support [% cycle].
@@ -149,6 +156,8 @@ pub fn cycle_parameters(
         swing_pct: stance.map(|s| 100.0 - s),
         stance_s: cycle.foot_off.map(|fo| fo - cycle.start),
         swing_s: cycle.foot_off.map(|fo| cycle.end - fo),
+        pelvis_lateral_m: None,
+        pelvis_vertical_m: None,
         double_support_pct: double,
         single_support_pct: single,
         base_width_m: base_width,

@@ -569,7 +569,15 @@ pub fn analyze_trial(
         for c in &cyc {
             let own = Trajectory { positions: &heel[s], rate_hz: rate };
             let other = Trajectory { positions: &heel[1 - s], rate_hz: rate };
-            params.push(cycle_parameters(c, own, other, direction, vertical)?);
+            let mut p = cycle_parameters(c, own, other, direction, vertical)?;
+            let pel = Trajectory { positions: &pelvis, rate_hz: rate };
+            if let Some((lat, vert)) =
+                crate::pelvis_excursion::pelvis_excursion(pel, c, direction, vertical)
+            {
+                p.pelvis_lateral_m = Some(lat);
+                p.pelvis_vertical_m = Some(vert);
+            }
+            params.push(p);
         }
         all_cycles.extend(cyc);
     }
@@ -728,7 +736,7 @@ fn replace_or_insert(times: &mut Vec<f64>, t: f64, window: f64) {
 
 fn summarize(params: &[CycleParameters]) -> Vec<SummaryRow> {
     type Getter = fn(&CycleParameters) -> Option<f64>;
-    let quantities: [(&str, &str, Getter); 13] = [
+    let quantities: [(&str, &str, Getter); 15] = [
         ("stride_time", "s", |p| Some(p.stride_time_s)),
         ("cadence", "steps/min", |p| Some(p.cadence_steps_per_min)),
         ("stride_length", "m", |p| p.stride_length_m),
@@ -744,6 +752,8 @@ fn summarize(params: &[CycleParameters]) -> Vec<SummaryRow> {
         ("double_support", "% cycle", |p| p.double_support_pct),
         ("single_support", "% cycle", |p| p.single_support_pct),
         ("base_width", "m", |p| p.base_width_m),
+        ("pelvis_lateral_excursion", "m", |p| p.pelvis_lateral_m),
+        ("pelvis_vertical_excursion", "m", |p| p.pelvis_vertical_m),
     ];
     let mut rows = Vec::new();
     for side in ["Left", "Right", "Both"] {

@@ -164,3 +164,30 @@ fn report_in_trial_time_moves_every_time() {
     let back = s.in_trial_time(0.0);
     assert!((back.cycles[0].start - r.cycles[0].start).abs() < 1e-12);
 }
+
+#[test]
+fn pelvis_excursions_are_those_of_normal_walking_on_the_shared_trials() {
+    // Seed 001 Table 2 gives 0.05 m lateral and vertical hip displacement in normal gait; the
+    // pelvis centre of normal walkers moves a few centimetres in both directions.
+    let mut seen = 0;
+    for rel in TRIALS {
+        let Some(path) = exodyn_testdata::require(rel) else { return };
+        let file = exodyn_mocap::c3d::read_c3d(&path).unwrap();
+        let (plates, _) = plate_signals(&file.trial, 20.0).unwrap();
+        let r = analyze_trial(&file.trial, &plates, &GaitOptions::default()).unwrap();
+        for p in &r.parameters {
+            let (Some(lat), Some(vert)) = (p.pelvis_lateral_m, p.pelvis_vertical_m) else {
+                continue;
+            };
+            eprintln!("{rel}: pelvis lateral {lat:.3} m, vertical {vert:.3} m");
+            assert!((0.005..0.15).contains(&lat), "{rel}: lateral {lat}");
+            assert!((0.005..0.12).contains(&vert), "{rel}: vertical {vert}");
+            seen += 1;
+        }
+        let row = |q: &str| r.summary.iter().any(|s| s.quantity == q && s.side == "Both");
+        if !r.parameters.is_empty() {
+            assert!(row("pelvis_lateral_excursion") && row("pelvis_vertical_excursion"), "{rel}");
+        }
+    }
+    assert!(seen >= 20, "only {seen} cycles with a pelvis excursion");
+}

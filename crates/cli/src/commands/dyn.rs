@@ -218,10 +218,28 @@ fn check_quaternions(model: &Model, q: &mut [f64], path: &Path, line: u64) -> an
 
 /// Runs `exodyn dyn`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut model = load_model(&args.model)?;
+    let loaded = super::model::load_model(&args.model)?;
+    let mut model = loaded.model;
     if let Some(g) = args.gravity {
         model = model.with_gravity(g);
     }
+    // a coupled model's inverse dynamics is over its independent coordinates (Gᵀτ) with the
+    // couplings' shares; the other algorithms work on the full coordinates as given
+    let mut coupled = match (args.algorithm, loaded.couplings.is_empty()) {
+        (_, true) => None,
+        (Algorithm::Rnea, false) => Some(
+            exodyn_dynamics::CoupledModel::new(&model, &loaded.couplings)
+                .with_context(|| format!("model {}", args.model))?,
+        ),
+        (_, false) => {
+            eprintln!(
+                "note: model {} has {} coupling(s); `dyn` applies them in rnea only (the other algorithms take the coordinates as given)",
+                args.model,
+                loaded.couplings.len()
+            );
+            None
+        }
+    };
     let states = States::read(&args.input)?;
     let time_col = states.column("time").ok();
     let q_cols = states.columns("q:", model.q_names())?;
@@ -245,6 +263,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let dofs = model.dof_names();
     let mut header: Vec<String> = time_col.iter().map(|_| "time".to_string()).collect();
     match args.algorithm {
+        Algorithm::Rnea if coupled.is_some() => {
+            let c = coupled.as_ref().map_or(&[][..], |c| c.independent_dofs());
+            header.extend(c.iter().map(|&d| format!("tau:{}", dofs[d])));
+            let c = coupled.as_ref().map_or(&[][..], |c| c.dependent_dofs());
+            header.extend(c.iter().map(|&d| format!("coupling_share:{}", dofs[d])));
+        }
         Algorithm::Rnea | Algorithm::Bias => header.extend(dofs.iter().map(|d| format!("tau:{d}"))),
         Algorithm::Aba => header.extend(dofs.iter().map(|d| format!("a:{d}"))),
         Algorithm::Crba => {
@@ -303,9 +327,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         let ctx = || format!("{}: line {}", args.input.display(), states.line(r));
         match args.algorithm {
-            Algorithm::Rnea => {
-                row.extend_from_slice(rnea(&model, &mut ws, &q, &v, &x, None).with_context(ctx)?)
-            }
+            Algorithm::Rnea => match coupled.as_mut() {
+                Some(c) => {
+                    let (tau, share) =
+                        c.inverse_dynamics(&model, &mut ws, &q, &v, &x, None).with_context(ctx)?;
+                    row.extend_from_slice(tau);
+                    row.extend_from_slice(share);
+                }
+                None => row.extend_from_slice(
+                    rnea(&model, &mut ws, &q, &v, &x, None).with_context(ctx)?,
+                ),
+            },
             Algorithm::Bias => {
                 row.extend_from_slice(bias_forces(&model, &mut ws, &q, &v).with_context(ctx)?)
             }
@@ -399,6 +431,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .convention("link kinematics: world frame; accelerations are the classical ones (d/dt of the velocities), without gravity");
     if args.allow_nonfinite {
         prov = prov.setting("nonfinite_results_written", nonfinite);
+    }
+    if let Some(c) = &coupled {
+        prov = prov
+            .setting("couplings", c.names().join(", "))
+            .convention("coupled model: tau:<dof> over the independent coordinates, tau_y = G^T tau (conjugate to their rates); coupling_share:<dof> the full generalised force at each dependent DOF, which the coupling carries; dependent coordinates recomputed from the independent ones (docs/theory/coupling.md)");
     }
     if args.algorithm == Algorithm::Reactions {
         prov = prov

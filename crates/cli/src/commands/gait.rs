@@ -94,12 +94,12 @@ pub fn step_options(args: &Args) -> GaitStepOptions {
 
 fn csv_rows(report: &GaitReport) -> String {
     let mut s = String::from(
-        "side,start_s,stride_time_s,cadence_steps_per_min,stride_length_m,step_length_m,speed_m_per_s,stance_pct,swing_pct,double_support_pct,single_support_pct,base_width_m\n",
+        "side,start_s,stride_time_s,cadence_steps_per_min,stride_length_m,step_length_m,speed_m_per_s,stance_pct,swing_pct,double_support_pct,single_support_pct,base_width_m,stance_s,swing_s,pelvis_lateral_m,pelvis_vertical_m\n",
     );
     let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
     for p in &report.parameters {
         s.push_str(&format!(
-            "{},{:.6},{:.6},{:.4},{},{},{},{},{},{},{},{}\n",
+            "{},{:.6},{:.6},{:.4},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             p.side.name(),
             p.start_s,
             p.stride_time_s,
@@ -111,7 +111,11 @@ fn csv_rows(report: &GaitReport) -> String {
             o(p.swing_pct),
             o(p.double_support_pct),
             o(p.single_support_pct),
-            o(p.base_width_m)
+            o(p.base_width_m),
+            o(p.stance_s),
+            o(p.swing_s),
+            o(p.pelvis_lateral_m),
+            o(p.pelvis_vertical_m)
         ));
     }
     s
