@@ -66,7 +66,7 @@ pub fn mechanism_spec(
             spec
         }
     };
-    if steps < 3 || steps > 1_000_000 {
+    if !(3..=1_000_000).contains(&steps) {
         return Err(UsageError("--steps must be between 3 and 1000000".into()).into());
     }
     Ok(spec)

@@ -368,7 +368,7 @@ pub(super) fn run(
     let mut gravity = [0.0; 3];
     gravity[report.vertical_axis] = -9.80665;
     let mut warn = Vec::new();
-    let mut get = |labels: Vec<String>| marker_trajectory(&trial, &labels, &opts, &mut warn);
+    let mut get = |labels: Vec<String>| marker_trajectory(trial, &labels, opts, &mut warn);
     let lasi = get(side_labels(ASIS, Side::Left))?;
     let rasi = get(side_labels(ASIS, Side::Right))?;
     let mut posterior = None;
@@ -396,7 +396,7 @@ pub(super) fn run(
     let mut legs: Vec<(Side, SagittalLeg, bool)> = Vec::new();
     let have_plates = !trial.force_plates.is_empty() || args.grf.is_some();
     let plates = if have_plates {
-        plate_grfs(&trial, args.grf.as_deref(), report.vertical_axis, args.lowpass_hz)?
+        plate_grfs(trial, args.grf.as_deref(), report.vertical_axis, args.lowpass_hz)?
     } else {
         Vec::new()
     };
@@ -410,7 +410,7 @@ pub(super) fn run(
     }
     // Ground reaction on each foot per frame (None: unknown), for both legs.
     let feet_grf = if have_plates {
-        foot_loads(&report, &plates, n, rate)
+        foot_loads(report, &plates, n, rate)
     } else {
         [vec![None; n], vec![None; n]]
     };
