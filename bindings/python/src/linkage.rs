@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use exodyn_linkage::sweep::sweep;
-use exodyn_pipeline::linkage_input::{build, mechanism_spec};
+use exodyn_pipeline::linkage_input::{build, mechanism_spec, speed_driven};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -33,13 +33,7 @@ fn linkage_solve<'py>(
             let spec =
                 mechanism_spec(mechanism.as_deref(), preset.as_deref(), density, steps, &mut prov)?;
             let mech = build(mechanism.as_deref(), &spec)?;
-            if mech.driver.torque.is_some() {
-                anyhow::bail!(
-                    "{}: the driver is torque-driven (driver.torque is set); solve and loads need the \
-                     crank speed law: remove driver.torque, or use `exodyn linkage simulate`",
-                    mech.name
-                );
-            }
+            speed_driven(&mech)?;
             let s = sweep(&mech, steps, false)?;
             Ok((mech, s))
         })

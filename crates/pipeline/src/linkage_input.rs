@@ -10,6 +10,19 @@ use exodyn_report::Provenance;
 
 use crate::UsageError;
 
+/// Refuses a torque-driven mechanism for the analyses that need the crank speed law (`solve`,
+/// `loads`).
+pub fn speed_driven(mech: &Mechanism) -> anyhow::Result<()> {
+    if mech.driver.torque.is_some() {
+        anyhow::bail!(
+            "{}: the driver is torque-driven (driver.torque is set); solve and loads need the \
+             crank speed law: remove driver.torque, or use `exodyn linkage simulate`",
+            mech.name
+        );
+    }
+    Ok(())
+}
+
 /// Assembles the mechanism; an error names the mechanism file it came from.
 pub fn build(file: Option<&Path>, spec: &MechanismSpec) -> anyhow::Result<Mechanism> {
     let m = spec.build();

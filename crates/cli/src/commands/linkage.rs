@@ -9,7 +9,7 @@ use exodyn_linkage::mannequin::{CarriedSegment, carry_segment};
 use exodyn_linkage::sweep::{Sweep, sweep};
 use exodyn_linkage::{Mechanism, MechanismSpec};
 use exodyn_model::anthropometry::{BspTable, Subject};
-use exodyn_pipeline::linkage_input::mechanism_spec;
+use exodyn_pipeline::linkage_input::{mechanism_spec, speed_driven};
 use exodyn_report::{Provenance, write_atomic};
 
 use crate::exit::UsageError;
@@ -186,17 +186,6 @@ fn write_csv_with_sidecar(
     force: bool,
 ) -> anyhow::Result<()> {
     exodyn_report::write_with_sidecar(path, text, prov, force)?;
-    Ok(())
-}
-
-fn speed_driven(mech: &Mechanism) -> anyhow::Result<()> {
-    if mech.driver.torque.is_some() {
-        bail!(
-            "{}: the driver is torque-driven (driver.torque is set); solve and loads need the \
-             crank speed law: remove driver.torque, or use `exodyn linkage simulate`",
-            mech.name
-        );
-    }
     Ok(())
 }
 
