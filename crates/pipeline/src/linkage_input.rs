@@ -10,6 +10,19 @@ use exodyn_report::Provenance;
 
 use crate::UsageError;
 
+/// Refuses a torque-driven mechanism for the analyses that need the crank speed law (`solve`,
+/// `loads`).
+pub fn speed_driven(mech: &Mechanism) -> anyhow::Result<()> {
+    if mech.driver.torque.is_some() {
+        anyhow::bail!(
+            "{}: the driver is torque-driven (driver.torque is set); solve and loads need the \
+             crank speed law: remove driver.torque, or use `exodyn linkage simulate`",
+            mech.name
+        );
+    }
+    Ok(())
+}
+
 /// Assembles the mechanism; an error names the mechanism file it came from.
 pub fn build(file: Option<&Path>, spec: &MechanismSpec) -> anyhow::Result<Mechanism> {
     let m = spec.build();
@@ -102,7 +115,7 @@ pub fn mechanism_spec_with_lengths(
             Some(f) => format!("mechanism file {f}"),
             None => "the preset with --set".to_string(),
         })?;
-    if steps < 3 || steps > 1_000_000 {
+    if !(3..=1_000_000).contains(&steps) {
         return Err(UsageError("--steps must be between 3 and 1000000".into()).into());
     }
     Ok((spec, warnings))
