@@ -24,7 +24,8 @@ fn text(o: &Output) -> String {
     format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
 }
 
-const EVENTS: &str = "time,side,event\n0.633,r,heel_strike\n0.79,l,toe_off\n1.25,l,heel_strike\n1.41,r,toe_off\n";
+const EVENTS: &str =
+    "time,side,event\n0.633,r,heel_strike\n0.79,l,toe_off\n1.25,l,heel_strike\n1.41,r,toe_off\n";
 
 #[test]
 fn gait2354_with_plates_writes_every_output() {
@@ -33,7 +34,25 @@ fn gait2354_with_plates_writes_every_output() {
     let ik = dir.join("OutputReference/subject01_walk1_ik.mot");
     let grf = dir.join("subject01_walk1_grf.mot");
     let id = dir.join("OutputReference/ResultsInverseDynamics/inverse_dynamics.sto");
-    let o = exodyn(&["exo", "--coordinates", s(&ik), "--grf", s(&grf), "--mass", "72.6", "--height", "1.8034", "--monte-carlo", "5000", "--seed", "3", "--reference", s(&id), "-o", s(&out.join("r"))]);
+    let o = exodyn(&[
+        "exo",
+        "--coordinates",
+        s(&ik),
+        "--grf",
+        s(&grf),
+        "--mass",
+        "72.6",
+        "--height",
+        "1.8034",
+        "--monte-carlo",
+        "5000",
+        "--seed",
+        "3",
+        "--reference",
+        s(&id),
+        "-o",
+        s(&out.join("r")),
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     let r = out.join("r");
     let sto = std::fs::read_to_string(r.join("torques.sto")).unwrap();
@@ -44,7 +63,13 @@ fn gait2354_with_plates_writes_every_output() {
         }
     }
     let phases = std::fs::read_to_string(r.join("phases.csv")).unwrap();
-    for p in ["single_support_r", "single_support_l", "double_support", "terminal_stance_r", "terminal_stance_l"] {
+    for p in [
+        "single_support_r",
+        "single_support_l",
+        "double_support",
+        "terminal_stance_r",
+        "terminal_stance_l",
+    ] {
         assert!(phases.contains(p), "phase {p} missing");
     }
     let cf = std::fs::read_to_string(r.join("correction_factors.csv")).unwrap();
@@ -56,7 +81,8 @@ fn gait2354_with_plates_writes_every_output() {
         let b = std::fs::read_to_string(r.join(format!("anfis_{j}_upper.csv"))).unwrap();
         assert_eq!(b.lines().count(), 1 + 1272);
     }
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(r.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(r.join("summary.json")).unwrap()).unwrap();
     let st = &summary["validation"]["measured_grf_id"]["single_support_stance_leg"];
     for j in ["hip", "knee", "ankle"] {
         assert!(st[j].as_f64().unwrap() < 0.5, "{st}");
@@ -78,30 +104,116 @@ fn bad_input_exits_1_naming_the_file_and_column() {
     std::fs::write(&bad_ik, text_ik).unwrap();
     let ev = out.join("events.csv");
     std::fs::write(&ev, EVENTS).unwrap();
-    let o = exodyn(&["exo", "--coordinates", s(&bad_ik), "--events", s(&ev), "--weighting", "least-norm", "--mass", "72.6", "--height", "1.8", "-o", s(&out.join("a"))]);
+    let o = exodyn(&[
+        "exo",
+        "--coordinates",
+        s(&bad_ik),
+        "--events",
+        s(&ev),
+        "--weighting",
+        "least-norm",
+        "--mass",
+        "72.6",
+        "--height",
+        "1.8",
+        "-o",
+        s(&out.join("a")),
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("no_knee.mot") && text(&o).contains("knee_angle_l"), "{}", text(&o));
     // events that leave single support empty
     let ev2 = out.join("both_down.csv");
     std::fs::write(&ev2, "time,side,event\n0.3,r,heel_strike\n0.3,l,heel_strike\n").unwrap();
-    let o = exodyn(&["exo", "--coordinates", s(&ik), "--events", s(&ev2), "--weighting", "least-norm", "--mass", "72.6", "--height", "1.8", "-o", s(&out.join("b"))]);
+    let o = exodyn(&[
+        "exo",
+        "--coordinates",
+        s(&ik),
+        "--events",
+        s(&ev2),
+        "--weighting",
+        "least-norm",
+        "--mass",
+        "72.6",
+        "--height",
+        "1.8",
+        "-o",
+        s(&out.join("b")),
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
-    assert!(text(&o).contains("both_down.csv") && text(&o).contains("single support"), "{}", text(&o));
+    assert!(
+        text(&o).contains("both_down.csv") && text(&o).contains("single support"),
+        "{}",
+        text(&o)
+    );
     // an indeterminate phase without a weighting (events, no plates)
-    let o = exodyn(&["exo", "--coordinates", s(&ik), "--events", s(&ev), "--mass", "72.6", "--height", "1.8", "-o", s(&out.join("c"))]);
+    let o = exodyn(&[
+        "exo",
+        "--coordinates",
+        s(&ik),
+        "--events",
+        s(&ev),
+        "--mass",
+        "72.6",
+        "--height",
+        "1.8",
+        "-o",
+        s(&out.join("c")),
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     let t = text(&o);
-    assert!(t.contains("subject01_walk1_ik.mot") && t.contains("events.csv") && t.contains("indeterminate") && t.contains("double_support"), "{t}");
+    assert!(
+        t.contains("subject01_walk1_ik.mot")
+            && t.contains("events.csv")
+            && t.contains("indeterminate")
+            && t.contains("double_support"),
+        "{t}"
+    );
     // with least norm it runs through all phases
-    let o = exodyn(&["exo", "--coordinates", s(&ik), "--events", s(&ev), "--weighting", "least-norm", "--mass", "72.6", "--height", "1.8", "-o", s(&out.join("d"))]);
+    let o = exodyn(&[
+        "exo",
+        "--coordinates",
+        s(&ik),
+        "--events",
+        s(&ev),
+        "--weighting",
+        "least-norm",
+        "--mass",
+        "72.6",
+        "--height",
+        "1.8",
+        "-o",
+        s(&out.join("d")),
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     // a bad events row names the line and column
     let ev3 = out.join("bad_side.csv");
     std::fs::write(&ev3, "time,side,event\n0.6,x,heel_strike\n").unwrap();
-    let o = exodyn(&["exo", "--coordinates", s(&ik), "--events", s(&ev3), "--mass", "72.6", "--height", "1.8", "-o", s(&out.join("e"))]);
+    let o = exodyn(&[
+        "exo",
+        "--coordinates",
+        s(&ik),
+        "--events",
+        s(&ev3),
+        "--mass",
+        "72.6",
+        "--height",
+        "1.8",
+        "-o",
+        s(&out.join("e")),
+    ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(text(&o).contains("bad_side.csv:2") && text(&o).contains("side"), "{}", text(&o));
     // usage: neither plates nor events
-    let o = exodyn(&["exo", "--coordinates", s(&ik), "--mass", "72.6", "--height", "1.8", "-o", s(&out.join("f"))]);
+    let o = exodyn(&[
+        "exo",
+        "--coordinates",
+        s(&ik),
+        "--mass",
+        "72.6",
+        "--height",
+        "1.8",
+        "-o",
+        s(&out.join("f")),
+    ]);
     assert_eq!(o.status.code(), Some(2));
 }

@@ -67,6 +67,7 @@ pub fn constrained_forward_dynamics(
         cws.rhs[nv + r] =
             -cws.jdv[r] - 2.0 * gains.alpha * jv - gains.beta * gains.beta * cws.phi[r];
     }
+    cws.factored = false;
     if !lu_solve(&mut cws.kkt, n, &mut cws.piv, &mut cws.rhs[..n]) {
         return Err(DynamicsError::SingularConstraints { set: set.name.clone() });
     }
@@ -109,6 +110,7 @@ pub fn project_state(
             cws.rhs[r] =
                 if position { cws.phi[r] } else { (0..nv).map(|k| cws.jac[(r, k)] * vv[k]).sum() };
         }
+        cws.factored = false;
         if !lu_solve(&mut cws.kkt, m, &mut cws.piv, &mut cws.rhs[..m]) {
             return Err(DynamicsError::SingularConstraints { set: set.name.clone() });
         }

@@ -14,7 +14,7 @@
 //! - `n_a + m < nv`: least squares, the residual `A x − b` reported.
 
 #![allow(clippy::needless_range_loop)] // matrix index notation
-use crate::dense_lu::lu_solve;
+use crate::dense_lu::{lu_apply, lu_factor};
 use crate::{ConstraintSet, ConstraintWorkspace, DynamicsError, Workspace, rnea};
 use exodyn_model::Model;
 
@@ -66,7 +66,7 @@ pub fn constrained_inverse_dynamics(
     let b = rnea(model, ws, q, v, a, None)?;
     cws.b.copy_from_slice(b);
     set.evaluate(model, ws, cws, q, v)?;
-    solve(cws, set, actuated, resolution)
+    solve(cws, set, actuated, resolution, false)
 }
 
 /// The constrained inverse dynamics of the generalised forces `b` (in place of `M a + h`) with
@@ -89,7 +89,35 @@ pub fn constrained_inverse_dynamics_of(
         });
     }
     cws.b.copy_from_slice(b);
-    solve(cws, set, actuated, resolution)
+    solve(cws, set, actuated, resolution, false)
+}
+
+/// As [`constrained_inverse_dynamics_of`], reusing the factorisation of the last solve of this
+/// workspace (same set, state, actuation and resolution weights; targets are ignored, as for a
+/// sensitivity): one back-substitution per call.
+pub fn constrained_inverse_dynamics_repeat(
+    cws: &mut ConstraintWorkspace,
+    set: &ConstraintSet,
+    b: &[f64],
+    actuated: &[bool],
+    resolution: Resolution,
+) -> Result<(), DynamicsError> {
+    let nv = cws.nv;
+    if actuated.len() != nv || b.len() != nv {
+        return Err(DynamicsError::Dimension {
+            what: "b / actuated",
+            expected: nv,
+            got: b.len().min(actuated.len()),
+        });
+    }
+    if !cws.factored {
+        return Err(DynamicsError::Constraint {
+            set: set.name.clone(),
+            message: "no factorisation to reuse (solve once first)".into(),
+        });
+    }
+    cws.b.copy_from_slice(b);
+    solve(cws, set, actuated, resolution, true)
 }
 
 fn solve(
@@ -97,6 +125,7 @@ fn solve(
     set: &ConstraintSet,
     actuated: &[bool],
     resolution: Resolution,
+    reuse: bool,
 ) -> Result<(), DynamicsError> {
     let (nv, m) = (cws.nv, cws.m);
     cws.cols.clear();
@@ -172,40 +201,48 @@ fn solve(
         }
         // (A W⁻¹ Aᵀ) y = b, x = W⁻¹ Aᵀ y
         for r in 0..nv {
-            for s in 0..nv {
-                cws.kkt[(r, s)] =
-                    (0..unknowns).map(|c| a_rc(cws, r, c) * a_rc(cws, s, c) / weight(c)).sum();
+            if !reuse {
+                for s in 0..nv {
+                    cws.kkt[(r, s)] =
+                        (0..unknowns).map(|c| a_rc(cws, r, c) * a_rc(cws, s, c) / weight(c)).sum();
+                }
             }
             cws.rhs[r] = cws.b[r] - (0..unknowns).map(|c| a_rc(cws, r, c) * target(c)).sum::<f64>();
         }
-        if !lu_solve(&mut cws.kkt, nv, &mut cws.piv, &mut cws.rhs[..nv]) {
-            return Err(DynamicsError::SingularConstraints { set: set.name.clone() });
-        }
+        factor(cws, nv, reuse, set)?;
+        let (kkt, piv, rhs) = (&cws.kkt, &cws.piv, &mut cws.rhs);
+        lu_apply(kkt, nv, piv, &mut rhs[..nv]);
         for c in 0..unknowns {
             let xc =
                 target(c) + (0..nv).map(|r| a_rc(cws, r, c) * cws.rhs[r]).sum::<f64>() / weight(c);
             store(cws, na, c, xc);
         }
     } else {
-        // Normal equations AᵀA x = Aᵀ b (square A: the exact solution).
-        for c in 0..unknowns {
-            for d in 0..unknowns {
-                cws.kkt[(c, d)] = (0..nv).map(|r| a_rc(cws, r, c) * a_rc(cws, r, d)).sum();
-            }
-            cws.rhs[c] = (0..nv).map(|r| a_rc(cws, r, c) * cws.b[r]).sum();
-        }
         if unknowns == nv {
             // exact: solve A x = b directly (better conditioned than the normal equations)
             for r in 0..nv {
-                for c in 0..nv {
-                    cws.kkt[(r, c)] = a_rc(cws, r, c);
+                if !reuse {
+                    for c in 0..nv {
+                        cws.kkt[(r, c)] = a_rc(cws, r, c);
+                    }
                 }
                 cws.rhs[r] = cws.b[r];
             }
+        } else {
+            // overdetermined: normal equations AᵀA x = Aᵀ b
+            for c in 0..unknowns {
+                if !reuse {
+                    for d in 0..unknowns {
+                        cws.kkt[(c, d)] = (0..nv).map(|r| a_rc(cws, r, c) * a_rc(cws, r, d)).sum();
+                    }
+                }
+                cws.rhs[c] = (0..nv).map(|r| a_rc(cws, r, c) * cws.b[r]).sum();
+            }
         }
-        if unknowns > 0 && !lu_solve(&mut cws.kkt, unknowns, &mut cws.piv, &mut cws.rhs[..unknowns])
-        {
-            return Err(DynamicsError::SingularConstraints { set: set.name.clone() });
+        if unknowns > 0 {
+            factor(cws, unknowns, reuse, set)?;
+            let (kkt, piv, rhs) = (&cws.kkt, &cws.piv, &mut cws.rhs);
+            lu_apply(kkt, unknowns, piv, &mut rhs[..unknowns]);
         }
         for c in 0..unknowns {
             let xc = cws.rhs[c];
@@ -216,6 +253,24 @@ fn solve(
             cws.residual[r] = cws.b[r] - ax;
         }
     }
+    Ok(())
+}
+
+/// Factorises `cws.kkt` (n × n) unless reusing the last factorisation.
+fn factor(
+    cws: &mut ConstraintWorkspace,
+    n: usize,
+    reuse: bool,
+    set: &ConstraintSet,
+) -> Result<(), DynamicsError> {
+    if reuse {
+        return Ok(());
+    }
+    cws.factored = false;
+    if !lu_factor(&mut cws.kkt, n, &mut cws.piv) {
+        return Err(DynamicsError::SingularConstraints { set: set.name.clone() });
+    }
+    cws.factored = true;
     Ok(())
 }
 

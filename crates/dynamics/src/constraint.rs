@@ -444,6 +444,8 @@ pub struct ConstraintWorkspace {
     pub(crate) residual: Vec<f64>,
     pub(crate) b: Vec<f64>,
     pub(crate) cols: Vec<usize>,
+    /// `kkt` holds the LU factorisation of the last constrained inverse dynamics.
+    pub(crate) factored: bool,
 }
 
 impl ConstraintWorkspace {
@@ -466,6 +468,7 @@ impl ConstraintWorkspace {
             residual: vec![0.0; nv],
             b: vec![0.0; nv],
             cols: Vec::with_capacity(nv + m),
+            factored: false,
         }
     }
 

@@ -7,9 +7,21 @@ use nalgebra::DMatrix;
 /// the diagonal) and solves `A x = b` in place of `b` (length `n`). Returns `false` when a
 /// pivot is below `tol · max|A|` (singular to working precision).
 pub(crate) fn lu_solve(a: &mut DMatrix<f64>, n: usize, piv: &mut [usize], b: &mut [f64]) -> bool {
-    let scale = (0..n)
-        .flat_map(|i| (0..n).map(move |j| (i, j)))
-        .fold(0.0f64, |s, (i, j)| s.max(a[(i, j)].abs()));
+    if !lu_factor(a, n, piv) {
+        return false;
+    }
+    lu_apply(a, n, piv, b);
+    true
+}
+
+/// Factorises in place (`P A = L U`); `false` when singular to working precision.
+pub(crate) fn lu_factor(a: &mut DMatrix<f64>, n: usize, piv: &mut [usize]) -> bool {
+    let mut scale = 0.0f64;
+    for i in 0..n {
+        for j in 0..n {
+            scale = scale.max(a[(i, j)].abs());
+        }
+    }
     if scale.is_nan() || scale <= 0.0 || !scale.is_finite() {
         return false;
     }
@@ -34,7 +46,6 @@ pub(crate) fn lu_solve(a: &mut DMatrix<f64>, n: usize, piv: &mut [usize], b: &mu
                 a[(k, j)] = a[(p, j)];
                 a[(p, j)] = t;
             }
-            b.swap(k, p);
         }
         let d = a[(k, k)];
         for i in k + 1..n {
@@ -44,8 +55,21 @@ pub(crate) fn lu_solve(a: &mut DMatrix<f64>, n: usize, piv: &mut [usize], b: &mu
                 for j in k + 1..n {
                     a[(i, j)] -= f * a[(k, j)];
                 }
-                b[i] -= f * b[k];
             }
+        }
+    }
+    true
+}
+
+/// Solves with a factorisation from [`lu_factor`], in place of `b`.
+pub(crate) fn lu_apply(a: &DMatrix<f64>, n: usize, piv: &[usize], b: &mut [f64]) {
+    for k in 0..n {
+        b.swap(k, piv[k]);
+    }
+    for k in 0..n {
+        let bk = b[k];
+        for i in k + 1..n {
+            b[i] -= a[(i, k)] * bk;
         }
     }
     for k in (0..n).rev() {
@@ -55,7 +79,6 @@ pub(crate) fn lu_solve(a: &mut DMatrix<f64>, n: usize, piv: &mut [usize], b: &mu
         }
         b[k] = s / a[(k, k)];
     }
-    true
 }
 
 #[cfg(test)]

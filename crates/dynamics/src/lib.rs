@@ -43,6 +43,7 @@ pub use com::{center_of_mass, com_jacobian, com_velocity};
 pub use constrained_fd::{Baumgarte, constrained_forward_dynamics, project_state};
 pub use constrained_id::{
     Resolution, constrained_inverse_dynamics, constrained_inverse_dynamics_of,
+    constrained_inverse_dynamics_repeat,
 };
 pub use constraint::{Constraint, ConstraintSet, ConstraintWorkspace};
 pub use crba::crba;

@@ -221,7 +221,11 @@ pub fn run_study(
         }
     })?;
     let mut solver = PhaseSolver::new(&params)?;
-    let torques = trial_torques(&mut solver, &states, &phases, how)?;
+    let torques = if params == human {
+        human_torques.clone()
+    } else {
+        trial_torques(&mut solver, &states, &phases, how)?
+    };
     // passive and visco-elastic components (CONVENTIONS signs inside, OpenSim signs out:
     // the knee's OpenSim angle is −flexion)
     let n = states.n_frames();
@@ -322,6 +326,37 @@ pub fn run_study(
         monte_carlo,
         corrections,
     })
+}
+
+/// Eq. 8 over a trial: the exact sensitivities of every frame (under its phase) times the
+/// parameters' unit uncertainties, with the nominal torques `nominal`.
+pub fn first_order_bands(
+    solver: &mut PhaseSolver,
+    states: &ModelStates,
+    phases: &[Phase],
+    how: Indeterminacy,
+    uparams: &[super::torques::UncertainParameter],
+    nominal: Vec<[f64; 6]>,
+) -> Result<Bands, DeviceError> {
+    let n = states.n_frames();
+    let mut scaled = Vec::with_capacity(n);
+    let mut buf = vec![0.0; uparams.len() * 6];
+    let mut scratch = Vec::new();
+    for f in 0..n {
+        solver.sensitivities(
+            phases[f],
+            states.frame(f),
+            states.times[f],
+            how,
+            uparams,
+            &mut buf,
+            &mut scratch,
+        )?;
+        scaled.push(
+            buf.iter().enumerate().map(|(i, s)| s * uparams[i / 6].unit_uncertainty).collect(),
+        );
+    }
+    Ok(Bands::new(nominal, scaled))
 }
 
 /// RMSE [N m/kg] per phase name and joint between two torque series.

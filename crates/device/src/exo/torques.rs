@@ -9,7 +9,8 @@ use super::states::ModelStates;
 use crate::DeviceError;
 use exodyn_dynamics::{
     Constraint, ConstraintSet, ConstraintWorkspace, Force, Resolution, Workspace,
-    constrained_inverse_dynamics, constrained_inverse_dynamics_of, fk_positions, regressor, rnea,
+    constrained_inverse_dynamics, constrained_inverse_dynamics_repeat, fk_positions, regressor,
+    rnea,
 };
 use exodyn_model::{Model, Vec3};
 
@@ -48,6 +49,10 @@ impl GroundReactions {
         std::array::from_fn(|j| a[j] + w * (b[j] - a[j]))
     }
 }
+
+/// Weights of the measured-GRF resolution: torques nearly free (1e-6), contact forces 1.
+const WEIGHTS: [f64; 16] =
+    [1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
 
 /// How an indeterminate phase (double support, terminal stance) is resolved.
 #[derive(Debug, Clone, Copy)]
@@ -185,15 +190,13 @@ impl PhaseSolver {
         let i = phase.index();
         let m = self.sets[i].rows();
         let determinate = 6 + m <= 9;
-        let weights: Vec<f64>;
         let resolution = match (determinate, how) {
             (true, _) => Resolution::Exact,
             (false, Indeterminacy::Refuse) => Resolution::Exact,
             (false, Indeterminacy::LeastNorm) => Resolution::LeastNorm,
             (false, Indeterminacy::Measured(grf)) => {
                 self.grf_target(phase, state.0, t, grf, scratch)?;
-                weights = (0..6 + m).map(|k| if k < 6 { 1e-6 } else { 1.0 }).collect();
-                Resolution::WeightedTarget { weights: &weights, target: scratch }
+                Resolution::WeightedTarget { weights: &WEIGHTS[..6 + m], target: scratch }
             }
         };
         constrained_inverse_dynamics(
@@ -256,22 +259,19 @@ impl PhaseSolver {
         if out.len() != params.len() * 6 {
             return Err(DeviceError::Mismatch { what: "sensitivity buffer".into() });
         }
-        // evaluate J at this state (and check the phase is solvable)
+        // evaluate J at this state and factorise the phase's system once
         self.solve(phase, state, t, how, scratch)?;
         let i = phase.index();
         let m = self.sets[i].rows();
-        let y = regressor(&self.model, &mut self.ws, state.0, state.1, state.2)?.clone();
-        let zeros = vec![0.0; m];
-        let weights: Vec<f64> = (0..6 + m).map(|k| if k < 6 { 1e-6 } else { 1.0 }).collect();
         let resolution = if 6 + m <= 9 {
             Resolution::Exact
         } else {
             match how {
-                Indeterminacy::Measured(_) => Resolution::Weighted(&weights),
+                Indeterminacy::Measured(_) => Resolution::Weighted(&WEIGHTS[..6 + m]),
                 _ => Resolution::LeastNorm,
             }
         };
-        let _ = &zeros;
+        let y = regressor(&self.model, &mut self.ws, state.0, state.1, state.2)?;
         for (pi, p) in params.iter().enumerate() {
             self.b.fill(0.0);
             for &s in &p.segments {
@@ -280,11 +280,10 @@ impl PhaseSolver {
                     self.b[r] += (0..10).map(|c| y[(r, 10 * s + c)] * d[c]).sum::<f64>();
                 }
             }
-            let b = self.b.clone();
-            constrained_inverse_dynamics_of(
+            constrained_inverse_dynamics_repeat(
                 &mut self.cws[i],
                 &self.sets[i],
-                &b,
+                &self.b,
                 &self.actuated,
                 resolution,
             )?;
