@@ -44,6 +44,7 @@ fn gait2354_with_plates_writes_every_output() {
         "72.6",
         "--height",
         "1.8034",
+        "--opensim-kinematics",
         "--monte-carlo",
         "5000",
         "--seed",

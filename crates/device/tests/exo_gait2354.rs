@@ -10,12 +10,13 @@ fn gait2354_runs_all_phases_and_matches_measured_id_in_single_support() {
     let ik = exodyn_mocap::read_sto(&dir.join("OutputReference/subject01_walk1_ik.mot")).unwrap();
     let grf_t = exodyn_mocap::read_sto(&dir.join("subject01_walk1_grf.mot")).unwrap();
     let grf = GroundReactions::from_table(&grf_t, "grf.mot").unwrap();
-    let opts = StudyOptions {
+    let mut opts = StudyOptions {
         mass_kg: 72.6,
         height_m: 1.8034,
         monte_carlo: Some((2000, 7)),
         ..Default::default()
     };
+    opts.states.opensim_kinematics = true; // as OpenSim's ID tool
     let ev = EventSource::Plates { grf, threshold: 20.0, source: "grf.mot".into() };
     let r = run_study(&ik, "ik.mot", &ev, None, &opts).unwrap();
     let mut counts = std::collections::BTreeMap::new();
@@ -68,7 +69,8 @@ fn gait2354_single_support_vs_opensim_id() {
     )
     .unwrap();
     let grf = GroundReactions::from_table(&grf_t, "grf.mot").unwrap();
-    let opts = StudyOptions { mass_kg: 72.6, height_m: 1.8034, ..Default::default() };
+    let mut opts = StudyOptions { mass_kg: 72.6, height_m: 1.8034, ..Default::default() };
+    opts.states.opensim_kinematics = true;
     let ev = EventSource::Plates { grf, threshold: 20.0, source: "grf.mot".into() };
     let r = run_study(&ik, "ik.mot", &ev, None, &opts).unwrap();
     let refs: Vec<Vec<f64>> =
@@ -106,12 +108,13 @@ fn first_order_bands_match_a_rebuilt_model_monte_carlo_at_30_percent() {
     let grf = GroundReactions::from_table(&grf_t, "grf.mot").unwrap();
     // a device of the human legs' mass and inertia (so that sampled masses stay positive)
     let dev = [1.0, 1.0, 1.0, 0.0];
-    let opts = StudyOptions {
+    let mut opts = StudyOptions {
         mass_kg: 72.6,
         height_m: 1.8034,
         device_fractions: dev,
         ..Default::default()
     };
+    opts.states.opensim_kinematics = true; // as OpenSim's ID tool
     let ev = EventSource::Plates { grf: grf.clone(), threshold: 20.0, source: "grf.mot".into() };
     let r = run_study(&ik, "ik.mot", &ev, None, &opts).unwrap();
     let human = ExoParameters::scaled(72.6, 1.8034).with_device_fractions(dev);
@@ -180,4 +183,62 @@ fn synthetic_walk_runs_all_phases_with_least_norm_and_refuses_without() {
         e.contains("walk.mot") && e.contains("events.csv") && e.contains("indeterminate"),
         "{e}"
     );
+}
+
+#[test]
+fn winter_stride_runs_all_phases() {
+    let Some(dir) = exodyn_testdata::require("winter/csv") else { return };
+    let w = exodyn_device::exo::winter::winter_stride(&dir).unwrap();
+    let ev = EventSource::Plates { grf: w.grf.clone(), threshold: 20.0, source: "winter".into() };
+    eprintln!(
+        "winter segment lengths from A.2: thigh {:.3} m, shank {:.3} m",
+        w.lengths[0], w.lengths[1]
+    );
+    let mut opts = StudyOptions {
+        mass_kg: 56.7,
+        height_m: 1.73,
+        segment_lengths: Some(w.lengths),
+        ..Default::default()
+    };
+    opts.states.hip_offset = [0.0, 0.0]; // Winter's hip is the greater trochanter marker itself
+    let r = run_study(&w.table, "winter", &ev, None, &opts).unwrap();
+    let mut counts = std::collections::BTreeMap::new();
+    for p in &r.phases {
+        *counts.entry(p.name()).or_insert(0) += 1;
+    }
+    eprintln!("winter phases: {counts:?}");
+    for fam in 0..3 {
+        assert!(r.phases.iter().any(|p| p.family() == fam), "phase family {fam} empty");
+    }
+    let tt = &w.table.time;
+    let reference: Vec<[f64; 6]> = r
+        .states
+        .times
+        .iter()
+        .map(|&t| {
+            let i = tt.partition_point(|&x| x <= t).clamp(1, tt.len() - 1);
+            let a = ((t - tt[i - 1]) / (tt[i] - tt[i - 1])).clamp(0.0, 1.0);
+            std::array::from_fn(|k| {
+                w.moments[i - 1][k] + a * (w.moments[i][k] - w.moments[i - 1][k])
+            })
+        })
+        .collect();
+    let s = stance_leg_rmse(&r.phases, &r.human_torques, &reference, 56.7);
+    eprintln!(
+        "winter: model vs Winter's A.5, single support, stance leg: hip {:.3} knee {:.3} ankle {:.3} N m/kg",
+        s[0], s[1], s[2]
+    );
+    let s2 = stance_leg_rmse(&r.phases, r.measured_id.as_ref().unwrap(), &reference, 56.7);
+    eprintln!(
+        "winter: measured-GRF ID (same model) vs Winter's A.5: hip {:.3} knee {:.3} ankle {:.3} N m/kg",
+        s2[0], s2[1], s2[2]
+    );
+    let s3 = stance_leg_rmse(&r.phases, &r.human_torques, r.measured_id.as_ref().unwrap(), 56.7);
+    eprintln!(
+        "winter: model vs measured-GRF ID (same model): hip {:.3} knee {:.3} ankle {:.3} N m/kg",
+        s3[0], s3[1], s3[2]
+    );
+    // figures recorded in docs/validation.md; the gap of the bottom-up ID to Winter's own
+    // moments at the ankle (1.4 N m/kg) is not explained yet, so only finiteness is asserted
+    assert!(s.iter().chain(&s2).chain(&s3).all(|x| x.is_finite()));
 }

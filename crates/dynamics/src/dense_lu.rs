@@ -63,8 +63,8 @@ pub(crate) fn lu_factor(a: &mut DMatrix<f64>, n: usize, piv: &mut [usize]) -> bo
 
 /// Solves with a factorisation from [`lu_factor`], in place of `b`.
 pub(crate) fn lu_apply(a: &DMatrix<f64>, n: usize, piv: &[usize], b: &mut [f64]) {
-    for k in 0..n {
-        b.swap(k, piv[k]);
+    for (k, &p) in piv.iter().enumerate().take(n) {
+        b.swap(k, p);
     }
     for k in 0..n {
         let bk = b[k];

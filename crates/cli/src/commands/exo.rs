@@ -72,6 +72,10 @@ pub struct Args {
     /// The one-segment HAT turns with lumbar_extension (default: with the pelvis).
     #[arg(long)]
     pub hat_follows_lumbar: bool,
+    /// Coordinates filtered and differentiated as OpenSim's ID tool does (padded IIR + quintic
+    /// spline) instead of a zero-lag Butterworth and central differences.
+    #[arg(long)]
+    pub opensim_kinematics: bool,
     /// Low-pass cutoff of the coordinates [Hz] (negative: none).
     #[arg(long, default_value_t = 6.0)]
     pub cutoff_hz: f64,
@@ -105,7 +109,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some("least-norm") => true,
         Some(o) => return Err(UsageError(format!("--weighting {o}: only `least-norm`")).into()),
     };
-    if args.grf.is_none() && args.events.is_none() {
+    if args.grf.is_none() && args.events.is_none() && !args.coordinates.is_dir() {
         return Err(
             UsageError("give --grf (plates) or --events (a CSV of gait events)".into()).into()
         );
@@ -113,14 +117,29 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.monte_carlo == Some(0) {
         return Err(UsageError("--monte-carlo needs at least 1 sample".into()).into());
     }
-    let coords = if args.coordinates.is_dir() {
+    let winter = if args.coordinates.is_dir()
+        && exodyn_device::exo::winter::is_winter_dir(&args.coordinates)
+    {
+        Some(exodyn_device::exo::winter::winter_stride(&args.coordinates)?)
+    } else {
+        None
+    };
+    let coords = if args.coordinates.is_dir() && winter.is_none() {
         args.coordinates.join("kinematics.sto")
     } else {
         args.coordinates.clone()
     };
-    let table = read_table(&coords)?;
+    let table = match &winter {
+        Some(w) => w.table.clone(),
+        None => read_table(&coords)?,
+    };
     let csource = coords.display().to_string();
     let events = match (&args.grf, &args.events) {
+        (None, None) if winter.is_some() => EventSource::Plates {
+            grf: winter.as_ref().map(|w| w.grf.clone()).unwrap_or_default(),
+            threshold: args.grf_threshold,
+            source: format!("{} (A.5 ground reactions)", coords.display()),
+        },
         (Some(g), _) => {
             let t = read_table(g)?;
             let source = g.display().to_string();
@@ -166,17 +185,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     opts.states.cutoff_hz = (args.cutoff_hz > 0.0).then_some(args.cutoff_hz);
     opts.states.hat_follows_lumbar = args.hat_follows_lumbar;
+    opts.states.opensim_kinematics = args.opensim_kinematics;
     if let Some(d) = &device {
         opts.device_fractions = d.fractions;
         opts.device_explicit = d.explicit;
         opts.rest_angles = d.rest_angles;
     }
+    if let Some(w) = &winter {
+        opts.states.hip_offset = [0.0, 0.0]; // Winter's hip is the greater trochanter marker
+        opts.segment_lengths = Some(w.lengths);
+    }
     let t0 = std::time::Instant::now();
     let r = run_study(&table, &csource, &events, normative.as_ref(), &opts)?;
     let seconds = t0.elapsed().as_secs_f64();
-    let reference = match &args.reference {
-        Some(p) => Some(reference_torques(&read_table(p)?, p, &r)?),
-        None => None,
+    let reference = match (&args.reference, &winter) {
+        (Some(p), _) => Some(reference_torques(&read_table(p)?, p, &r)?),
+        (None, Some(w)) => Some(winter_reference(w, &r)),
+        (None, None) => None,
     };
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
@@ -186,7 +211,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .setting("mass_kg", args.mass)
         .setting("height_m", args.height)
         .convention("OpenSim coordinate signs: hip flexion +, knee extension +, ankle dorsiflexion +; moments are generalized forces of those coordinates");
-    prov.add_input(&coords)?;
+    if winter.is_none() {
+        prov.add_input(&coords)?;
+    }
     for p in [&args.grf, &args.events, &args.device, &args.normative, &args.reference]
         .into_iter()
         .flatten()
@@ -225,6 +252,25 @@ fn reference_torques(t: &Table, path: &Path, r: &StudyResult) -> anyhow::Result<
                 path.display()
             );
             Ok(std::array::from_fn(|k| cols[k][i]))
+        })
+        .collect()
+}
+
+/// Winter's A.5 moments at the study's times (linear interpolation).
+fn winter_reference(
+    w: &exodyn_device::exo::winter::WinterStride,
+    r: &StudyResult,
+) -> Vec<[f64; 6]> {
+    let tt = &w.table.time;
+    r.states
+        .times
+        .iter()
+        .map(|&t| {
+            let i = tt.partition_point(|&x| x <= t).clamp(1, tt.len() - 1);
+            let a = ((t - tt[i - 1]) / (tt[i] - tt[i - 1])).clamp(0.0, 1.0);
+            std::array::from_fn(|k| {
+                w.moments[i - 1][k] + a * (w.moments[i][k] - w.moments[i - 1][k])
+            })
         })
         .collect()
 }
@@ -494,6 +540,7 @@ pub fn demo(dir: &Path) -> anyhow::Result<String> {
         with_hat: false,
         independent_sides: false,
         hat_follows_lumbar: false,
+        opensim_kinematics: false,
         cutoff_hz: 6.0,
         output: sub.join("out"),
         force: true,

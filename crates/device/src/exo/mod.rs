@@ -12,6 +12,7 @@
 //! - [`bands`]: Eq. 8 over the trial, its seeded parallel Monte Carlo, correction factors;
 //! - [`normative`]: normative (CGA) moments, mean ± SD;
 //! - [`inputs`]: events CSV and device TOML; [`synthetic`]: a synthetic walking trial;
+//! - [`winter`]: Winter's Appendix A stride as an input;
 //! - [`study`]: the whole chain on one trial, and the ANFIS training data.
 
 pub mod bands;
@@ -23,6 +24,7 @@ pub mod states;
 pub mod study;
 pub mod synthetic;
 pub mod torques;
+pub mod winter;
 
 pub use bands::{Bands, monte_carlo_sd};
 pub use model::{ExoParameters, SegmentInertia, SegmentKind};

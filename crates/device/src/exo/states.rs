@@ -41,6 +41,11 @@ pub struct StateOptions {
     pub cutoff_hz: Option<f64>,
     /// The hip centre in the pelvis frame (x forward, y up) [m].
     pub hip_offset: [f64; 2],
+    /// Kinematics as OpenSim's ID tool computes them (padded IIR + quintic spline, as in the
+    /// module docs) instead of the default for evenly sampled trials: a 4th-order zero-lag
+    /// Butterworth low-pass at `cutoff_hz` and central differences (O(n), 5–10× faster); uneven
+    /// times always take the spline.
+    pub opensim_kinematics: bool,
     /// The one-segment HAT turns with the trunk (`pelvis_tilt + lumbar_extension`) instead of
     /// the pelvis.
     pub hat_follows_lumbar: bool,
@@ -51,6 +56,7 @@ impl Default for StateOptions {
         StateOptions {
             cutoff_hz: Some(6.0),
             hip_offset: [-0.0707, -0.0661],
+            opensim_kinematics: false,
             hat_follows_lumbar: false,
         }
     }
@@ -123,16 +129,29 @@ pub fn states_from_table(
     }
     let deg = if table.in_degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
     let (t0, t1) = (table.time[0], table.time[n - 1]);
+    let dt = (t1 - t0) / (n - 1) as f64;
+    let even = dt > 0.0
+        && table
+            .time
+            .iter()
+            .enumerate()
+            .all(|(i, t)| (t - (t0 + i as f64 * dt)).abs() < 1e-6 * dt.max(1e-3));
+    let kinematics =
+        |x: &[f64]| -> Result<exodyn_signal::OpensimKinematics, exodyn_signal::SignalError> {
+            if even && !options.opensim_kinematics {
+                fast_kinematics(&table.time, x, dt, options.cutoff_hz)
+            } else {
+                exodyn_signal::opensim_id_kinematics(&table.time, x, options.cutoff_hz, t0, t1)
+            }
+        };
     let mut kin = Vec::with_capacity(9);
     for (k, c) in cols.iter().enumerate() {
         let scale = if k < 2 { 1.0 } else { deg };
         let x: Vec<f64> = c.iter().map(|v| v * scale).collect();
-        let r = exodyn_signal::opensim_id_kinematics(&table.time, &x, options.cutoff_hz, t0, t1)
-            .map_err(|e| DeviceError::InvalidInput {
-                what: format!("{source}: column `{}`: {e}", REQUIRED_COLUMNS[k]),
-                hint: "the times must increase; a cutoff must be below half the sampling rate"
-                    .into(),
-            })?;
+        let r = kinematics(&x).map_err(|e| DeviceError::InvalidInput {
+            what: format!("{source}: column `{}`: {e}", REQUIRED_COLUMNS[k]),
+            hint: "the times must increase; a cutoff must be below half the sampling rate".into(),
+        })?;
         kin.push(r);
     }
     let lumbar = match table
@@ -194,4 +213,26 @@ pub fn states_from_table(
         }
     }
     Ok(s)
+}
+
+/// Zero-lag 4th-order Butterworth low-pass (none without a cutoff) and central differences on
+/// evenly sampled data.
+fn fast_kinematics(
+    times: &[f64],
+    x: &[f64],
+    dt: f64,
+    cutoff_hz: Option<f64>,
+) -> Result<exodyn_signal::OpensimKinematics, exodyn_signal::SignalError> {
+    let q = match cutoff_hz {
+        Some(fc) => {
+            let mut f = exodyn_signal::ZeroLag::lowpass(4, fc, 1.0 / dt)?;
+            exodyn_signal::filtfilt(&mut f, x)?
+        }
+        None => x.to_vec(),
+    };
+    let mut qd = vec![0.0; q.len()];
+    let mut qdd = vec![0.0; q.len()];
+    exodyn_signal::central_difference(&q, dt, &mut qd)?;
+    exodyn_signal::second_difference(&q, dt, &mut qdd)?;
+    Ok(exodyn_signal::OpensimKinematics { times: times.to_vec(), q, qd, qdd })
 }

@@ -61,6 +61,9 @@ pub struct StudyOptions {
     pub states: StateOptions,
     /// Rest angles of the Table 1 springs [rad] (hip, knee, ankle; seed 000 gives none: 0).
     pub rest_angles: [f64; 3],
+    /// Measured thigh and shank lengths [m] replacing Table 2's scaled ones (the centres of
+    /// mass scale with them).
+    pub segment_lengths: Option<[f64; 2]>,
     /// Samples of the ANFIS band data sets (seed 000: 1272).
     pub anfis_band_samples: usize,
 }
@@ -79,6 +82,7 @@ impl Default for StudyOptions {
             least_norm: false,
             states: StateOptions::default(),
             rest_angles: [0.0; 3],
+            segment_lengths: None,
             anfis_band_samples: 1272,
         }
     }
@@ -189,7 +193,13 @@ pub fn run_study(
             hint: "both must be positive".into(),
         });
     }
-    let human = ExoParameters::scaled(opts.mass_kg, opts.height_m);
+    let mut human = ExoParameters::scaled(opts.mass_kg, opts.height_m);
+    if let Some([lt, ls]) = opts.segment_lengths {
+        human.l_gt *= lt / human.l_t;
+        human.l_gs *= ls / human.l_s;
+        human.l_t = lt;
+        human.l_s = ls;
+    }
     let mut params = human.clone().with_device_fractions(opts.device_fractions);
     for (k, e) in opts.device_explicit.iter().enumerate() {
         if let Some(e) = e {

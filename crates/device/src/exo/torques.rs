@@ -35,13 +35,15 @@ pub struct GroundReactions {
 }
 
 impl GroundReactions {
-    /// The reactions of `side` at time `t` (linear interpolation; 0 outside the samples).
+    /// The reactions of `side` at time `t` (linear interpolation; the end samples held up to
+    /// 20 ms beyond the samples, e.g. for the padded times of a filtered trial; 0 further out).
     pub fn at(&self, side: Side, t: f64) -> [f64; 5] {
         let k = if side == Side::Right { 0 } else { 1 };
         let n = self.times.len();
-        if n == 0 || t < self.times[0] || t > self.times[n - 1] {
+        if n == 0 || t < self.times[0] - 0.02 || t > self.times[n - 1] + 0.02 {
             return [0.0; 5];
         }
+        let t = t.clamp(self.times[0], self.times[n - 1]);
         let i = self.times.partition_point(|&x| x <= t).clamp(1, n.max(2) - 1);
         let (t0, t1) = (self.times[i - 1], self.times[i.min(n - 1)]);
         let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };

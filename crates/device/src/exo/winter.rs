@@ -7,7 +7,9 @@
 //! angle), `hip_flexion = θ_hip`, `knee_angle = −θ_knee` (Winter's knee flexion is positive),
 //! `ankle_angle = θ_ankle` (A.4). Winter measured the right leg only: the left leg is the right
 //! leg half a stride later (a symmetric gait), its ground reaction the right one's half a stride
-//! later with the centre of pressure moved forward by half the stride length. Events: heel
+//! later with the centre of pressure moved forward by half the stride length (after the stride's
+//! second heel contact, where A.5 has no reactions, the right foot's are those one stride earlier,
+//! one stride length ahead). Events: heel
 //! contact right at frame 28, toe-off right at frame 70 (the table's HCR/TOR), the left ones
 //! half a stride away. Winter's moments (A.5: on the foot at the ankle, on the leg at the knee,
 //! on the thigh at the hip, counter-clockwise) are the generalised forces of those coordinates
@@ -20,8 +22,7 @@ use crate::DeviceError;
 use exodyn_mocap::Table;
 use std::path::Path;
 
-/// Winter's stride as a coordinates table (degrees), ground reactions, events and his moments
-/// of the right leg `[frame][hip, knee, ankle]` [N m] at the table's times.
+/// Winter's stride as a coordinates table (degrees), ground reactions, events and his moments.
 pub struct WinterStride {
     /// Coordinates (degrees; pelvis in m).
     pub table: Table,
@@ -29,8 +30,12 @@ pub struct WinterStride {
     pub grf: GroundReactions,
     /// Events.
     pub events: Vec<GaitEvent>,
-    /// Winter's right-leg moments (A.5) per frame, hip, knee, ankle [N m].
-    pub moments: Vec<[f64; 3]>,
+    /// Thigh (greater trochanter–knee) and shank (knee–ankle) lengths [m], mean over the
+    /// frames of A.2's markers.
+    pub lengths: [f64; 2],
+    /// Winter's moments (A.5) per frame in the study's joint order (right hip, knee, ankle, then
+    /// the left ones: the right ones half a stride later) [N m].
+    pub moments: Vec<[f64; 6]>,
 }
 
 /// True when `dir` holds Winter's Appendix A tables.
@@ -40,10 +45,14 @@ pub fn is_winter_dir(dir: &Path) -> bool {
 
 fn rows(dir: &Path, name: &str, skip: usize) -> Result<Vec<Vec<f64>>, DeviceError> {
     let p = dir.join(name);
-    let text = std::fs::read_to_string(&p).map_err(|e| DeviceError::InvalidInput { what: format!("{}: {e}", p.display()), hint: "Winter's Appendix A as CSV".into() })?;
+    let text = std::fs::read_to_string(&p).map_err(|e| DeviceError::InvalidInput {
+        what: format!("{}: {e}", p.display()),
+        hint: "Winter's Appendix A as CSV".into(),
+    })?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate().skip(skip) {
-        let f: Vec<f64> = line.split(',').map(|x| x.trim().parse::<f64>().unwrap_or(f64::NAN)).collect();
+        let f: Vec<f64> =
+            line.split(',').map(|x| x.trim().parse::<f64>().unwrap_or(f64::NAN)).collect();
         if f.len() < 3 || !f[1].is_finite() {
             continue;
         }
@@ -51,7 +60,10 @@ fn rows(dir: &Path, name: &str, skip: usize) -> Result<Vec<Vec<f64>>, DeviceErro
         out.push(f);
     }
     if out.len() < 10 {
-        return Err(DeviceError::InvalidInput { what: format!("{}: fewer than 10 data rows", p.display()), hint: "Winter's Appendix A table as CSV".into() });
+        return Err(DeviceError::InvalidInput {
+            what: format!("{}: fewer than 10 data rows", p.display()),
+            hint: "Winter's Appendix A table as CSV".into(),
+        });
     }
     Ok(out)
 }
@@ -70,16 +82,32 @@ pub fn winter_stride(dir: &Path) -> Result<WinterStride, DeviceError> {
     let a4 = rows(dir, "A4.RelJointAngularKinematics.csv", 4)?;
     let a5 = rows(dir, "A5.ReactionForces_Moments.csv", 5)?;
     let n = a4.len().min(a2.len()).min(a3.len()).min(a5.len());
-    let col = |r: &Vec<Vec<f64>>, c: usize| -> Vec<f64> { r[..n].iter().map(|x| x.get(c).copied().unwrap_or(f64::NAN)).collect() };
+    let col = |r: &Vec<Vec<f64>>, c: usize| -> Vec<f64> {
+        r[..n].iter().map(|x| x.get(c).copied().unwrap_or(f64::NAN)).collect()
+    };
     let t = col(&a4, 2);
     let (hx, hy) = (col(&a2, 10), col(&a2, 13));
     let hat = col(&a3, 33);
+    let (kx, ky, ax, ay) = (col(&a2, 17), col(&a2, 20), col(&a2, 31), col(&a2, 34));
+    let mean_dist = |x0: &[f64], y0: &[f64], x1: &[f64], y1: &[f64]| {
+        (0..n).map(|i| ((x0[i] - x1[i]).powi(2) + (y0[i] - y1[i]).powi(2)).sqrt()).sum::<f64>()
+            / n as f64
+    };
+    let lengths = [mean_dist(&hx, &hy, &kx, &ky), mean_dist(&kx, &ky, &ax, &ay)];
     let (ank, kne, hip) = (col(&a4, 3), col(&a4, 6), col(&a4, 9));
     let (rx, ry, cop) = (col(&a5, 3), col(&a5, 4), col(&a5, 7));
     let (m_ank, m_kne, m_hip) = (col(&a5, 8), col(&a5, 15), col(&a5, 23));
-    for (name, c) in [("A2 hip x", &hx), ("A3 HAT theta", &hat), ("A4 hip theta", &hip), ("A5 hip moment", &m_hip)] {
+    for (name, c) in [
+        ("A2 hip x", &hx),
+        ("A3 HAT theta", &hat),
+        ("A4 hip theta", &hip),
+        ("A5 hip moment", &m_hip),
+    ] {
         if c.iter().any(|v| !v.is_finite()) {
-            return Err(DeviceError::InvalidInput { what: format!("{}: column {name} is not numeric throughout", dir.display()), hint: "Winter's Appendix A tables as CSV (csv/ of the shared data)".into() });
+            return Err(DeviceError::InvalidInput {
+                what: format!("{}: column {name} is not numeric throughout", dir.display()),
+                hint: "Winter's Appendix A tables as CSV (csv/ of the shared data)".into(),
+            });
         }
     }
     // stride: heel contact right at frame 28 (row 27) to frame 97 (row 96)
@@ -92,28 +120,81 @@ pub fn winter_stride(dir: &Path) -> Result<WinterStride, DeviceError> {
         let s = if at - half >= t[0] { at - half } else { at + half };
         lerp(&t, x, s)
     };
-    let mut table = Table::new("Winter (2009) Appendix A stride", REQUIRED_COLUMNS.iter().map(|s| s.to_string()).collect(), true);
+    let mut table = Table::new(
+        "Winter (2009) Appendix A stride",
+        REQUIRED_COLUMNS.iter().map(|s| s.to_string()).collect(),
+        true,
+    );
     let mut samples = Vec::with_capacity(n);
     let mut moments = Vec::with_capacity(n);
     for i in 0..n {
-        let row = [hx[i], hy[i], hat[i] - 90.0, hip[i], -kne[i], ank[i], shifted(&hip, t[i]), -shifted(&kne, t[i]), shifted(&ank, t[i])];
-        table.push_row(t[i], &row).map_err(|e| DeviceError::InvalidInput { what: format!("{}: {e}", dir.display()), hint: String::new() })?;
-        let right = [rx[i], ry[i], if ry[i] > 0.0 { cop[i] } else { 0.0 }, 0.0, 0.0];
+        let row = [
+            hx[i],
+            hy[i],
+            hat[i] - 90.0,
+            hip[i],
+            -kne[i],
+            ank[i],
+            shifted(&hip, t[i]),
+            -shifted(&kne, t[i]),
+            shifted(&ank, t[i]),
+        ];
+        table.push_row(t[i], &row).map_err(|e| DeviceError::InvalidInput {
+            what: format!("{}: {e}", dir.display()),
+            hint: String::new(),
+        })?;
+        // A.5 has no reactions after the stride's second heel contact: one stride earlier there
+        let right = if t[i] > hs1 {
+            let (ts, y) = (t[i] - period, lerp(&t, &ry, t[i] - period));
+            [
+                lerp(&t, &rx, ts),
+                y,
+                if y > 0.0 { lerp(&t, &cop, ts) + stride_len } else { 0.0 },
+                0.0,
+                0.0,
+            ]
+        } else {
+            [rx[i], ry[i], if ry[i] > 0.0 { cop[i] } else { 0.0 }, 0.0, 0.0]
+        };
         let dx = if t[i] - half >= t[0] { stride_len * 0.5 } else { -stride_len * 0.5 };
         let ly = shifted(&ry, t[i]);
-        let left = [shifted(&rx, t[i]), ly, if ly > 0.0 { shifted(&cop, t[i]) + dx } else { 0.0 }, 0.0, 0.0];
+        let left = [
+            shifted(&rx, t[i]),
+            ly,
+            if ly > 0.0 { shifted(&cop, t[i]) + dx } else { 0.0 },
+            0.0,
+            0.0,
+        ];
         samples.push([right, left]);
-        moments.push([m_hip[i], m_kne[i], m_ank[i]]);
+        moments.push([
+            m_hip[i],
+            m_kne[i],
+            m_ank[i],
+            shifted(&m_hip, t[i]),
+            shifted(&m_kne, t[i]),
+            shifted(&m_ank, t[i]),
+        ]);
     }
     let mut events = Vec::new();
-    for (time, side, hs) in [(hs0, Side::Right, true), (to0, Side::Right, false), (hs1, Side::Right, true)] {
+    for (time, side, hs) in
+        [(hs0, Side::Right, true), (to0, Side::Right, false), (hs1, Side::Right, true)]
+    {
         events.push(GaitEvent { time, side, heel_strike: hs });
         for s in [-half, half] {
             let tt = time + s;
-            if tt >= t[0] && tt <= t[n - 1] && !events.iter().any(|e| e.side == Side::Left && (e.time - tt).abs() < 1e-6) {
+            if tt >= t[0]
+                && tt <= t[n - 1]
+                && !events.iter().any(|e| e.side == Side::Left && (e.time - tt).abs() < 1e-6)
+            {
                 events.push(GaitEvent { time: tt, side: Side::Left, heel_strike: hs });
             }
         }
     }
-    Ok(WinterStride { table, grf: GroundReactions { times: t.clone(), samples }, events, moments })
+    Ok(WinterStride {
+        table,
+        grf: GroundReactions { times: t.clone(), samples },
+        events,
+        lengths,
+        moments,
+    })
 }
