@@ -53,7 +53,7 @@ pub use fk::{fk, fk_positions, frame_acceleration, frame_pose, frame_velocity, s
 pub use integrate::{Integrator, configuration_derivative, integrate_configuration};
 pub use jacobian::{dof_motions_world, frame_jacobian, frame_jdot_v, point_jacobian};
 pub use momentum::momentum;
-pub use regressor::{inertial_parameters, regressor};
+pub use regressor::{inertial_parameters, regressor, regressor_times};
 pub use rnea::{rnea, rnea_general};
 pub use workspace::Workspace;
 

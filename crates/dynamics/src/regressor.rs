@@ -65,3 +65,56 @@ pub fn regressor<'w>(
     }
     Ok(&ws.regressor)
 }
+
+/// `Y(q, v, a) d` for a few parameter directions without the whole regressor: each direction is
+/// a list of (segment index, 10 inertial-parameter changes of that segment, in
+/// [`SpatialInertia::to_parameters`] order); `out[g * nv + k]` receives the generalised force of
+/// DOF k for direction g [N m or N per unit of the direction]. The same forward pass as
+/// [`regressor`] (gravity included), then one backward pass per (direction, segment).
+pub fn regressor_times(
+    model: &Model,
+    ws: &mut Workspace,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    directions: &[Vec<(usize, [f64; 10])>],
+    out: &mut [f64],
+) -> Result<(), DynamicsError> {
+    check_inputs(model, ws, q, v, a, None)?;
+    let nv = model.nv();
+    if out.len() != directions.len() * nv {
+        return Err(DynamicsError::Dimension {
+            what: "regressor_times output (directions × nv)",
+            expected: directions.len() * nv,
+            got: out.len(),
+        });
+    }
+    general(model, ws, q, v, a, None, model.gravity());
+    out.fill(0.0);
+    for (g, dir) in directions.iter().enumerate() {
+        for (i, d) in dir {
+            let i = *i;
+            if i >= model.n_segments() {
+                return Err(DynamicsError::BadId { what: "segment", id: i });
+            }
+            let ip = SpatialInertia::from_parameters(d);
+            let (vel, acc) = (ws.vel_local[i], ws.acc_local[i]);
+            let mut f = ip.mul_motion(&acc) + vel.cross_force(&ip.mul_motion(&vel));
+            let mut j = i;
+            loop {
+                let joint = &model.joints()[j];
+                for k in joint.v_offset..joint.v_offset + joint.nv {
+                    out[g * nv + k] += ws.s[k].dot(&f);
+                }
+                match model.segments()[j].parent {
+                    Some(par) => {
+                        f = ws.pose_parent[j].act_force(&f);
+                        j = par.0;
+                    }
+                    None => break,
+                }
+            }
+        }
+    }
+    Ok(())
+}

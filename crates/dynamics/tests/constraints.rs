@@ -572,3 +572,33 @@ fn constrained_dynamics_matches_pinocchio() {
     }
     eprintln!("constrained dynamics vs Pinocchio: worst relative difference {worst:.2e}");
 }
+
+/// `regressor_times` (used for the exact Eq. 8 sensitivities under constraints) is the
+/// regressor times the directions.
+#[test]
+fn regressor_times_equals_the_regressor_times_directions() {
+    let model = samples::seven_segment();
+    let mut ws = Workspace::new(&model);
+    let mut rng = common::Gen::new(5);
+    let n = model.nv();
+    let q: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+    let v: Vec<f64> = (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect();
+    let a: Vec<f64> = (0..n).map(|_| rng.uniform(-5.0, 5.0)).collect();
+    let dirs: Vec<Vec<(usize, [f64; 10])>> = (0..3)
+        .map(|g| {
+            (0..2).map(|s| (g + 2 * s, std::array::from_fn(|_| rng.uniform(-1.0, 1.0)))).collect()
+        })
+        .collect();
+    let mut out = vec![0.0; 3 * n];
+    regressor_times(&model, &mut ws, &q, &v, &a, &dirs, &mut out).unwrap();
+    let y = regressor(&model, &mut ws, &q, &v, &a).unwrap().clone();
+    for (g, dir) in dirs.iter().enumerate() {
+        for k in 0..n {
+            let e: f64 = dir
+                .iter()
+                .map(|(s, d)| (0..10).map(|p| y[(k, 10 * s + p)] * d[p]).sum::<f64>())
+                .sum();
+            assert!((out[g * n + k] - e).abs() < 1e-10 * (1.0 + e.abs()), "direction {g} DOF {k}");
+        }
+    }
+}

@@ -9,8 +9,8 @@ use super::states::ModelStates;
 use crate::DeviceError;
 use exodyn_dynamics::{
     Constraint, ConstraintSet, ConstraintWorkspace, Force, Resolution, Workspace,
-    constrained_inverse_dynamics, constrained_inverse_dynamics_repeat, fk_positions, regressor,
-    rnea,
+    constrained_inverse_dynamics, constrained_inverse_dynamics_repeat, fk_positions,
+    regressor_times, rnea,
 };
 use exodyn_model::{Model, Vec3};
 
@@ -80,6 +80,8 @@ pub struct PhaseSolver {
     actuated: [bool; 9],
     joint_dofs: [usize; 6],
     b: Vec<f64>,
+    bs: Vec<f64>,
+    dirs: Vec<Vec<(usize, [f64; 10])>>,
 }
 
 /// Index of a segment kind's segments in the model (right, left; the HAT once).
@@ -122,7 +124,18 @@ impl PhaseSolver {
             actuated[d] = true;
         }
         let ws = Workspace::new(&model);
-        Ok(PhaseSolver { model, sets, cws, ws, feet, actuated, joint_dofs, b: vec![0.0; 9] })
+        Ok(PhaseSolver {
+            model,
+            sets,
+            cws,
+            ws,
+            feet,
+            actuated,
+            joint_dofs,
+            b: vec![0.0; 9],
+            bs: Vec::new(),
+            dirs: Vec::new(),
+        })
     }
 
     /// DOF index of each of [`JOINTS`].
@@ -273,15 +286,22 @@ impl PhaseSolver {
                 _ => Resolution::LeastNorm,
             }
         };
-        let y = regressor(&self.model, &mut self.ws, state.0, state.1, state.2)?;
-        for (pi, p) in params.iter().enumerate() {
-            self.b.fill(0.0);
-            for &s in &p.segments {
-                let d = p.direction(&self.model, s);
-                for r in 0..9 {
-                    self.b[r] += (0..10).map(|c| y[(r, 10 * s + c)] * d[c]).sum::<f64>();
-                }
-            }
+        self.dirs.clear();
+        for p in params {
+            self.dirs.push(p.segments.iter().map(|&s| (s, p.direction(&self.model, s))).collect());
+        }
+        self.bs.resize(params.len() * 9, 0.0);
+        regressor_times(
+            &self.model,
+            &mut self.ws,
+            state.0,
+            state.1,
+            state.2,
+            &self.dirs,
+            &mut self.bs,
+        )?;
+        for pi in 0..params.len() {
+            self.b.copy_from_slice(&self.bs[pi * 9..(pi + 1) * 9]);
             constrained_inverse_dynamics_repeat(
                 &mut self.cws[i],
                 &self.sets[i],
