@@ -46,6 +46,7 @@ pub use com::{center_of_mass, com_jacobian, com_velocity};
 pub use constrained_fd::{Baumgarte, constrained_forward_dynamics, project_state};
 pub use constrained_id::{
     Resolution, constrained_inverse_dynamics, constrained_inverse_dynamics_of,
+    constrained_inverse_dynamics_repeat,
 };
 pub use constraint::{Constraint, ConstraintSet, ConstraintWorkspace};
 pub use coupled::CoupledModel;
@@ -58,7 +59,7 @@ pub use jacobian::{dof_motions_world, frame_jacobian, frame_jdot_v, point_jacobi
 pub use link_kinematics::{LinkState, link_kinematics};
 pub use momentum::momentum;
 pub use reactions::{ReactionFrame, joint_reactions};
-pub use regressor::{inertial_parameters, regressor};
+pub use regressor::{inertial_parameters, regressor, regressor_times};
 pub use rnea::{rnea, rnea_general};
 pub use workspace::Workspace;
 

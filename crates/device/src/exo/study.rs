@@ -61,6 +61,9 @@ pub struct StudyOptions {
     pub states: StateOptions,
     /// Rest angles of the Table 1 springs [rad] (hip, knee, ankle; seed 000 gives none: 0).
     pub rest_angles: [f64; 3],
+    /// Measured thigh and shank lengths [m] replacing Table 2's scaled ones (the centres of
+    /// mass scale with them).
+    pub segment_lengths: Option<[f64; 2]>,
     /// Samples of the ANFIS band data sets (seed 000: 1272).
     pub anfis_band_samples: usize,
 }
@@ -79,6 +82,7 @@ impl Default for StudyOptions {
             least_norm: false,
             states: StateOptions::default(),
             rest_angles: [0.0; 3],
+            segment_lengths: None,
             anfis_band_samples: 1272,
         }
     }
@@ -189,7 +193,13 @@ pub fn run_study(
             hint: "both must be positive".into(),
         });
     }
-    let human = ExoParameters::scaled(opts.mass_kg, opts.height_m);
+    let mut human = ExoParameters::scaled(opts.mass_kg, opts.height_m);
+    if let Some([lt, ls]) = opts.segment_lengths {
+        human.l_gt *= lt / human.l_t;
+        human.l_gs *= ls / human.l_s;
+        human.l_t = lt;
+        human.l_s = ls;
+    }
     let mut params = human.clone().with_device_fractions(opts.device_fractions);
     for (k, e) in opts.device_explicit.iter().enumerate() {
         if let Some(e) = e {
@@ -221,7 +231,11 @@ pub fn run_study(
         }
     })?;
     let mut solver = PhaseSolver::new(&params)?;
-    let torques = trial_torques(&mut solver, &states, &phases, how)?;
+    let torques = if params == human {
+        human_torques.clone()
+    } else {
+        trial_torques(&mut solver, &states, &phases, how)?
+    };
     // passive and visco-elastic components (CONVENTIONS signs inside, OpenSim signs out:
     // the knee's OpenSim angle is −flexion)
     let n = states.n_frames();
@@ -322,6 +336,37 @@ pub fn run_study(
         monte_carlo,
         corrections,
     })
+}
+
+/// Eq. 8 over a trial: the exact sensitivities of every frame (under its phase) times the
+/// parameters' unit uncertainties, with the nominal torques `nominal`.
+pub fn first_order_bands(
+    solver: &mut PhaseSolver,
+    states: &ModelStates,
+    phases: &[Phase],
+    how: Indeterminacy,
+    uparams: &[super::torques::UncertainParameter],
+    nominal: Vec<[f64; 6]>,
+) -> Result<Bands, DeviceError> {
+    let n = states.n_frames();
+    let mut scaled = Vec::with_capacity(n);
+    let mut buf = vec![0.0; uparams.len() * 6];
+    let mut scratch = Vec::new();
+    for f in 0..n {
+        solver.sensitivities(
+            phases[f],
+            states.frame(f),
+            states.times[f],
+            how,
+            uparams,
+            &mut buf,
+            &mut scratch,
+        )?;
+        scaled.push(
+            buf.iter().enumerate().map(|(i, s)| s * uparams[i / 6].unit_uncertainty).collect(),
+        );
+    }
+    Ok(Bands::new(nominal, scaled))
 }
 
 /// RMSE [N m/kg] per phase name and joint between two torque series.

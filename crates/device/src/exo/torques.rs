@@ -9,7 +9,8 @@ use super::states::ModelStates;
 use crate::DeviceError;
 use exodyn_dynamics::{
     Constraint, ConstraintSet, ConstraintWorkspace, Force, Resolution, Workspace,
-    constrained_inverse_dynamics, constrained_inverse_dynamics_of, fk_positions, regressor, rnea,
+    constrained_inverse_dynamics, constrained_inverse_dynamics_repeat, fk_positions,
+    regressor_times, rnea,
 };
 use exodyn_model::{Model, Vec3};
 
@@ -34,13 +35,15 @@ pub struct GroundReactions {
 }
 
 impl GroundReactions {
-    /// The reactions of `side` at time `t` (linear interpolation; 0 outside the samples).
+    /// The reactions of `side` at time `t` (linear interpolation; the end samples held up to
+    /// 20 ms beyond the samples, e.g. for the padded times of a filtered trial; 0 further out).
     pub fn at(&self, side: Side, t: f64) -> [f64; 5] {
         let k = if side == Side::Right { 0 } else { 1 };
         let n = self.times.len();
-        if n == 0 || t < self.times[0] || t > self.times[n - 1] {
+        if n == 0 || t < self.times[0] - 0.02 || t > self.times[n - 1] + 0.02 {
             return [0.0; 5];
         }
+        let t = t.clamp(self.times[0], self.times[n - 1]);
         let i = self.times.partition_point(|&x| x <= t).clamp(1, n.max(2) - 1);
         let (t0, t1) = (self.times[i - 1], self.times[i.min(n - 1)]);
         let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
@@ -48,6 +51,10 @@ impl GroundReactions {
         std::array::from_fn(|j| a[j] + w * (b[j] - a[j]))
     }
 }
+
+/// Weights of the measured-GRF resolution: torques nearly free (1e-6), contact forces 1.
+const WEIGHTS: [f64; 16] =
+    [1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
 
 /// How an indeterminate phase (double support, terminal stance) is resolved.
 #[derive(Debug, Clone, Copy)]
@@ -73,6 +80,8 @@ pub struct PhaseSolver {
     actuated: [bool; 9],
     joint_dofs: [usize; 6],
     b: Vec<f64>,
+    bs: Vec<f64>,
+    dirs: Vec<Vec<(usize, [f64; 10])>>,
 }
 
 /// Index of a segment kind's segments in the model (right, left; the HAT once).
@@ -115,7 +124,18 @@ impl PhaseSolver {
             actuated[d] = true;
         }
         let ws = Workspace::new(&model);
-        Ok(PhaseSolver { model, sets, cws, ws, feet, actuated, joint_dofs, b: vec![0.0; 9] })
+        Ok(PhaseSolver {
+            model,
+            sets,
+            cws,
+            ws,
+            feet,
+            actuated,
+            joint_dofs,
+            b: vec![0.0; 9],
+            bs: Vec::new(),
+            dirs: Vec::new(),
+        })
     }
 
     /// DOF index of each of [`JOINTS`].
@@ -185,15 +205,13 @@ impl PhaseSolver {
         let i = phase.index();
         let m = self.sets[i].rows();
         let determinate = 6 + m <= 9;
-        let weights: Vec<f64>;
         let resolution = match (determinate, how) {
             (true, _) => Resolution::Exact,
             (false, Indeterminacy::Refuse) => Resolution::Exact,
             (false, Indeterminacy::LeastNorm) => Resolution::LeastNorm,
             (false, Indeterminacy::Measured(grf)) => {
                 self.grf_target(phase, state.0, t, grf, scratch)?;
-                weights = (0..6 + m).map(|k| if k < 6 { 1e-6 } else { 1.0 }).collect();
-                Resolution::WeightedTarget { weights: &weights, target: scratch }
+                Resolution::WeightedTarget { weights: &WEIGHTS[..6 + m], target: scratch }
             }
         };
         constrained_inverse_dynamics(
@@ -256,35 +274,38 @@ impl PhaseSolver {
         if out.len() != params.len() * 6 {
             return Err(DeviceError::Mismatch { what: "sensitivity buffer".into() });
         }
-        // evaluate J at this state (and check the phase is solvable)
+        // evaluate J at this state and factorise the phase's system once
         self.solve(phase, state, t, how, scratch)?;
         let i = phase.index();
         let m = self.sets[i].rows();
-        let y = regressor(&self.model, &mut self.ws, state.0, state.1, state.2)?.clone();
-        let zeros = vec![0.0; m];
-        let weights: Vec<f64> = (0..6 + m).map(|k| if k < 6 { 1e-6 } else { 1.0 }).collect();
         let resolution = if 6 + m <= 9 {
             Resolution::Exact
         } else {
             match how {
-                Indeterminacy::Measured(_) => Resolution::Weighted(&weights),
+                Indeterminacy::Measured(_) => Resolution::Weighted(&WEIGHTS[..6 + m]),
                 _ => Resolution::LeastNorm,
             }
         };
-        let _ = &zeros;
-        for (pi, p) in params.iter().enumerate() {
-            self.b.fill(0.0);
-            for &s in &p.segments {
-                let d = p.direction(&self.model, s);
-                for r in 0..9 {
-                    self.b[r] += (0..10).map(|c| y[(r, 10 * s + c)] * d[c]).sum::<f64>();
-                }
-            }
-            let b = self.b.clone();
-            constrained_inverse_dynamics_of(
+        self.dirs.clear();
+        for p in params {
+            self.dirs.push(p.segments.iter().map(|&s| (s, p.direction(&self.model, s))).collect());
+        }
+        self.bs.resize(params.len() * 9, 0.0);
+        regressor_times(
+            &self.model,
+            &mut self.ws,
+            state.0,
+            state.1,
+            state.2,
+            &self.dirs,
+            &mut self.bs,
+        )?;
+        for pi in 0..params.len() {
+            self.b.copy_from_slice(&self.bs[pi * 9..(pi + 1) * 9]);
+            constrained_inverse_dynamics_repeat(
                 &mut self.cws[i],
                 &self.sets[i],
-                &b,
+                &self.b,
                 &self.actuated,
                 resolution,
             )?;
