@@ -19,11 +19,12 @@ pub fn code(result: anyhow::Result<()>) -> i32 {
     }
 }
 
-/// Longest message line printed whole [characters]; a longer one (an echoed line of a file, a
-/// name of megabytes) keeps its first [`KEEP`] characters and says how many were cut.
-const LONGEST: usize = 300;
+/// Longest message line printed whole [characters]: exodyn's own messages (a file, line and
+/// column, the markers a trial has, a hint) fit; a longer line (an echoed line of a file, a name
+/// of megabytes) keeps its first [`KEEP`] characters and says how many were cut.
+const LONGEST: usize = 1000;
 /// Characters kept of a line longer than [`LONGEST`].
-const KEEP: usize = 200;
+const KEEP: usize = 600;
 
 /// `msg` with every line longer than [`LONGEST`] characters cut to its first [`KEEP`].
 pub fn clip(msg: &str) -> String {
@@ -53,8 +54,11 @@ mod tests {
         assert_eq!(lines[0], "first");
         assert_eq!(lines[2], "last");
         assert!(lines[1].starts_with("bad value xxx"));
-        assert!(lines[1].ends_with(&format!("… ({} more characters)", long.len() - 200)));
-        assert!(lines[1].chars().count() < 240);
+        assert!(lines[1].ends_with(&format!("… ({} more characters)", long.len() - super::KEEP)));
+        assert!(lines[1].chars().count() < super::KEEP + 40);
+        // a message of a few hundred characters (a hint listing markers) is kept whole
+        let hint = format!("error naming {}", "m".repeat(500));
+        assert_eq!(super::clip(&hint), hint);
         assert_eq!(super::clip("short"), "short");
     }
 }

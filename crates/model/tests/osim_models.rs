@@ -105,5 +105,8 @@ fn rajagopal_opensim3_layout() {
     );
     let skipped = m.skipped_note().unwrap();
     assert!(skipped.contains("80 Millard2012EquilibriumMuscle"), "{skipped}");
-    assert!(skipped.contains("2 CoordinateCouplerConstraint"), "{skipped}");
+    // the knees' patella couplers are read as couplings, not skipped
+    assert!(!skipped.contains("CoordinateCouplerConstraint"), "{skipped}");
+    let deps: Vec<&str> = m.couplings.iter().map(|c| c.dependent.as_str()).collect();
+    assert_eq!(deps, ["knee_angle_r_beta", "knee_angle_l_beta"]);
 }
