@@ -504,8 +504,14 @@ fn dyn_rnea_on_a_coupled_model_reports_independent_torques_and_the_share() {
     assert_eq!(
         h,
         [
-            "time", "tau:theta1", "tau:theta2", "tau:theta3", "tau:theta_p", "tau:theta4",
-            "tau:theta5", "coupling_share:hip_swing"
+            "time",
+            "tau:theta1",
+            "tau:theta2",
+            "tau:theta3",
+            "tau:theta_p",
+            "tau:theta4",
+            "tau:theta5",
+            "coupling_share:hip_swing"
         ]
     );
     let mut ws = Workspace::new(&model);

@@ -28,7 +28,8 @@ pub fn pelvis_excursion(
         up[0] * direction[1] - up[1] * direction[0],
     ];
     let first = (cycle.start * pelvis.rate_hz).ceil().max(0.0) as usize;
-    let last = ((cycle.end * pelvis.rate_hz).floor() as usize).min(pelvis.positions.len().saturating_sub(1));
+    let last = ((cycle.end * pelvis.rate_hz).floor() as usize)
+        .min(pelvis.positions.len().saturating_sub(1));
     if last <= first {
         return None;
     }

@@ -6,8 +6,8 @@
 //! trial, moments about joint centres in lab axes unless resolved with
 //! [`newton_euler::JointLoad::moment_in`].
 
-pub mod body_load;
 pub mod anatomical_joint;
+pub mod body_load;
 pub mod cardan;
 pub mod configuration_rates;
 pub mod coordinate_id;

@@ -16,8 +16,8 @@ use nalgebra::Vector3;
 
 use crate::analyze::common::write_sto_file;
 use crate::analyze::lower_body_3d::{BIPEDAL_JOINTS, Columns3d, JOINTS, Joints};
-use exodyn_kinetics::cardan::Sequence;
 use crate::analyze::{AnalyzeOptions, Outputs, analyze};
+use exodyn_kinetics::cardan::Sequence;
 
 /// Exact angles (deg) and moments (N m) of the synthetic walk at the trial frames, in the
 /// analysis's columns: angles from the closed form ([`walk_angles`], mirrored as the analysis

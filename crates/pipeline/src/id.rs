@@ -180,21 +180,19 @@ pub fn osim_id(args: &OsimIdOptions) -> anyhow::Result<OsimId> {
         None => coordinate_inverse_dynamics(&osim, &model, &coords, loads.clone(), &settings)
             .map(|r| (r, None)),
     };
-    let (r, reactions) = run_id().with_context(
-        || match &args.external_loads {
-            Some(xml) => format!(
-                "inverse dynamics of {} on {} with the loads of {}",
-                model_path.display(),
-                args.coordinates.display(),
-                xml.display()
-            ),
-            None => format!(
-                "inverse dynamics of {} on {}",
-                model_path.display(),
-                args.coordinates.display()
-            ),
-        },
-    )?;
+    let (r, reactions) = run_id().with_context(|| match &args.external_loads {
+        Some(xml) => format!(
+            "inverse dynamics of {} on {} with the loads of {}",
+            model_path.display(),
+            args.coordinates.display(),
+            xml.display()
+        ),
+        None => format!(
+            "inverse dynamics of {} on {}",
+            model_path.display(),
+            args.coordinates.display()
+        ),
+    })?;
     // a coordinate the file lacks would be held at its default: refused unless asked for
     let unlocked_missing: Vec<&str> = r
         .missing

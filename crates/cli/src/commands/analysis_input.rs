@@ -54,7 +54,10 @@ pub fn read_analysis(dir: &Path) -> anyhow::Result<AnalysisFolder> {
     // only a committed output set (its manifest matches every file) is trusted: a folder a
     // killed run left, or one edited since, is refused (docs/reliability.md)
     exodyn_report::check_committed(dir).with_context(|| {
-        format!("--analysis {}: not a complete exodyn analyze output (rerun exodyn analyze)", dir.display())
+        format!(
+            "--analysis {}: not a complete exodyn analyze output (rerun exodyn analyze)",
+            dir.display()
+        )
     })?;
     let read = |name: &str| -> anyhow::Result<Option<(PathBuf, exodyn_mocap::Table)>> {
         let p = dir.join(name);

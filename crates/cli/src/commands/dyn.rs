@@ -334,9 +334,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     row.extend_from_slice(tau);
                     row.extend_from_slice(share);
                 }
-                None => row.extend_from_slice(
-                    rnea(&model, &mut ws, &q, &v, &x, None).with_context(ctx)?,
-                ),
+                None => row
+                    .extend_from_slice(rnea(&model, &mut ws, &q, &v, &x, None).with_context(ctx)?),
             },
             Algorithm::Bias => {
                 row.extend_from_slice(bias_forces(&model, &mut ws, &q, &v).with_context(ctx)?)
