@@ -17,7 +17,7 @@ pub fn pelvis_excursion(
     direction: [f64; 3],
     vertical: usize,
 ) -> Option<(f64, f64)> {
-    if vertical > 2 || !(pelvis.rate_hz > 0.0) {
+    if vertical > 2 || pelvis.rate_hz.is_nan() || pelvis.rate_hz <= 0.0 {
         return None;
     }
     let mut up = [0.0; 3];
@@ -46,7 +46,8 @@ pub fn pelvis_excursion(
             hi[k] = hi[k].max(v[k]);
         }
     }
-    (2 * used >= last - first + 1).then(|| (hi[0] - lo[0], hi[1] - lo[1]))
+    // at least half of the cycle's last - first + 1 frames
+    (2 * used > last - first).then(|| (hi[0] - lo[0], hi[1] - lo[1]))
 }
 
 #[cfg(test)]

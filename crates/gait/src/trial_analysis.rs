@@ -752,8 +752,8 @@ fn summarize(params: &[CycleParameters]) -> Vec<SummaryRow> {
         ("double_support", "% cycle", |p| p.double_support_pct),
         ("single_support", "% cycle", |p| p.single_support_pct),
         ("base_width", "m", |p| p.base_width_m),
-        ("pelvis_lateral_excursion", "m", |p| p.pelvis_lateral_m),
-        ("pelvis_vertical_excursion", "m", |p| p.pelvis_vertical_m),
+        ("pelvis_lateral", "m", |p| p.pelvis_lateral_m),
+        ("pelvis_vertical", "m", |p| p.pelvis_vertical_m),
     ];
     let mut rows = Vec::new();
     for side in ["Left", "Right", "Both"] {

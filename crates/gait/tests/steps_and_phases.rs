@@ -186,7 +186,7 @@ fn pelvis_excursions_are_those_of_normal_walking_on_the_shared_trials() {
         }
         let row = |q: &str| r.summary.iter().any(|s| s.quantity == q && s.side == "Both");
         if !r.parameters.is_empty() {
-            assert!(row("pelvis_lateral_excursion") && row("pelvis_vertical_excursion"), "{rel}");
+            assert!(row("pelvis_lateral") && row("pelvis_vertical"), "{rel}");
         }
     }
     assert!(seen >= 20, "only {seen} cycles with a pelvis excursion");
