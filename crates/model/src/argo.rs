@@ -318,6 +318,5 @@ pub fn theta6_terms() -> Vec<(String, f64)> {
 
 /// Seed 001's subject (96 kg, 1.80 m).
 pub fn seed001() -> Argo {
-    // ok: constant positive mass and height
-    Argo::de_leva(SUBJECT_MASS, SUBJECT_HEIGHT).expect("positive constants")
+    Argo::de_leva(SUBJECT_MASS, SUBJECT_HEIGHT).expect("positive constants") // ok: constant positive mass and height
 }
