@@ -106,7 +106,9 @@ pub fn write_c3d_bytes(trial: &Trial, source: Option<&C3dFile>) -> Result<Vec<u8
                 )));
             }
             let spf = spf as usize;
-            if a.n_samples != n_frames * spf || a.values.len() != a.n_samples * a.labels.len() {
+            if a.n_samples != n_frames.saturating_mul(spf)
+                || a.values.len() != a.n_samples.saturating_mul(a.labels.len())
+            {
                 return Err(err(format!(
                     "analogs hold {} samples of {} channels; {n_frames} frames × {spf} samples expected",
                     a.n_samples,
@@ -117,7 +119,9 @@ pub fn write_c3d_bytes(trial: &Trial, source: Option<&C3dFile>) -> Result<Vec<u8
         }
         _ => (0, 1),
     };
-    let analog_per_frame = n_ch * spf;
+    // saturating: a channel count and rate from a damaged file must not overflow (fuzz crash,
+    // fuzz/regressions/c3d_read/c3d-analog-values-overflow.c3d)
+    let analog_per_frame = n_ch.saturating_mul(spf);
     if analog_per_frame > 65535 || spf > 65535 {
         return Err(err(format!("{analog_per_frame} analog values per frame; C3D allows 65535")));
     }
