@@ -156,6 +156,8 @@ fn id<'py>(
         end,
         // as the CLI without --allow-missing: a file lacking an unlocked coordinate is refused
         allow_missing: false,
+        // joint reactions are not exposed in Python yet
+        reactions: None,
     };
     let r = py
         .detach(|| -> anyhow::Result<_> {

@@ -24,7 +24,7 @@ pub fn code(result: anyhow::Result<()>) -> i32 {
 /// of megabytes) keeps its first [`KEEP`] characters and says how many were cut.
 const LONGEST: usize = 1000;
 /// Characters kept of a line longer than [`LONGEST`].
-const KEEP: usize = 600;
+const KEEP: usize = 200;
 
 /// `msg` with every line longer than [`LONGEST`] characters cut to its first [`KEEP`].
 pub fn clip(msg: &str) -> String {
