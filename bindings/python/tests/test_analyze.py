@@ -12,7 +12,11 @@ WALK1 = "c3d-org-samples/sample_00/Motion Analysis Corporation/Walk1.c3d"
 
 
 def same_files(result, folder):
-    names = sorted(p.name for p in folder.iterdir())
+    # the CLI's folder also holds its commit manifest (written by the folder writer, not an
+    # output of the analysis), which lists every file the analysis made
+    manifest = folder / ".exodyn-set.json"
+    assert manifest.is_file()
+    names = sorted(p.name for p in folder.iterdir() if p.name != ".exodyn-set.json")
     assert sorted(result["files"]) == names
     for name in names:
         assert without_command_line(result["files"][name]) == without_command_line(
