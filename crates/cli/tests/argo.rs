@@ -25,6 +25,20 @@ fn text(o: &Output) -> String {
     format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
 }
 
+/// `exodyn effort study -m sample:argo ARGS -o OUT`.
+fn argo_study(args: &[&str], out: &Path) -> Output {
+    let mut a = vec!["effort", "study", "-m", "sample:argo"];
+    a.extend_from_slice(args);
+    a.extend_from_slice(&["-o", s(out)]);
+    exodyn(&a)
+}
+
+/// The run was refused as bad data (exit 1) with a message containing `needle`.
+fn exits_1_saying(o: &Output, needle: &str) {
+    assert_eq!(o.status.code(), Some(1), "{}", text(o));
+    assert!(text(o).contains(needle), "{}", text(o));
+}
+
 /// (columns, rows) of an STO written by exodyn (header up to `endheader`, then a tab table).
 fn read_sto(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let t = std::fs::read_to_string(path).unwrap();
@@ -191,20 +205,8 @@ fn effort_study_coefficients_reproduce_the_design_and_hold_theta6() {
 #[test]
 fn study_errors_instant_outside_swing_and_bad_couplings_exit_1() {
     let dir = tmp("errors");
-    let o = exodyn(&[
-        "effort",
-        "study",
-        "-m",
-        "sample:argo",
-        "--factors",
-        "theta2=-5:5",
-        "--instants",
-        "120",
-        "-o",
-        s(&dir.join("x")),
-    ]);
-    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
-    assert!(text(&o).contains("outside the swing phase"), "{}", text(&o));
+    let o = argo_study(&["--factors", "theta2=-5:5", "--instants", "120"], &dir.join("x"));
+    exits_1_saying(&o, "outside the swing phase");
     // a swing window outside the trial
     let sto = dir.join("trial.sto");
     std::fs::write(
@@ -212,22 +214,11 @@ fn study_errors_instant_outside_swing_and_bad_couplings_exit_1() {
         "q\nversion=1\nnRows=2\nnColumns=2\ninDegrees=yes\nendheader\ntime\ttheta3\n0\t5\n1\t-5\n",
     )
     .unwrap();
-    let o = exodyn(&[
-        "effort",
-        "study",
-        "-m",
-        "sample:argo",
-        "--factors",
-        "theta2=-5:5",
-        "--trial",
-        s(&sto),
-        "--swing",
-        "0.5:3",
-        "-o",
-        s(&dir.join("y")),
-    ]);
-    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
-    assert!(text(&o).contains("outside the trial"), "{}", text(&o));
+    let o = argo_study(
+        &["--factors", "theta2=-5:5", "--trial", s(&sto), "--swing", "0.5:3"],
+        &dir.join("y"),
+    );
+    exits_1_saying(&o, "outside the trial");
     // a coupling naming a coordinate the model lacks
     let toml = dir.join("bad.toml");
     std::fs::write(
