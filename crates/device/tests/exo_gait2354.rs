@@ -238,7 +238,10 @@ fn winter_stride_runs_all_phases() {
         "winter: model vs measured-GRF ID (same model): hip {:.3} knee {:.3} ankle {:.3} N m/kg",
         s3[0], s3[1], s3[2]
     );
-    // figures recorded in docs/validation.md; the gap of the bottom-up ID to Winter's own
-    // moments at the ankle (1.4 N m/kg) is not explained yet, so only finiteness is asserted
-    assert!(s.iter().chain(&s2).chain(&s3).all(|x| x.is_finite()));
+    // figures recorded in docs/validation.md: the bottom-up ID of the same model reproduces
+    // Winter's own (bottom-up) moments of both legs (the left one half a stride later) to
+    // < 0.2 N m/kg with Table 2's segments instead of his (was 0.31 / 0.68 / 1.38 while the left
+    // thigh took the HAT angle of the wrong time)
+    assert!(s2.iter().all(|x| *x < 0.2), "{s2:?}");
+    assert!(s.iter().chain(&s3).all(|x| x.is_finite()));
 }

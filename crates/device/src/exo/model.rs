@@ -83,8 +83,11 @@ pub struct ExoParameters {
     pub l_gs: f64,
     /// Knee to thigh centre of mass [m].
     pub l_gt: f64,
-    /// Hip to HAT centre of mass [m].
+    /// Hip to HAT centre of mass [m], along the HAT's long axis (up).
     pub l_gh: f64,
+    /// Forward offset of the HAT's centre of mass from that axis [m] (seed 000: 0; a subject's
+    /// pelvis + leaning torso puts it in front of the hip).
+    pub hat_com_x: f64,
     /// Foot points in a frame at the ankle, x forward along the sole, y up: heel, toe, centre
     /// of mass [m].
     pub foot: [Vec3; 3],
@@ -109,6 +112,7 @@ impl ExoParameters {
             l_gs: a.l_gs * kl,
             l_gt: a.l_gt * kl,
             l_gh: a.l_gh * kl,
+            hat_com_x: 0.0,
             foot: [-ankle * kl, (toe - ankle) * kl, (com - ankle) * kl],
             g: exodyn_model::samples::G,
         }
@@ -144,7 +148,7 @@ impl ExoParameters {
     /// Centre of mass of a segment kind in its segment frame [m] (see [`ExoParameters::spec`]).
     pub fn com(&self, k: SegmentKind) -> Vec3 {
         match k {
-            SegmentKind::Hat => Vec3::new(0.0, self.l_gh, 0.0),
+            SegmentKind::Hat => Vec3::new(self.hat_com_x, self.l_gh, 0.0),
             SegmentKind::Thigh => Vec3::new(0.0, -(self.l_t - self.l_gt), 0.0),
             SegmentKind::Shank => Vec3::new(0.0, -(self.l_s - self.l_gs), 0.0),
             SegmentKind::Foot => self.foot[2],

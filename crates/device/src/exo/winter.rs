@@ -6,8 +6,11 @@
 //! the greater trochanter marker (A.2), `pelvis_tilt = θ_HAT − 90°` (A.3, the HAT's absolute
 //! angle), `hip_flexion = θ_hip`, `knee_angle = −θ_knee` (Winter's knee flexion is positive),
 //! `ankle_angle = θ_ankle` (A.4). Winter measured the right leg only: the left leg is the right
-//! leg half a stride later (a symmetric gait), its ground reaction the right one's half a stride
-//! later with the centre of pressure moved forward by half the stride length (after the stride's
+//! leg half a stride away (a symmetric gait): its thigh's absolute angle, knee and ankle angles
+//! are the right ones at `t' = t ∓ T/2`, so its hip angle is `θ_hip(t') + θ_HAT(t') − θ_HAT(t)`
+//! (Winter's HAT line runs from the greater trochanter, a femur marker, and swings ±9° over the
+//! stride); its ground reaction is the right one at `t'`, the centre of pressure moved by the
+//! hip's displacement `x_hip(t) − x_hip(t')` so that it keeps its place under the foot (after the stride's
 //! second heel contact, where A.5 has no reactions, the right foot's are those one stride earlier,
 //! one stride length ahead). Events: heel
 //! contact right at frame 28, toe-off right at frame 70 (the table's HCR/TOR), the left ones
@@ -135,7 +138,10 @@ pub fn winter_stride(dir: &Path) -> Result<WinterStride, DeviceError> {
             hip[i],
             -kne[i],
             ank[i],
-            shifted(&hip, t[i]),
+            // the left thigh's absolute angle is the right one's half a stride away; the HAT
+            // (greater trochanter to rib cage, A.3) is the current one, so the relative hip
+            // angle is θ_thigh(t') − θ_HAT(t) = θ_hip(t') + θ_HAT(t') − θ_HAT(t)
+            shifted(&hip, t[i]) + shifted(&hat, t[i]) - hat[i],
             -shifted(&kne, t[i]),
             shifted(&ank, t[i]),
         ];
@@ -156,7 +162,9 @@ pub fn winter_stride(dir: &Path) -> Result<WinterStride, DeviceError> {
         } else {
             [rx[i], ry[i], if ry[i] > 0.0 { cop[i] } else { 0.0 }, 0.0, 0.0]
         };
-        let dx = if t[i] - half >= t[0] { stride_len * 0.5 } else { -stride_len * 0.5 };
+        // the left foot is the right one moved by the hip's displacement over the shift (its
+        // centre of pressure likewise, so that it keeps its place under the foot)
+        let dx = hx[i] - shifted(&hx, t[i]);
         let ly = shifted(&ry, t[i]);
         let left = [
             shifted(&rx, t[i]),

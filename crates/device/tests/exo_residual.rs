@@ -1,0 +1,390 @@
+//! Why the phase model's single-support stance-leg torques differ from the measured-GRF inverse
+//! dynamics (issue 13, docs/validation.md "Seed 000's study on gait trials").
+//!
+//! In single support the stance foot is flat (3 constraint rows, 6 torques, 9 DOFs): the three
+//! unactuated base equations fix the contact wrench, so the top-down torques are those of the
+//! bottom-up (measured-GRF) inverse dynamics with the foot's ground reaction corrected by the
+//! bottom-up base residual `r = (F_x, F_y, M_hip)` (the generalized forces `tau[0..3]` the
+//! planar base would need). Moving that wrench from the base to the foot changes each stance
+//! joint J's torque by `−(M_hip + ((H − J) × F)_z)` and leaves the swing leg alone. The test
+//! checks this identity frame by frame and then maps OpenSim's own residuals (its subject-
+//! specific 3-D model's `pelvis_tx_force`, `pelvis_ty_force`, `pelvis_tilt_moment` in
+//! `inverse_dynamics.sto`) through the same lever arms: the gap any top-down model of this
+//! trial has, whatever its segment parameters, as long as the kinematics and the plates are
+//! those of the files.
+
+use exodyn_device::exo::study::{EventSource, StudyOptions};
+use exodyn_device::exo::*;
+use exodyn_dynamics::{Workspace, fk_positions};
+
+/// The stance joints' positions (hip, knee, ankle) of side `k` at `q`.
+fn joints(solver: &PhaseSolver, ws: &mut Workspace, q: &[f64], k: usize) -> [[f64; 2]; 3] {
+    fk_positions(&solver.model, ws, q).unwrap();
+    let side = if k == 0 { "r" } else { "l" };
+    ["thigh", "shank", "foot"].map(|s| {
+        let id = solver.model.segment_id(&format!("{s}_{side}")).unwrap().0;
+        let p = ws.pose_world()[id].trans;
+        [p.x, p.y]
+    })
+}
+
+/// The torque change of the stance joints when the base wrench `(f, m_hip)` moves to the foot.
+fn moved(j: &[[f64; 2]; 3], f: [f64; 2], m_hip: f64) -> [f64; 3] {
+    let h = j[0];
+    std::array::from_fn(|i| {
+        let d = [h[0] - j[i][0], h[1] - j[i][1]];
+        -(m_hip + d[0] * f[1] - d[1] * f[0])
+    })
+}
+
+#[test]
+fn single_support_gap_is_the_base_residual_and_opensims_own_residual_sets_a_floor() {
+    let Some(dir) = exodyn_testdata::require("opensim-gait2354") else { return };
+    let ik = exodyn_mocap::read_sto(&dir.join("OutputReference/subject01_walk1_ik.mot")).unwrap();
+    let grf_t = exodyn_mocap::read_sto(&dir.join("subject01_walk1_grf.mot")).unwrap();
+    let id = exodyn_mocap::read_sto(
+        &dir.join("OutputReference/ResultsInverseDynamics/inverse_dynamics.sto"),
+    )
+    .unwrap();
+    let grf = GroundReactions::from_table(&grf_t, "grf.mot").unwrap();
+    let mass = 72.6;
+    let mut opts = StudyOptions { mass_kg: mass, height_m: 1.8034, ..Default::default() };
+    opts.states.opensim_kinematics = true;
+    let ev = EventSource::Plates { grf: grf.clone(), threshold: 20.0, source: "grf.mot".into() };
+    let r = run_study(&ik, "ik.mot", &ev, None, &opts).unwrap();
+    let mut solver = PhaseSolver::new(&r.params).unwrap();
+    let mut ws = Workspace::new(&solver.model);
+    let mut fext = Vec::new();
+    let col = |n: &str| id.column_by_name(n).unwrap();
+    let (otx, oty, otilt) =
+        (col("pelvis_tx_force"), col("pelvis_ty_force"), col("pelvis_tilt_moment"));
+    // the hip centre in the pelvis frame of the scaled subject01_simbody.osim (hip_r)
+    let o = [-0.0724376, -0.0677245];
+    let (mut worst, mut n) = (0.0f64, 0usize);
+    let (mut gap, mut swing_load, mut floor, mut ours_r, mut osim_r) =
+        ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
+    for f in 0..r.states.n_frames() {
+        let k = match r.phases[f] {
+            Phase::SingleSupport(Side::Right) => 0,
+            Phase::SingleSupport(Side::Left) => 1,
+            _ => continue,
+        };
+        let t = r.states.times[f];
+        let state = r.states.frame(f);
+        let (bu, _) = solver.measured_id(state, t, &grf, &mut fext).unwrap();
+        // the identity holds for the stance foot's reaction alone: the plates' sub-threshold
+        // load on the swing foot (the frames next to a contact) is not in the phase model
+        let mut sample = [[0.0; 5]; 2];
+        sample[k] = grf.at(if k == 0 { Side::Right } else { Side::Left }, t);
+        let single = GroundReactions { times: vec![t], samples: vec![sample] };
+        let (bu1, res) = solver.measured_id(state, t, &single, &mut fext).unwrap();
+        let j = joints(&solver, &mut ws, state.0, k);
+        let d = moved(&j, [res[0], res[1]], res[2]);
+        for i in 0..3 {
+            let td = r.human_torques[f][3 * k + i];
+            let predicted = bu1[3 * k + i] + d[i];
+            worst = worst.max((td - predicted).abs() / td.abs().max(1.0));
+            gap[i] += (td - bu[3 * k + i]).powi(2);
+            swing_load[i] += (bu1[3 * k + i] - bu[3 * k + i]).powi(2);
+        }
+        // OpenSim's residual at its pelvis origin O, moved to the hip H: M_H = M_O + (O − H) × F
+        let row = id.time.iter().position(|&x| (x - t).abs() < 1e-3).unwrap();
+        let (s, c) = state.0[2].sin_cos();
+        let oh = [-(c * o[0] - s * o[1]), -(s * o[0] + c * o[1])];
+        let fo = [otx[row], oty[row]];
+        let m_h = otilt[row] + oh[0] * fo[1] - oh[1] * fo[0];
+        let d = moved(&j, fo, m_h);
+        for i in 0..3 {
+            floor[i] += d[i].powi(2);
+        }
+        for (i, (a, b)) in [res[0], res[1], res[2]].iter().zip([fo[0], fo[1], m_h]).enumerate() {
+            ours_r[i] += a * a;
+            osim_r[i] += b * b;
+        }
+        n += 1;
+    }
+    let rms = |x: [f64; 3], m: f64| x.map(|v| (v / n as f64).sqrt() / m);
+    let (gap, floor, swing_load) = (rms(gap, mass), rms(floor, mass), rms(swing_load, mass));
+    eprintln!("single support, {n} frames; identity worst relative error {worst:.2e}");
+    eprintln!(
+        "model − measured-GRF ID, stance leg [N m/kg]: hip {:.3} knee {:.3} ankle {:.3}",
+        gap[0], gap[1], gap[2]
+    );
+    eprintln!(
+        "of which the swing foot's sub-threshold plate load [N m/kg]: hip {:.3} knee {:.3} ankle {:.3}",
+        swing_load[0], swing_load[1], swing_load[2]
+    );
+    eprintln!(
+        "OpenSim's own residual moved to the stance foot [N m/kg]: hip {:.3} knee {:.3} ankle {:.3}",
+        floor[0], floor[1], floor[2]
+    );
+    let (a, b) = (rms(ours_r, 1.0), rms(osim_r, 1.0));
+    eprintln!(
+        "base residual RMS (F_x [N], F_y [N], M_hip [N m]): this model {:.1} {:.1} {:.1}; OpenSim's 3-D model {:.1} {:.1} {:.1}",
+        a[0], a[1], a[2], b[0], b[1], b[2]
+    );
+    assert!(n > 40, "{n} single-support frames");
+    // the gap is exactly the moved residual
+    assert!(worst < 1e-9, "identity: {worst:e}");
+    // OpenSim's own residual alone exceeds 0.15 N m/kg at the knee and the ankle
+    assert!(floor[1] > 0.15 && floor[2] > 0.15, "{floor:?}");
+}
+
+/// subject01_simbody.osim (OpenSim's scaled gait2354 of this trial), sagittal: mass [kg],
+/// centre of mass [m] and I_zz about it [kg m²] of each body, joint locations [m].
+mod subject01 {
+    pub const PELVIS: (f64, [f64; 2], f64) = (11.3751712907406, [-0.0724376, 0.0], 0.0559245);
+    pub const TORSO: (f64, [f64; 2], f64) = (33.0684545650479, [-0.0323916, 0.34551], 1.38256);
+    pub const FEMUR: (f64, f64, f64) = (8.98403823076288, -0.195031, 0.136382);
+    pub const TIBIA: (f64, f64, f64) = (3.58100089669871, -0.184557, 0.0493565);
+    /// talus + calcn + toes: mass, centre of mass from the ankle (talus origin), I_zz about it
+    /// (calcn at subtalar (−0.05433, −0.04673), its COM (0.10271, 0.03081); toes at mtp
+    /// (0.18364, −0.00205) of calcn, COM (0.03554, 0.00616); parallel-axis sums by hand).
+    pub const FOOT: (f64, [f64; 2], f64) = (1.51315, [0.0614, -0.0186], 0.0080);
+    pub const HIP: [f64; 2] = [-0.0724376, -0.0677245];
+    pub const BACK: [f64; 2] = [-0.103175, 0.083503];
+    /// femur (knee translation at small flexion, 0.396 × 1.14724) and tibia (ankle) lengths.
+    pub const LENGTHS: [f64; 2] = [0.4543, 0.425065];
+}
+
+/// Which groups of the Table 2 model take the subject's values.
+#[derive(Clone, Copy)]
+struct Swap {
+    hat: bool,
+    thigh: bool,
+    shank: bool,
+    foot: bool,
+    lengths: bool,
+    /// The torso as its own body driven by the filtered lumbar_extension (the HAT is then the
+    /// pelvis alone and the torso's wrench is added to the base residual).
+    torso: bool,
+}
+
+/// The model with the chosen groups of subject01, the torso at lumbar extension `lumbar` [rad].
+fn subject_params(base: &ExoParameters, w: Swap, lumbar: f64) -> ExoParameters {
+    use subject01::*;
+    let mut p = base.clone();
+    if w.lengths {
+        p.l_gt *= LENGTHS[0] / p.l_t;
+        p.l_gs *= LENGTHS[1] / p.l_s;
+        p.l_t = LENGTHS[0];
+        p.l_s = LENGTHS[1];
+    }
+    if w.torso {
+        p.human[3] = SegmentInertia { mass: PELVIS.0, inertia: PELVIS.2 };
+        p.hat_com_x = PELVIS.1[0] - HIP[0];
+        p.l_gh = PELVIS.1[1] - HIP[1];
+    } else if w.hat {
+        let (mp, mt) = (PELVIS.0, TORSO.0);
+        let cp = [PELVIS.1[0] - HIP[0], PELVIS.1[1] - HIP[1]];
+        let (s, c) = lumbar.sin_cos();
+        let (tx, ty) = (TORSO.1[0], TORSO.1[1]);
+        let ct = [BACK[0] - HIP[0] + c * tx - s * ty, BACK[1] - HIP[1] + s * tx + c * ty];
+        let m = mp + mt;
+        let g = [(mp * cp[0] + mt * ct[0]) / m, (mp * cp[1] + mt * ct[1]) / m];
+        let d2 = |a: [f64; 2]| (a[0] - g[0]).powi(2) + (a[1] - g[1]).powi(2);
+        p.human[3] =
+            SegmentInertia { mass: m, inertia: PELVIS.2 + TORSO.2 + mp * d2(cp) + mt * d2(ct) };
+        p.hat_com_x = g[0];
+        p.l_gh = g[1];
+    }
+    if w.thigh {
+        p.human[2] = SegmentInertia { mass: FEMUR.0, inertia: FEMUR.2 };
+        p.l_gt = p.l_t + FEMUR.1;
+    }
+    if w.shank {
+        p.human[1] = SegmentInertia { mass: TIBIA.0, inertia: TIBIA.2 };
+        p.l_gs = p.l_s + TIBIA.1;
+    }
+    if w.foot {
+        p.human[0] = SegmentInertia { mass: FOOT.0, inertia: FOOT.2 };
+        p.foot[2] = exodyn_model::Vec3::new(FOOT.1[0], FOOT.1[1], 0.0);
+    }
+    p
+}
+
+/// Per single-support frame: the bottom-up base residual of a model under the stance foot's
+/// reaction alone, and its gravity-only part (q, no motion, no reaction).
+fn residuals(
+    p: &ExoParameters,
+    r: &exodyn_device::exo::StudyResult,
+    ik: &exodyn_mocap::Table,
+    grf: &GroundReactions,
+    w: Swap,
+    per_frame_lumbar: bool,
+) -> Vec<(usize, [f64; 3], [f64; 3])> {
+    let lumbar = ik.column_by_name("lumbar_extension").unwrap();
+    let deg = if ik.in_degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
+    let mean = lumbar.iter().sum::<f64>() / lumbar.len() as f64 * deg;
+    let lk = exodyn_signal::opensim_id_kinematics(
+        &ik.time,
+        &lumbar.iter().map(|x| x * deg).collect::<Vec<_>>(),
+        Some(6.0),
+        ik.time[0],
+        ik.time[ik.time.len() - 1],
+    )
+    .unwrap();
+    let mut out = Vec::new();
+    let mut fext = Vec::new();
+    let zeros = [0.0; 9];
+    let none = GroundReactions::default();
+    for f in 0..r.states.n_frames() {
+        let k = match r.phases[f] {
+            Phase::SingleSupport(Side::Right) => 0,
+            Phase::SingleSupport(Side::Left) => 1,
+            _ => continue,
+        };
+        let t = r.states.times[f];
+        let row = ik.time.iter().position(|&x| (x - t).abs() < 1e-6).unwrap();
+        let l = if per_frame_lumbar { lumbar[row] * deg } else { mean };
+        let mut solver = PhaseSolver::new(&subject_params(p, w, l)).unwrap();
+        let mut sample = [[0.0; 5]; 2];
+        sample[k] = grf.at(if k == 0 { Side::Right } else { Side::Left }, t);
+        let single = GroundReactions { times: vec![t], samples: vec![sample] };
+        let state = r.states.frame(f);
+        let (_, res) = solver.measured_id(state, t, &single, &mut fext).unwrap();
+        let (_, mut grav) =
+            solver.measured_id((state.0, &zeros, &zeros), t, &none, &mut fext).unwrap();
+        let mut res = res;
+        if w.torso {
+            // c_t = p + R(θ) b + R(θ + λ) c: its acceleration, and the torso's wrench about H
+            use subject01::*;
+            let i = lk.times.iter().position(|&x| (x - t).abs() < 1e-6).unwrap();
+            let (q, v, a) = state;
+            let (th, thd, thdd) = (q[2], v[2], a[2]);
+            let (l, ld, ldd) = (lk.q[i], lk.qd[i], lk.qdd[i]);
+            let rot = |ang: f64, x: [f64; 2]| {
+                let (s, c) = ang.sin_cos();
+                [c * x[0] - s * x[1], s * x[0] + c * x[1]]
+            };
+            let u = rot(th, [BACK[0] - HIP[0], BACK[1] - HIP[1]]);
+            let wv = rot(th + l, TORSO.1);
+            let (om, al) = (thd + ld, thdd + ldd);
+            let acc = [
+                a[0] - thdd * u[1] - thd * thd * u[0] - al * wv[1] - om * om * wv[0],
+                a[1] + thdd * u[0] - thd * thd * u[1] + al * wv[0] - om * om * wv[1],
+            ];
+            let (m, g) = (TORSO.0, p.g);
+            let r_ct = [u[0] + wv[0], u[1] + wv[1]];
+            let wrench = |ax: f64, ay: f64, alpha: f64| {
+                let f = [m * ax, m * (ay + g)];
+                [f[0], f[1], r_ct[0] * f[1] - r_ct[1] * f[0] + TORSO.2 * alpha]
+            };
+            let full = wrench(acc[0], acc[1], al);
+            let static_ = wrench(0.0, 0.0, 0.0);
+            for k in 0..3 {
+                res[k] += full[k];
+                grav[k] += static_[k];
+            }
+        }
+        out.push((f, res, grav));
+    }
+    out
+}
+
+/// Table 2 scaled against the subject's own segment parameters, group by group: how much of
+/// the single-support gap is the model's body and how much is left (OpenSim's residual).
+#[test]
+fn subject_segment_parameters_shrink_the_gap_towards_opensims_residual() {
+    let Some(dir) = exodyn_testdata::require("opensim-gait2354") else { return };
+    let ik = exodyn_mocap::read_sto(&dir.join("OutputReference/subject01_walk1_ik.mot")).unwrap();
+    let grf_t = exodyn_mocap::read_sto(&dir.join("subject01_walk1_grf.mot")).unwrap();
+    let grf = GroundReactions::from_table(&grf_t, "grf.mot").unwrap();
+    let mass = 72.6;
+    let mut opts = StudyOptions { mass_kg: mass, height_m: 1.8034, ..Default::default() };
+    opts.states.opensim_kinematics = true;
+    opts.states.hip_offset = subject01::HIP;
+    let ev = EventSource::Plates { grf: grf.clone(), threshold: 20.0, source: "grf.mot".into() };
+    let r = run_study(&ik, "ik.mot", &ev, None, &opts).unwrap();
+    let base = r.params.clone();
+    let solver = PhaseSolver::new(&base).unwrap();
+    let mut ws = Workspace::new(&solver.model);
+    let gap_of = |res: &[(usize, [f64; 3], [f64; 3])], ws: &mut Workspace, part: usize| {
+        let mut s = [0.0; 3];
+        for (f, rr, gg) in res {
+            let k = if r.phases[*f] == Phase::SingleSupport(Side::Right) { 0 } else { 1 };
+            let j = joints(&solver, ws, r.states.frame(*f).0, k);
+            let x = match part {
+                0 => *rr,
+                1 => *gg,
+                _ => [rr[0] - gg[0], rr[1] - gg[1], rr[2] - gg[2]],
+            };
+            let d = moved(&j, [x[0], x[1]], x[2]);
+            for i in 0..3 {
+                s[i] += d[i] * d[i];
+            }
+        }
+        s.map(|v| (v / res.len() as f64).sqrt() / mass)
+    };
+    let no =
+        Swap { hat: false, thigh: false, shank: false, foot: false, lengths: false, torso: false };
+    let steps = [
+        ("Table 2 scaled (as exodyn exo)", no, false),
+        (
+            "+ subject HAT (pelvis + torso at the mean lumbar angle)",
+            Swap { hat: true, ..no },
+            false,
+        ),
+        ("+ torso at each frame's lumbar angle", Swap { hat: true, ..no }, true),
+        ("+ torso driven by lumbar_extension (its own motion)", Swap { torso: true, ..no }, true),
+        ("+ subject thighs", Swap { torso: true, thigh: true, ..no }, true),
+        ("+ subject shanks", Swap { torso: true, thigh: true, shank: true, ..no }, true),
+        ("+ subject feet", Swap { torso: true, thigh: true, shank: true, foot: true, ..no }, true),
+        (
+            "+ subject segment lengths",
+            Swap { torso: true, thigh: true, shank: true, foot: true, lengths: true, ..no },
+            true,
+        ),
+    ];
+    let mut gaps = Vec::new();
+    for (name, w, per) in steps {
+        let res = residuals(&base, &r, &ik, &grf, w, per);
+        let g = gap_of(&res, &mut ws, 0);
+        eprintln!("{name:<58} gap hip {:.3} knee {:.3} ankle {:.3} N m/kg", g[0], g[1], g[2]);
+        gaps.push(g);
+    }
+    // the change from Table 2 to the subject, split into its gravity and motion terms
+    let a = residuals(&base, &r, &ik, &grf, no, false);
+    let b = residuals(&base, &r, &ik, &grf, steps[steps.len() - 1].1, true);
+    let diff: Vec<_> = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| {
+            (
+                x.0,
+                std::array::from_fn(|i| x.1[i] - y.1[i]),
+                std::array::from_fn(|i| x.2[i] - y.2[i]),
+            )
+        })
+        .collect();
+    for (part, name) in [(1, "gravity"), (2, "motion (inertial)")] {
+        let g = gap_of(&diff, &mut ws, part);
+        eprintln!(
+            "Table 2 − subject, {name:<18} hip {:.3} knee {:.3} ankle {:.3} N m/kg",
+            g[0], g[1], g[2]
+        );
+    }
+    if std::env::var("EXO_DUMP").is_ok() {
+        let id = exodyn_mocap::read_sto(
+            &dir.join("OutputReference/ResultsInverseDynamics/inverse_dynamics.sto"),
+        )
+        .unwrap();
+        let col = |n: &str| id.column_by_name(n).unwrap();
+        let (otx, oty, otilt) =
+            (col("pelvis_tx_force"), col("pelvis_ty_force"), col("pelvis_tilt_moment"));
+        for (f, rr, _) in &b {
+            let t = r.states.times[*f];
+            let row = id.time.iter().position(|&x| (x - t).abs() < 1e-3).unwrap();
+            let (s, c) = r.states.frame(*f).0[2].sin_cos();
+            let o = subject01::HIP;
+            let oh = [-(c * o[0] - s * o[1]), -(s * o[0] + c * o[1])];
+            let m_h = otilt[row] + oh[0] * oty[row] - oh[1] * otx[row];
+            eprintln!(
+                "DUMP {t:.4} {:?} {:.2} {:.2} {:.2} {:.2} {:.2} {:.2}",
+                r.phases[*f], rr[0], rr[1], rr[2], otx[row], oty[row], m_h
+            );
+        }
+    }
+    let (first, last) = (gaps[0], gaps[gaps.len() - 1]);
+    assert!(last.iter().zip(&first).all(|(l, f)| l < f), "{first:?} -> {last:?}");
+}
