@@ -37,9 +37,9 @@ fn moved(j: &[[f64; 2]; 3], f: [f64; 2], m_hip: f64) -> [f64; 3] {
     })
 }
 
-#[test]
-fn single_support_gap_is_the_base_residual_and_opensims_own_residual_sets_a_floor() {
-    let Some(dir) = exodyn_testdata::require("opensim-gait2354") else { return };
+/// Gap (model − measured-GRF ID), OpenSim's floor [N m/kg] and the identity's worst relative
+/// error over the single-support frames of gait2354, with or without the driven torso.
+fn gap_and_floor(dir: &std::path::Path, driven_torso: bool) -> ([f64; 3], [f64; 3], f64) {
     let ik = exodyn_mocap::read_sto(&dir.join("OutputReference/subject01_walk1_ik.mot")).unwrap();
     let grf_t = exodyn_mocap::read_sto(&dir.join("subject01_walk1_grf.mot")).unwrap();
     let id = exodyn_mocap::read_sto(
@@ -50,6 +50,7 @@ fn single_support_gap_is_the_base_residual_and_opensims_own_residual_sets_a_floo
     let mass = 72.6;
     let mut opts = StudyOptions { mass_kg: mass, height_m: 1.8034, ..Default::default() };
     opts.states.opensim_kinematics = true;
+    opts.states.driven_torso = driven_torso;
     let ev = EventSource::Plates { grf: grf.clone(), threshold: 20.0, source: "grf.mot".into() };
     let r = run_study(&ik, "ik.mot", &ev, None, &opts).unwrap();
     let mut solver = PhaseSolver::new(&r.params).unwrap();
@@ -61,8 +62,7 @@ fn single_support_gap_is_the_base_residual_and_opensims_own_residual_sets_a_floo
     // the hip centre in the pelvis frame of the scaled subject01_simbody.osim (hip_r)
     let o = [-0.0724376, -0.0677245];
     let (mut worst, mut n) = (0.0f64, 0usize);
-    let (mut gap, mut swing_load, mut floor, mut ours_r, mut osim_r) =
-        ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
+    let (mut gap, mut floor, mut ours_r, mut osim_r) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
     for f in 0..r.states.n_frames() {
         let k = match r.phases[f] {
             Phase::SingleSupport(Side::Right) => 0,
@@ -71,6 +71,7 @@ fn single_support_gap_is_the_base_residual_and_opensims_own_residual_sets_a_floo
         };
         let t = r.states.times[f];
         let state = r.states.frame(f);
+        solver.set_lumbar(r.states.lumbar(f));
         let (bu, _) = solver.measured_id(state, t, &grf, &mut fext).unwrap();
         // the identity holds for the stance foot's reaction alone: the plates' sub-threshold
         // load on the swing foot (the frames next to a contact) is not in the phase model
@@ -85,7 +86,6 @@ fn single_support_gap_is_the_base_residual_and_opensims_own_residual_sets_a_floo
             let predicted = bu1[3 * k + i] + d[i];
             worst = worst.max((td - predicted).abs() / td.abs().max(1.0));
             gap[i] += (td - bu[3 * k + i]).powi(2);
-            swing_load[i] += (bu1[3 * k + i] - bu[3 * k + i]).powi(2);
         }
         // OpenSim's residual at its pelvis origin O, moved to the hip H: M_H = M_O + (O − H) × F
         let row = id.time.iter().position(|&x| (x - t).abs() < 1e-3).unwrap();
@@ -104,15 +104,13 @@ fn single_support_gap_is_the_base_residual_and_opensims_own_residual_sets_a_floo
         n += 1;
     }
     let rms = |x: [f64; 3], m: f64| x.map(|v| (v / n as f64).sqrt() / m);
-    let (gap, floor, swing_load) = (rms(gap, mass), rms(floor, mass), rms(swing_load, mass));
-    eprintln!("single support, {n} frames; identity worst relative error {worst:.2e}");
+    let (gap, floor) = (rms(gap, mass), rms(floor, mass));
+    eprintln!(
+        "driven torso {driven_torso}: single support, {n} frames; identity worst relative error {worst:.2e}"
+    );
     eprintln!(
         "model − measured-GRF ID, stance leg [N m/kg]: hip {:.3} knee {:.3} ankle {:.3}",
         gap[0], gap[1], gap[2]
-    );
-    eprintln!(
-        "of which the swing foot's sub-threshold plate load [N m/kg]: hip {:.3} knee {:.3} ankle {:.3}",
-        swing_load[0], swing_load[1], swing_load[2]
     );
     eprintln!(
         "OpenSim's own residual moved to the stance foot [N m/kg]: hip {:.3} knee {:.3} ankle {:.3}",
@@ -124,10 +122,24 @@ fn single_support_gap_is_the_base_residual_and_opensims_own_residual_sets_a_floo
         a[0], a[1], a[2], b[0], b[1], b[2]
     );
     assert!(n > 40, "{n} single-support frames");
+    (gap, floor, worst)
+}
+
+#[test]
+fn single_support_gap_is_the_base_residual_and_opensims_own_residual_sets_a_floor() {
+    let Some(dir) = exodyn_testdata::require("opensim-gait2354") else { return };
+    let (gap, floor, worst) = gap_and_floor(&dir, false);
     // the gap is exactly the moved residual
     assert!(worst < 1e-9, "identity: {worst:e}");
-    // OpenSim's own residual alone exceeds 0.15 N m/kg at the knee and the ankle
-    assert!(floor[1] > 0.15 && floor[2] > 0.15, "{floor:?}");
+    // OpenSim's own residual alone exceeds 0.15 N m/kg at every stance joint
+    assert!(floor.iter().all(|x| *x > 0.15), "{floor:?}");
+    // Table 2's rigid HAT: the gap is twice the floor
+    assert!(gap.iter().zip(&floor).all(|(g, f)| g > f), "{gap:?} vs {floor:?}");
+    // the kinematically driven torso brings it down to the floor (within 0.03 N m/kg)
+    let (gt, ft, wt) = gap_and_floor(&dir, true);
+    assert!(wt < 1e-9, "identity with the torso: {wt:e}");
+    assert!(ft == floor, "the floor does not depend on the model");
+    assert!(gt.iter().zip(&floor).all(|(g, f)| (g - f).abs() < 0.03), "{gt:?} vs {floor:?}");
 }
 
 /// subject01_simbody.osim (OpenSim's scaled gait2354 of this trial), sagittal: mass [kg],
@@ -364,27 +376,57 @@ fn subject_segment_parameters_shrink_the_gap_towards_opensims_residual() {
             g[0], g[1], g[2]
         );
     }
-    if std::env::var("EXO_DUMP").is_ok() {
-        let id = exodyn_mocap::read_sto(
-            &dir.join("OutputReference/ResultsInverseDynamics/inverse_dynamics.sto"),
-        )
-        .unwrap();
-        let col = |n: &str| id.column_by_name(n).unwrap();
-        let (otx, oty, otilt) =
-            (col("pelvis_tx_force"), col("pelvis_ty_force"), col("pelvis_tilt_moment"));
-        for (f, rr, _) in &b {
-            let t = r.states.times[*f];
-            let row = id.time.iter().position(|&x| (x - t).abs() < 1e-3).unwrap();
-            let (s, c) = r.states.frame(*f).0[2].sin_cos();
-            let o = subject01::HIP;
-            let oh = [-(c * o[0] - s * o[1]), -(s * o[0] + c * o[1])];
-            let m_h = otilt[row] + oh[0] * oty[row] - oh[1] * otx[row];
-            eprintln!(
-                "DUMP {t:.4} {:?} {:.2} {:.2} {:.2} {:.2} {:.2} {:.2}",
-                r.phases[*f], rr[0], rr[1], rr[2], otx[row], oty[row], m_h
-            );
-        }
-    }
     let (first, last) = (gaps[0], gaps[gaps.len() - 1]);
     assert!(last.iter().zip(&first).all(|(l, f)| l < f), "{first:?} -> {last:?}");
+}
+
+/// The driven torso's load equals what the engine computes for the torso as a real segment:
+/// the base rows of the RNEA of a 10-DOF model (the 9-DOF model plus the torso on a revolute
+/// `lumbar` joint) minus those of the 9-DOF model, at random states.
+#[test]
+fn driven_torso_load_is_the_base_rows_of_a_model_with_the_torso_as_a_segment() {
+    use exodyn_model::{JointKind, JointSpec, Mat3, Pose, Vec3};
+    let p = ExoParameters::scaled(72.6, 1.8034).with_driven_torso(1.8034);
+    let t = p.torso.unwrap();
+    let nine = p.spec().compile().unwrap();
+    let mut spec = p.spec();
+    spec.segment(
+        "torso",
+        Some("hat"),
+        JointSpec::new("lumbar_extension", JointKind::revolute_z())
+            .at(Pose::from_translation(Vec3::new(t.joint[0], t.joint[1], 0.0))),
+        t.mass,
+        Vec3::new(t.com[0], t.com[1], 0.0),
+        Mat3::from_diagonal(&Vec3::new(t.inertia, 0.1 * t.inertia, t.inertia)),
+    );
+    let ten = spec.compile().unwrap();
+    assert_eq!(ten.nv(), 10);
+    let (mut w9, mut w10) = (Workspace::new(&nine), Workspace::new(&ten));
+    let mut seed = 7u64;
+    let mut rnd = move || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let mut worst = 0.0f64;
+    for _ in 0..20 {
+        let q: Vec<f64> = (0..10).map(|_| rnd()).collect();
+        let v: Vec<f64> = (0..10).map(|_| 3.0 * rnd()).collect();
+        let a: Vec<f64> = (0..10).map(|_| 10.0 * rnd()).collect();
+        let b9 = exodyn_dynamics::rnea(&nine, &mut w9, &q[..9], &v[..9], &a[..9], None)
+            .unwrap()
+            .to_vec();
+        let b10 = exodyn_dynamics::rnea(&ten, &mut w10, &q, &v, &a, None).unwrap().to_vec();
+        let load = p.torso_load([q[2], v[2], a[2]], [a[0], a[1]], [q[9], v[9], a[9]]);
+        for k in 0..3 {
+            worst = worst.max((b10[k] - b9[k] - load[k]).abs() / load[k].abs().max(1.0));
+        }
+        // the legs' rows do not see the torso
+        for k in 3..9 {
+            worst = worst.max((b10[k] - b9[k]).abs());
+        }
+    }
+    assert!(worst < 1e-9, "{worst:e}");
+    // and the total mass keeps the HAT's
+    let plain = ExoParameters::scaled(72.6, 1.8034);
+    assert!((p.total_mass() - plain.total_mass()).abs() < 1e-12);
 }

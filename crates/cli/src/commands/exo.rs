@@ -85,6 +85,11 @@ pub struct Args {
     /// Overwrite existing outputs.
     #[arg(long)]
     pub force: bool,
+    /// A kinematically driven torso on the HAT (its angle from the file's lumbar_extension; the
+    /// HAT's mass split into pelvis and torso as in gait2354): the trunk's own motion enters the
+    /// torques (docs/validation.md, seed 000 section).
+    #[arg(long, conflicts_with = "hat_follows_lumbar")]
+    pub driven_torso: bool,
 }
 
 fn read_table(path: &Path) -> anyhow::Result<Table> {
@@ -186,6 +191,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     opts.states.cutoff_hz = (args.cutoff_hz > 0.0).then_some(args.cutoff_hz);
     opts.states.hat_follows_lumbar = args.hat_follows_lumbar;
     opts.states.opensim_kinematics = args.opensim_kinematics;
+    opts.states.driven_torso = args.driven_torso;
     if let Some(d) = &device {
         opts.device_fractions = d.fractions;
         opts.device_explicit = d.explicit;
@@ -544,6 +550,7 @@ pub fn demo(dir: &Path) -> anyhow::Result<String> {
         cutoff_hz: 6.0,
         output: sub.join("out"),
         force: true,
+        driven_torso: false,
     };
     let label = PathBuf::from("exo/out");
     run(args)?;

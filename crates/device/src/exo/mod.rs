@@ -27,7 +27,7 @@ pub mod torques;
 pub mod winter;
 
 pub use bands::{Bands, monte_carlo_sd};
-pub use model::{ExoParameters, SegmentInertia, SegmentKind};
+pub use model::{ExoParameters, SegmentInertia, SegmentKind, Torso};
 pub use normative::Normative;
 pub use phases::{GaitEvent, Phase, Side};
 pub use states::{ModelStates, REQUIRED_COLUMNS, StateOptions, states_from_table};

@@ -68,6 +68,38 @@ impl SegmentKind {
     }
 }
 
+/// A torso on the HAT, driven kinematically by the trial's `lumbar_extension` (a rotation about
+/// z at the lumbar joint; at 0 the torso frame is the HAT's). Its motion is prescribed, so it
+/// enters the model's equations as the wrench it needs from the HAT (its mass times the
+/// acceleration of its centre of mass minus gravity, and its moment) added to the base rows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Torso {
+    /// Mass [kg].
+    pub mass: f64,
+    /// Moment of inertia about its centre of mass, about z [kg m²].
+    pub inertia: f64,
+    /// The lumbar joint in the HAT frame (origin at the hip centre, y up) [m].
+    pub joint: [f64; 2],
+    /// Centre of mass in the torso frame (origin at the lumbar joint) [m].
+    pub com: [f64; 2],
+}
+
+/// OpenSim's gait2354 scaled to subject01 (`subject01_simbody.osim`, 1.803 m): pelvis and torso
+/// masses [kg], their centres of mass and the lumbar (back) joint relative to the hip centre
+/// [m], I_zz about the centres of mass [kg m²] (Anderson & Pandy's trunk), used to split a HAT.
+mod gait2354 {
+    pub const HEIGHT: f64 = 1.8034;
+    pub const PELVIS_MASS: f64 = 11.3751712907406;
+    pub const TORSO_MASS: f64 = 33.0684545650479;
+    /// Pelvis COM (−0.0724376, 0) minus hip (−0.0724376, −0.0677245).
+    pub const PELVIS_COM: [f64; 2] = [0.0, 0.0677245];
+    pub const PELVIS_I: f64 = 0.0559245;
+    /// Back joint (−0.103175, 0.083503) minus hip.
+    pub const BACK: [f64; 2] = [-0.0307374, 0.1512275];
+    pub const TORSO_COM: [f64; 2] = [-0.0323916, 0.34551];
+    pub const TORSO_I: f64 = 1.38256;
+}
+
 /// The subject's segment parameters (human only) and the device's additions.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExoParameters {
@@ -93,6 +125,8 @@ pub struct ExoParameters {
     pub foot: [Vec3; 3],
     /// Gravity [m/s²] (magnitude, along −y).
     pub g: f64,
+    /// A kinematically driven torso (then the HAT segment is the pelvis only); seed 000: none.
+    pub torso: Option<Torso>,
 }
 
 impl ExoParameters {
@@ -115,7 +149,31 @@ impl ExoParameters {
             hat_com_x: 0.0,
             foot: [-ankle * kl, (toe - ankle) * kl, (com - ankle) * kl],
             g: exodyn_model::samples::G,
+            torso: None,
         }
+    }
+
+    /// Splits the human HAT into a pelvis (the HAT segment, moving with `pelvis_tilt`) and a
+    /// [`Torso`] driven by `lumbar_extension`, in gait2354's proportions (subject01: pelvis
+    /// 25.6 % of pelvis + torso; geometry scaled by `height_m / 1.8034`, masses by the HAT's
+    /// mass, inertias by both). The device's HAT fraction then applies to the pelvis part.
+    pub fn with_driven_torso(mut self, height_m: f64) -> ExoParameters {
+        use gait2354::*;
+        let hat = self.human[SegmentKind::Hat as usize];
+        let km = hat.mass / (PELVIS_MASS + TORSO_MASS);
+        let kl = height_m / HEIGHT;
+        let ki = km * kl * kl;
+        self.human[SegmentKind::Hat as usize] =
+            SegmentInertia { mass: PELVIS_MASS * km, inertia: PELVIS_I * ki };
+        self.hat_com_x = PELVIS_COM[0] * kl;
+        self.l_gh = PELVIS_COM[1] * kl;
+        self.torso = Some(Torso {
+            mass: TORSO_MASS * km,
+            inertia: TORSO_I * ki,
+            joint: BACK.map(|x| x * kl),
+            com: TORSO_COM.map(|x| x * kl),
+        });
+        self
     }
 
     /// Sets the device segments as fractions of the human segments' mass and inertia.
@@ -138,11 +196,37 @@ impl ExoParameters {
         }
     }
 
-    /// Total mass of the model (human + device) [kg].
+    /// Total mass of the model (human + device, with the driven torso) [kg].
     pub fn total_mass(&self) -> f64 {
         let s = |k| self.combined(k).mass;
         s(SegmentKind::Hat)
             + 2.0 * (s(SegmentKind::Thigh) + s(SegmentKind::Shank) + s(SegmentKind::Foot))
+            + self.torso.map_or(0.0, |t| t.mass)
+    }
+
+    /// The driven torso's wrench on the base rows (force x, y [N] in the world, moment about
+    /// the hip [N m]) at the HAT's state `(θ, θ̇, θ̈)` with base acceleration `p̈_hip` and the
+    /// lumbar state `(λ, λ̇, λ̈)`: with `u = R(θ) joint`, `w = R(θ + λ) com`,
+    /// `c̈ = p̈ + θ̈ ẑ × u − θ̇² u + (θ̈ + λ̈) ẑ × w − (θ̇ + λ̇)² w`, `F = m (c̈ + g ŷ)`,
+    /// `M = ((u + w) × F)_z + I (θ̈ + λ̈)`. Zero without a torso.
+    pub fn torso_load(&self, hat: [f64; 3], p_dd: [f64; 2], lumbar: [f64; 3]) -> [f64; 3] {
+        let Some(t) = self.torso else { return [0.0; 3] };
+        let rot = |ang: f64, x: [f64; 2]| {
+            let (s, c) = ang.sin_cos();
+            [c * x[0] - s * x[1], s * x[0] + c * x[1]]
+        };
+        let [th, thd, thdd] = hat;
+        let [l, ld, ldd] = lumbar;
+        let u = rot(th, t.joint);
+        let w = rot(th + l, t.com);
+        let (om, al) = (thd + ld, thdd + ldd);
+        let acc = [
+            p_dd[0] - thdd * u[1] - thd * thd * u[0] - al * w[1] - om * om * w[0],
+            p_dd[1] + thdd * u[0] - thd * thd * u[1] + al * w[0] - om * om * w[1],
+        ];
+        let f = [t.mass * acc[0], t.mass * (acc[1] + self.g)];
+        let r = [u[0] + w[0], u[1] + w[1]];
+        [f[0], f[1], r[0] * f[1] - r[1] * f[0] + t.inertia * al]
     }
 
     /// Centre of mass of a segment kind in its segment frame [m] (see [`ExoParameters::spec`]).

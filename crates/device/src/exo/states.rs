@@ -49,6 +49,10 @@ pub struct StateOptions {
     /// The one-segment HAT turns with the trunk (`pelvis_tilt + lumbar_extension`) instead of
     /// the pelvis.
     pub hat_follows_lumbar: bool,
+    /// Read `lumbar_extension` (filtered and differentiated as the other coordinates) into
+    /// [`ModelStates::lumbar`] for a kinematically driven torso
+    /// ([`super::ExoParameters::with_driven_torso`]); the HAT keeps the pelvis's angle.
+    pub driven_torso: bool,
 }
 
 impl Default for StateOptions {
@@ -58,6 +62,7 @@ impl Default for StateOptions {
             hip_offset: [-0.0707, -0.0661],
             opensim_kinematics: false,
             hat_follows_lumbar: false,
+            driven_torso: false,
         }
     }
 }
@@ -73,6 +78,9 @@ pub struct ModelStates {
     pub v: Vec<f64>,
     /// Accelerations [m/s², rad/s²].
     pub a: Vec<f64>,
+    /// Per frame `lumbar_extension`, its velocity and acceleration [rad, rad/s, rad/s²] when
+    /// [`StateOptions::driven_torso`] (empty otherwise).
+    pub lumbar: Vec<[f64; 3]>,
 }
 
 impl ModelStates {
@@ -85,6 +93,11 @@ impl ModelStates {
     pub fn frame(&self, f: usize) -> (&[f64], &[f64], &[f64]) {
         let r = f * 9..(f + 1) * 9;
         (&self.q[r.clone()], &self.v[r.clone()], &self.a[r])
+    }
+
+    /// The driven torso's lumbar state of frame `f` ([0; 3] without one).
+    pub fn lumbar(&self, f: usize) -> [f64; 3] {
+        self.lumbar.get(f).copied().unwrap_or([0.0; 3])
     }
 }
 
@@ -154,10 +167,20 @@ pub fn states_from_table(
         })?;
         kin.push(r);
     }
-    let lumbar = match table
-        .column_by_name("lumbar_extension")
-        .filter(|_| options.hat_follows_lumbar)
-    {
+    if options.driven_torso && options.hat_follows_lumbar {
+        return Err(DeviceError::InvalidInput {
+            what: "a driven torso and a HAT that follows lumbar_extension".into(),
+            hint: "choose one".into(),
+        });
+    }
+    let wants_lumbar = options.hat_follows_lumbar || options.driven_torso;
+    if options.driven_torso && table.column_index("lumbar_extension").is_none() {
+        return Err(DeviceError::InvalidInput {
+            what: format!("{source}: no column `lumbar_extension` for the driven torso"),
+            hint: "give a coordinates file with the lumbar angle, or drop the driven torso".into(),
+        });
+    }
+    let lumbar = match table.column_by_name("lumbar_extension").filter(|_| wants_lumbar) {
         Some(c) => {
             let x: Vec<f64> = c.iter().map(|v| v * deg).collect();
             if let Some(i) = x.iter().position(|v| !v.is_finite()) {
@@ -169,13 +192,10 @@ pub fn states_from_table(
                     hint: "fill or trim the gap first".into(),
                 });
             }
-            Some(
-                exodyn_signal::opensim_id_kinematics(&table.time, &x, options.cutoff_hz, t0, t1)
-                    .map_err(|e| DeviceError::InvalidInput {
-                        what: format!("{source}: column `lumbar_extension`: {e}"),
-                        hint: "the times must increase".into(),
-                    })?,
-            )
+            Some(kinematics(&x).map_err(|e| DeviceError::InvalidInput {
+                what: format!("{source}: column `lumbar_extension`: {e}"),
+                hint: "the times must increase".into(),
+            })?)
         }
         None => None,
     };
@@ -186,7 +206,11 @@ pub fn states_from_table(
         q: vec![0.0; frames * 9],
         v: vec![0.0; frames * 9],
         a: vec![0.0; frames * 9],
+        lumbar: Vec::new(),
     };
+    if let (Some(l), true) = (&lumbar, options.driven_torso) {
+        s.lumbar = (0..frames).map(|f| [l.q[f], l.qd[f], l.qdd[f]]).collect();
+    }
     let [ox, oy] = options.hip_offset;
     for f in 0..frames {
         for (k, kk) in kin.iter().enumerate() {
@@ -203,7 +227,7 @@ pub fn states_from_table(
             s.v[f * 9 + d] += w * zr[d];
             s.a[f * 9 + d] += al * zr[d] - w * w * r[d];
         }
-        if let Some(l) = &lumbar {
+        if let (Some(l), true) = (&lumbar, options.hat_follows_lumbar) {
             let (lq, lv, la) = (l.q[f], l.qd[f], l.qdd[f]);
             for (x, d) in [(&mut s.q, lq), (&mut s.v, lv), (&mut s.a, la)] {
                 x[f * 9 + 2] += d;

@@ -200,6 +200,9 @@ pub fn run_study(
         human.l_t = lt;
         human.l_s = ls;
     }
+    if opts.states.driven_torso {
+        human = human.with_driven_torso(opts.height_m);
+    }
     let mut params = human.clone().with_device_fractions(opts.device_fractions);
     for (k, e) in opts.device_explicit.iter().enumerate() {
         if let Some(e) = e {
@@ -277,6 +280,7 @@ pub fn run_study(
             let mut fext = Vec::new();
             let mut out = Vec::with_capacity(n);
             for f in 0..n {
+                solver_h.set_lumbar(states.lumbar(f));
                 out.push(solver_h.measured_id(states.frame(f), states.times[f], g, &mut fext)?.0);
             }
             rmse_measured = phase_rmse(&phases, &human_torques, &out, opts.mass_kg);
@@ -290,6 +294,7 @@ pub fn run_study(
     let mut buf = vec![0.0; uparams.len() * 6];
     let mut scratch = Vec::new();
     for f in 0..n {
+        solver.set_lumbar(states.lumbar(f));
         solver.sensitivities(
             phases[f],
             states.frame(f),
@@ -353,6 +358,7 @@ pub fn first_order_bands(
     let mut buf = vec![0.0; uparams.len() * 6];
     let mut scratch = Vec::new();
     for f in 0..n {
+        solver.set_lumbar(states.lumbar(f));
         solver.sensitivities(
             phases[f],
             states.frame(f),

@@ -9,8 +9,8 @@ use super::states::ModelStates;
 use crate::DeviceError;
 use exodyn_dynamics::{
     Constraint, ConstraintSet, ConstraintWorkspace, Force, Resolution, Workspace,
-    constrained_inverse_dynamics, constrained_inverse_dynamics_repeat, fk_positions,
-    regressor_times, rnea,
+    constrained_inverse_dynamics, constrained_inverse_dynamics_of,
+    constrained_inverse_dynamics_repeat, fk_positions, regressor_times, rnea,
 };
 use exodyn_model::{Model, Vec3};
 
@@ -82,6 +82,8 @@ pub struct PhaseSolver {
     b: Vec<f64>,
     bs: Vec<f64>,
     dirs: Vec<Vec<(usize, [f64; 10])>>,
+    params: ExoParameters,
+    lumbar: [f64; 3],
 }
 
 /// Index of a segment kind's segments in the model (right, left; the HAT once).
@@ -135,7 +137,21 @@ impl PhaseSolver {
             b: vec![0.0; 9],
             bs: Vec::new(),
             dirs: Vec::new(),
+            params: params.clone(),
+            lumbar: [0.0; 3],
         })
+    }
+
+    /// Sets the driven torso's lumbar state `(λ, λ̇, λ̈)` [rad, rad/s, rad/s²] for the next
+    /// solves (see [`ExoParameters::torso_load`]; no effect without a torso).
+    pub fn set_lumbar(&mut self, lumbar: [f64; 3]) {
+        self.lumbar = lumbar;
+    }
+
+    /// The driven torso's base load at `state` (zero without a torso).
+    fn torso_load(&self, state: (&[f64], &[f64], &[f64])) -> [f64; 3] {
+        let (q, v, a) = state;
+        self.params.torso_load([q[2], v[2], a[2]], [a[0], a[1]], self.lumbar)
     }
 
     /// DOF index of each of [`JOINTS`].
@@ -227,6 +243,22 @@ impl PhaseSolver {
             what: format!("t = {t:.4} s, phase {}: {e}", phase.name()),
             hint: "give measured ground reactions (--grf) or choose --weighting least-norm".into(),
         })?;
+        if self.params.torso.is_some() {
+            // the same system with the torso's wrench on the base rows
+            let load = self.torso_load(state);
+            let b = rnea(&self.model, &mut self.ws, state.0, state.1, state.2, None)?;
+            self.b.copy_from_slice(b);
+            for k in 0..3 {
+                self.b[k] += load[k];
+            }
+            constrained_inverse_dynamics_of(
+                &mut self.cws[i],
+                &self.sets[i],
+                &self.b,
+                &self.actuated,
+                resolution,
+            )?;
+        }
         let tau = self.cws[i].tau();
         Ok(std::array::from_fn(|k| tau[self.joint_dofs[k]]))
     }
@@ -238,7 +270,7 @@ impl PhaseSolver {
 
     /// Measured-GRF inverse dynamics of the same model (bottom-up: the ground reactions applied
     /// to the feet at their centres of pressure): joint torques [N m] and the base residual
-    /// (force x, y [N], moment [N m]).
+    /// (force x, y [N], moment about the hip [N m]; with the driven torso's load).
     pub fn measured_id(
         &mut self,
         state: (&[f64], &[f64], &[f64]),
@@ -253,8 +285,12 @@ impl PhaseSolver {
             let f = Force::at_point(&Vec3::new(r[0], r[1], 0.0), &Vec3::new(r[2], r[3], 0.0));
             f_ext[self.feet[k]] = Force::new(f.ang + Vec3::new(0.0, 0.0, r[4]), f.lin);
         }
+        let load = self.torso_load(state);
         let tau = rnea(&self.model, &mut self.ws, state.0, state.1, state.2, Some(f_ext))?;
-        Ok((std::array::from_fn(|k| tau[self.joint_dofs[k]]), [tau[0], tau[1], tau[2]]))
+        Ok((
+            std::array::from_fn(|k| tau[self.joint_dofs[k]]),
+            [tau[0] + load[0], tau[1] + load[1], tau[2] + load[2]],
+        ))
     }
 
     /// Sensitivities of the joint torques of one frame to the uncertain parameters: for each
@@ -396,7 +432,10 @@ pub fn trial_torques(
 ) -> Result<Vec<[f64; 6]>, DeviceError> {
     let mut scratch = Vec::with_capacity(16);
     (0..states.n_frames())
-        .map(|f| solver.solve(phases[f], states.frame(f), states.times[f], how, &mut scratch))
+        .map(|f| {
+            solver.set_lumbar(states.lumbar(f));
+            solver.solve(phases[f], states.frame(f), states.times[f], how, &mut scratch)
+        })
         .collect()
 }
 
