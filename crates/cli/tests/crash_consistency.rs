@@ -372,3 +372,31 @@ fn racing_writers_without_force_one_wins_one_exits_1() {
     race("analyze", &analyze, &work, 100);
     let _ = std::fs::remove_dir_all(&work);
 }
+
+#[test]
+fn killed_exo_leaves_the_old_folder_or_the_new() {
+    let Some(dir) = exodyn_testdata::require("opensim-gait2354") else { return };
+    let work = tmp("exo");
+    let out = work.join("study");
+    let base = |hz: &str| -> Vec<String> {
+        [
+            "exo",
+            "--coordinates",
+            &s(&dir.join("OutputReference/subject01_walk1_ik.mot")),
+            "--grf",
+            &s(&dir.join("subject01_walk1_grf.mot")),
+            "--mass",
+            "72.6",
+            "--height",
+            "1.803",
+            "--cutoff-hz",
+            hz,
+            "-o",
+            &s(&out),
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let case = Case { name: "exo", a: base("6"), b: base("8"), outputs: vec![out], work };
+    kill_test(case, 26, 200);
+}

@@ -6,6 +6,7 @@
 //!   model file `.osim`/`.toml`), per-cycle curves and a JSON summary. Options and results are
 //!   typed ([`analyze::AnalyzeOptions`], [`analyze::Analysis`]); the files the analysis makes
 //!   are held in memory and written only by the explicit writer [`analyze::Analysis::write`].
+//! - [`exo`]: seed 000's exoskeleton study on a gait trial (`exodyn exo`), files in and out.
 //! - [`gait_step`]: the gait step alone (`exodyn gait`): events, cycles and parameters.
 //! - [`id`]: OpenSim's inverse dynamics on an `.osim` model (`exodyn id --model M.osim`).
 //! - [`ik`]: OpenSim's inverse kinematics on an `.osim` model (`exodyn ik --model M.osim`).
@@ -21,6 +22,7 @@
 pub mod analyze;
 pub mod anfis_fit;
 pub mod demo_walk;
+pub mod exo;
 pub mod gait_step;
 pub mod id;
 pub mod ik;

@@ -234,9 +234,26 @@ fn commit_folder(dir: &Path, files: &[(PathBuf, &[u8])], force: bool) -> Result<
         return Err(e);
     }
     let published = publish_folder(&tmp, dir, files, force);
-    let _ = std::fs::remove_dir_all(&tmp);
+    remove_tree(&tmp);
     published?;
     sync_dir(&parent).map_err(io_err(&parent))
+}
+
+/// Removes the folder `tmp` (after publication: the replaced set, no longer visible at `DIR`;
+/// or what is left of the new one), its entries on parallel threads so that the file system's
+/// waits overlap (each unlink of a set of 25 files otherwise waits its turn in the journal).
+fn remove_tree(tmp: &Path) {
+    let entries: Vec<(PathBuf, bool)> = match std::fs::read_dir(tmp) {
+        Ok(rd) => rd
+            .filter_map(|e| e.ok())
+            .map(|e| (e.path(), e.file_type().is_ok_and(|t| t.is_dir())))
+            .collect(),
+        Err(_) => return,
+    };
+    in_parallel(&entries, |(p, dir)| {
+        let _ = if *dir { std::fs::remove_dir_all(p) } else { std::fs::remove_file(p) };
+    });
+    let _ = std::fs::remove_dir_all(tmp);
 }
 
 /// Writes the files and then the manifest into the new folder `tmp`, all durable.
@@ -250,12 +267,16 @@ fn build_folder(tmp: &Path, files: &[(PathBuf, &[u8])]) -> Result<(), WriteError
             subdirs.push(d);
         }
     }
-    let results = in_parallel(files, |(rel, bytes)| write_durable(&tmp.join(rel), bytes));
+    // the manifest is known from the bytes: it is written (and synced) together with the files,
+    // since nothing in `tmp` is visible before the folder is published, and publication waits
+    // for all of them
+    let manifest = Manifest::of(files.iter().map(|(p, b)| (p.as_path(), *b))).to_json();
+    let mut all: Vec<(PathBuf, &[u8])> = files.to_vec();
+    all.push((PathBuf::from(MANIFEST), manifest.as_bytes()));
+    let results = in_parallel(&all, |(rel, bytes)| write_durable(&tmp.join(rel), bytes));
     for r in results {
         r?;
     }
-    let manifest = Manifest::of(files.iter().map(|(p, b)| (p.as_path(), *b)));
-    write_durable(&tmp.join(MANIFEST), manifest.to_json().as_bytes())?;
     subdirs.sort();
     subdirs.dedup();
     for d in subdirs.iter().rev() {
