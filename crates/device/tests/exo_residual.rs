@@ -61,7 +61,7 @@ fn gap_and_floor(dir: &std::path::Path, driven_torso: bool) -> ([f64; 3], [f64; 
         (col("pelvis_tx_force"), col("pelvis_ty_force"), col("pelvis_tilt_moment"));
     // the hip centre in the pelvis frame of the scaled subject01_simbody.osim (hip_r)
     let o = [-0.0724376, -0.0677245];
-    let (mut worst, mut n) = (0.0f64, 0usize);
+    let (mut worst, mut n, mut n_inner, mut inner) = (0.0f64, 0usize, 0usize, [0.0; 3]);
     let (mut gap, mut floor, mut ours_r, mut osim_r) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
     for f in 0..r.states.n_frames() {
         let k = match r.phases[f] {
@@ -86,6 +86,9 @@ fn gap_and_floor(dir: &std::path::Path, driven_torso: bool) -> ([f64; 3], [f64; 
             let predicted = bu1[3 * k + i] + d[i];
             worst = worst.max((td - predicted).abs() / td.abs().max(1.0));
             gap[i] += (td - bu[3 * k + i]).powi(2);
+            if f >= 5 && f + 5 < r.states.n_frames() {
+                inner[i] += (td - bu[3 * k + i]).powi(2);
+            }
         }
         // OpenSim's residual at its pelvis origin O, moved to the hip H: M_H = M_O + (O − H) × F
         let row = id.time.iter().position(|&x| (x - t).abs() < 1e-3).unwrap();
@@ -102,7 +105,15 @@ fn gap_and_floor(dir: &std::path::Path, driven_torso: bool) -> ([f64; 3], [f64; 
             osim_r[i] += b * b;
         }
         n += 1;
+        if f >= 5 && f + 5 < r.states.n_frames() {
+            n_inner += 1;
+        }
     }
+    let inner = inner.map(|v| (v / n_inner as f64).sqrt() / mass);
+    eprintln!(
+        "without the first and last 5 frames (filter end effects), {n_inner} frames: hip {:.3} knee {:.3} ankle {:.3} N m/kg",
+        inner[0], inner[1], inner[2]
+    );
     let rms = |x: [f64; 3], m: f64| x.map(|v| (v / n as f64).sqrt() / m);
     let (gap, floor) = (rms(gap, mass), rms(floor, mass));
     eprintln!(
@@ -429,4 +440,147 @@ fn driven_torso_load_is_the_base_rows_of_a_model_with_the_torso_as_a_segment() {
     // and the total mass keeps the HAT's
     let plain = ExoParameters::scaled(72.6, 1.8034);
     assert!((p.total_mass() - plain.total_mass()).abs() < 1e-12);
+}
+
+/// One of Winter's Appendix A tables: the numeric rows (frame in column 1), `skip` header lines.
+fn winter_rows(dir: &std::path::Path, name: &str, skip: usize) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(dir.join(name)).unwrap();
+    text.lines()
+        .skip(skip)
+        .map(|l| l.split(',').map(|x| x.trim().parse::<f64>().unwrap_or(f64::NAN)).collect())
+        .filter(|f: &Vec<f64>| f.len() > 3 && f[1].is_finite())
+        .collect()
+}
+
+/// Winter's stride, top-down against bottom-up with his own data: the base residual of his
+/// segments (Dempster's masses and radii of gyration as in his Table 4.1, the centres of mass,
+/// their accelerations and the angular accelerations of A.3; the left leg the right one half a
+/// stride away, moved by the hip's displacement, as `exo::winter` builds it) and the A.5
+/// reactions, moved to the right stance leg's markers in right single support. That is the gap
+/// any top-down model of this stride has; the 7-segment model's is of the same size.
+#[test]
+fn winter_stride_top_down_gap_is_in_the_data() {
+    let Some(dir) = exodyn_testdata::require("winter/csv") else { return };
+    let a2 = winter_rows(&dir, "A2.Filtered_Marker_Kinematics.csv", 4);
+    let a3 = winter_rows(&dir, "A3.Linear_AngularKinematics.csv", 4);
+    let a5 = winter_rows(&dir, "A5.ReactionForces_Moments.csv", 5);
+    let n = a2.len().min(a3.len()).min(a5.len());
+    let col = |r: &Vec<Vec<f64>>, c: usize| -> Vec<f64> {
+        r[..n].iter().map(|x| x.get(c).copied().unwrap_or(f64::NAN)).collect()
+    };
+    let zero_nan = |v: Vec<f64>| -> Vec<f64> {
+        v.into_iter().map(|x| if x.is_finite() { x } else { 0.0 }).collect()
+    };
+    let t = col(&a3, 2);
+    let (mass, g) = (56.7, 9.81);
+    // Winter Table 4.1: mass fraction, radius of gyration about the COM / segment length
+    let segs = [
+        ("foot", 3, 0.0145, 0.475),
+        ("leg", 13, 0.0465, 0.302),
+        ("thigh", 23, 0.100, 0.323),
+        ("hat", 33, 0.678, 0.496),
+    ];
+    let (hx, hy, hax, hay) = (col(&a2, 10), col(&a2, 13), col(&a2, 12), col(&a2, 15));
+    let (kx, ky, ax_, ay_) = (col(&a2, 17), col(&a2, 20), col(&a2, 31), col(&a2, 34));
+    let (rbx, rby) = (col(&a2, 3), col(&a2, 6));
+    let mean_len = |x0: &[f64], y0: &[f64], x1: &[f64], y1: &[f64]| {
+        (0..n).map(|i| ((x0[i] - x1[i]).powi(2) + (y0[i] - y1[i]).powi(2)).sqrt()).sum::<f64>()
+            / n as f64
+    };
+    // segment lengths: thigh GT–knee, leg knee–ankle (A.2); foot 0.2 m; HAT GT to the rib-cage
+    // marker taken as 0.8 of GT–shoulder (the inertia of the HAT is the least certain term)
+    let lengths = [
+        0.2,
+        mean_len(&kx, &ky, &ax_, &ay_),
+        mean_len(&hx, &hy, &kx, &ky),
+        mean_len(&hx, &hy, &rbx, &rby) / 0.8,
+    ];
+    let period = t[96] - t[27];
+    let half = 0.5 * period;
+    let lerp = |x: &[f64], at: f64| {
+        let i = t.partition_point(|&v| v <= at).clamp(1, n - 1);
+        let w = (at - t[i - 1]) / (t[i] - t[i - 1]);
+        x[i - 1] + w * (x[i] - x[i - 1])
+    };
+    let sh =
+        |x: &[f64], i: usize| lerp(x, if t[i] - half >= t[0] { t[i] - half } else { t[i] + half });
+    let (rx, ry, cop) = (zero_nan(col(&a5, 3)), zero_nan(col(&a5, 4)), zero_nan(col(&a5, 7)));
+    let mut sums = [0.0f64; 3];
+    let mut frames = 0;
+    for i in 0..n {
+        // right single support: the right foot loaded, the left (shifted) not, within the stride
+        if !(ry[i] > 20.0 && sh(&ry, i) <= 20.0 && t[i] < t[96]) {
+            continue;
+        }
+        let h = [hx[i], hy[i]];
+        let dh = [hx[i] - sh(&hx, i), hy[i] - sh(&hy, i)];
+        let dha = [hax[i] - sh(&hax, i), hay[i] - sh(&hay, i)];
+        let (mut f, mut m) = ([0.0; 2], 0.0);
+        let mut add = |c: [f64; 2], a: [f64; 2], alpha: f64, ms: f64, inertia: f64| {
+            let fi = [ms * a[0], ms * (a[1] + g)];
+            f[0] += fi[0];
+            f[1] += fi[1];
+            m += (c[0] - h[0]) * fi[1] - (c[1] - h[1]) * fi[0] + inertia * alpha;
+        };
+        for (k, (_, b, frac, rg)) in segs.iter().enumerate() {
+            let ms = frac * mass;
+            let inertia = ms * (rg * lengths[k]).powi(2);
+            let c0 = col(&a3, b + 3);
+            let c1 = col(&a3, b + 6);
+            let (a0, a1, al) = (col(&a3, b + 5), col(&a3, b + 8), col(&a3, b + 2));
+            add([c0[i], c1[i]], [a0[i], a1[i]], al[i], ms, inertia);
+            if *b != 33 {
+                add(
+                    [sh(&c0, i) + dh[0], sh(&c1, i) + dh[1]],
+                    [sh(&a0, i) + dha[0], sh(&a1, i) + dha[1]],
+                    sh(&al, i),
+                    ms,
+                    inertia,
+                );
+            }
+        }
+        // the measured reaction (right foot; the left one is zero here) at its centre of pressure
+        f[0] -= rx[i];
+        f[1] -= ry[i];
+        m -= (cop[i] - h[0]) * ry[i] - (0.0 - h[1]) * rx[i];
+        for (j, p) in [[hx[i], hy[i]], [kx[i], ky[i]], [ax_[i], ay_[i]]].iter().enumerate() {
+            let d = [h[0] - p[0], h[1] - p[1]];
+            sums[j] += (m + d[0] * f[1] - d[1] * f[0]).powi(2);
+        }
+        frames += 1;
+    }
+    let floor = sums.map(|s| (s / frames as f64).sqrt() / mass);
+    eprintln!(
+        "Winter, right single support ({frames} frames): his data's own top-down gap hip {:.3} knee {:.3} ankle {:.3} N m/kg",
+        floor[0], floor[1], floor[2]
+    );
+    // the 7-segment model's gap on the same frames (the right leg: Winter's measured one)
+    let w = exodyn_device::exo::winter::winter_stride(&dir).unwrap();
+    let ev = EventSource::Plates { grf: w.grf.clone(), threshold: 20.0, source: "winter".into() };
+    let mut opts = StudyOptions {
+        mass_kg: mass,
+        height_m: 1.73,
+        segment_lengths: Some(w.lengths),
+        ..Default::default()
+    };
+    opts.states.hip_offset = [0.0, 0.0];
+    let r = run_study(&w.table, "winter", &ev, None, &opts).unwrap();
+    let model: Vec<f64> = ["hip_flexion_r", "knee_angle_r", "ankle_angle_r"]
+        .iter()
+        .map(|j| {
+            r.rmse_measured
+                .iter()
+                .find(|x| x.phase == "single_support_r" && x.joint == *j)
+                .unwrap()
+                .rmse
+        })
+        .collect();
+    eprintln!(
+        "Winter, right single support: the model's gap hip {:.3} knee {:.3} ankle {:.3} N m/kg",
+        model[0], model[1], model[2]
+    );
+    assert!(frames > 20, "{frames}");
+    // the data's own gap is far above 0.15 at every joint and within 0.15 of the model's
+    assert!(floor.iter().all(|x| *x > 0.4), "{floor:?}");
+    assert!(floor.iter().zip(&model).all(|(f, m)| (f - m).abs() < 0.15), "{floor:?} vs {model:?}");
 }
