@@ -122,6 +122,32 @@ fn bad_input_exits_1_naming_the_file_and_column() {
     ]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("no_knee.mot") && text(&o).contains("knee_angle_l"), "{}", text(&o));
+    // a driven torso without lumbar_extension in the file
+    let text_ik = std::fs::read_to_string(&ik).unwrap().replace("lumbar_extension", "lumbar_x");
+    let no_lumbar = out.join("no_lumbar.mot");
+    std::fs::write(&no_lumbar, text_ik).unwrap();
+    let o = exodyn(&[
+        "exo",
+        "--coordinates",
+        s(&no_lumbar),
+        "--events",
+        s(&ev),
+        "--weighting",
+        "least-norm",
+        "--driven-torso",
+        "--mass",
+        "72.6",
+        "--height",
+        "1.8",
+        "-o",
+        s(&out.join("t")),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(
+        text(&o).contains("no_lumbar.mot") && text(&o).contains("lumbar_extension"),
+        "{}",
+        text(&o)
+    );
     // events that leave single support empty
     let ev2 = out.join("both_down.csv");
     std::fs::write(&ev2, "time,side,event\n0.3,r,heel_strike\n0.3,l,heel_strike\n").unwrap();
