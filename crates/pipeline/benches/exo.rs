@@ -63,7 +63,33 @@ fn bench(c: &mut Criterion) {
         let _ = std::fs::remove_dir_all(&out);
     }
     group.finish();
+    // CPU time of the process (user + system, all threads) per run, from /proc/self/stat: on a
+    // machine shared with other builds the wall time above is mostly waiting for a core
+    if let Some(t0) = process_cpu_seconds() {
+        let runs = 20;
+        let w0 = std::time::Instant::now();
+        for _ in 0..runs {
+            run_exo(&disk).unwrap(); // ok: bench
+        }
+        let wall = w0.elapsed().as_secs_f64() / runs as f64;
+        if let Some(t1) = process_cpu_seconds() {
+            eprintln!(
+                "exo/whole_command_10s_trial_disk: {:.1} ms CPU per run (user + system, mean of {runs}), {:.1} ms wall",
+                (t1 - t0) / runs as f64 * 1e3,
+                wall * 1e3
+            );
+        }
+    }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// utime + stime of this process [s] (clock ticks of 10 ms).
+fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }
 
 criterion_group!(benches, bench);

@@ -10,7 +10,7 @@ use crate::UsageError;
 use anyhow::Context;
 use exodyn_device::exo::inputs::{parse_device, parse_events};
 use exodyn_device::exo::normative::Normative;
-use exodyn_device::exo::study::{anfis_band_csv, anfis_csv, phase_rmse, stance_leg_rmse};
+use exodyn_device::exo::study::{anfis_band_csv, anfis_csv, phase_rmse, push_f64, stance_leg_rmse};
 use exodyn_device::exo::{
     EventSource, GroundReactions, JOINTS, StudyOptions, StudyResult, run_study,
 };
@@ -312,14 +312,19 @@ fn write_outputs(
         let _ = write!(s, ",{j}_dynamics,{j}_passive_elastic,{j}_stiffness_damping,{j}_actuator");
     }
     s.push('\n');
+    let cell = |s: &mut String, v: f64| {
+        s.push(',');
+        push_f64(s, v);
+    };
     for f in 0..r.states.n_frames() {
-        let _ = write!(s, "{},{}", r.states.times[f], r.phases[f].name());
+        push_f64(&mut s, r.states.times[f]);
+        s.push(',');
+        s.push_str(r.phases[f].name());
         for k in 0..6 {
-            let _ = write!(
-                s,
-                ",{},{},{},{}",
-                r.torques[f][k], r.passive[f][k], r.stiffness_damping[f][k], r.actuator[f][k]
-            );
+            for v in [r.torques[f][k], r.passive[f][k], r.stiffness_damping[f][k], r.actuator[f][k]]
+            {
+                cell(&mut s, v);
+            }
         }
         s.push('\n');
     }
@@ -343,14 +348,18 @@ fn write_outputs(
     }
     s.push('\n');
     for f in 0..r.states.n_frames() {
-        let _ = write!(s, "{},{}", r.states.times[f], r.phases[f].name());
+        push_f64(&mut s, r.states.times[f]);
+        s.push(',');
+        s.push_str(r.phases[f].name());
         for k in 0..6 {
             let (t, u) = (r.bands.nominal[f][k], r.bands.unit_uncertainty[f][k]);
-            let _ = write!(s, ",{t},{u}");
+            cell(&mut s, t);
+            cell(&mut s, u);
             for (i, fr) in args.uncertainty.iter().enumerate() {
-                let _ = write!(s, ",{},{}", t - fr * u, t + fr * u);
+                cell(&mut s, t - fr * u);
+                cell(&mut s, t + fr * u);
                 if let Some(mc) = &r.monte_carlo {
-                    let _ = write!(s, ",{}", mc[i][f][k]);
+                    cell(&mut s, mc[i][f][k]);
                 }
             }
         }

@@ -418,15 +418,34 @@ pub fn stance_leg_rmse(phases: &[Phase], a: &[[f64; 6]], b: &[[f64; 6]], mass: f
     s.map(|x| (x / n.max(1) as f64).sqrt() / mass)
 }
 
+/// Appends `v` in its shortest round-trip form (Ryū: integers keep a `.0`, large and small
+/// magnitudes take an exponent, NaN is `NaN`), 2–3× faster than `Display` for the study's
+/// CSV writers (tens of thousands of numbers per run).
+pub fn push_f64(out: &mut String, v: f64) {
+    out.push_str(ryu::Buffer::new().format(v));
+}
+
+/// Appends the values comma-separated and a newline.
+pub fn push_row(out: &mut String, values: &[f64]) {
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        push_f64(out, *v);
+    }
+    out.push('\n');
+}
+
 /// ANFIS training data of joint `k` over the trial: `angle,velocity,acceleration,moment`
 /// columns named `<joint>_angle, ...` (rad, rad/s, rad/s², N m).
 pub fn anfis_csv(result: &StudyResult, k: usize) -> String {
     let j = JOINTS[k];
     let mut s = format!("{j}_angle,{j}_velocity,{j}_acceleration,{j}_moment\n");
+    s.reserve(result.states.n_frames() * 80);
     for f in 0..result.states.n_frames() {
         let (q, v, a) = result.states.frame(f);
         let d = 3 + k;
-        s.push_str(&format!("{},{},{},{}\n", q[d], v[d], a[d], result.actuator[f][k]));
+        push_row(&mut s, &[q[d], v[d], a[d], result.actuator[f][k]]);
     }
     s
 }
@@ -473,13 +492,7 @@ pub fn anfis_band_csv(
                 t + sign * fraction * u
             }
         };
-        s.push_str(&format!(
-            "{},{},{},{}\n",
-            lerp(q0[d], q1[d]),
-            lerp(v0[d], v1[d]),
-            lerp(a0[d], a1[d]),
-            m
-        ));
+        push_row(&mut s, &[lerp(q0[d], q1[d]), lerp(v0[d], v1[d]), lerp(a0[d], a1[d]), m]);
     }
     s
 }
