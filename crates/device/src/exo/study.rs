@@ -200,6 +200,9 @@ pub fn run_study(
         human.l_t = lt;
         human.l_s = ls;
     }
+    if opts.states.driven_torso {
+        human = human.with_driven_torso(opts.height_m);
+    }
     let mut params = human.clone().with_device_fractions(opts.device_fractions);
     for (k, e) in opts.device_explicit.iter().enumerate() {
         if let Some(e) = e {
@@ -277,6 +280,7 @@ pub fn run_study(
             let mut fext = Vec::new();
             let mut out = Vec::with_capacity(n);
             for f in 0..n {
+                solver_h.set_lumbar(states.lumbar(f));
                 out.push(solver_h.measured_id(states.frame(f), states.times[f], g, &mut fext)?.0);
             }
             rmse_measured = phase_rmse(&phases, &human_torques, &out, opts.mass_kg);
@@ -290,6 +294,7 @@ pub fn run_study(
     let mut buf = vec![0.0; uparams.len() * 6];
     let mut scratch = Vec::new();
     for f in 0..n {
+        solver.set_lumbar(states.lumbar(f));
         solver.sensitivities(
             phases[f],
             states.frame(f),
@@ -353,6 +358,7 @@ pub fn first_order_bands(
     let mut buf = vec![0.0; uparams.len() * 6];
     let mut scratch = Vec::new();
     for f in 0..n {
+        solver.set_lumbar(states.lumbar(f));
         solver.sensitivities(
             phases[f],
             states.frame(f),
@@ -412,15 +418,34 @@ pub fn stance_leg_rmse(phases: &[Phase], a: &[[f64; 6]], b: &[[f64; 6]], mass: f
     s.map(|x| (x / n.max(1) as f64).sqrt() / mass)
 }
 
+/// Appends `v` in its shortest round-trip form (Ryū: integers keep a `.0`, large and small
+/// magnitudes take an exponent, NaN is `NaN`), 2–3× faster than `Display` for the study's
+/// CSV writers (tens of thousands of numbers per run).
+pub fn push_f64(out: &mut String, v: f64) {
+    out.push_str(ryu::Buffer::new().format(v));
+}
+
+/// Appends the values comma-separated and a newline.
+pub fn push_row(out: &mut String, values: &[f64]) {
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        push_f64(out, *v);
+    }
+    out.push('\n');
+}
+
 /// ANFIS training data of joint `k` over the trial: `angle,velocity,acceleration,moment`
 /// columns named `<joint>_angle, ...` (rad, rad/s, rad/s², N m).
 pub fn anfis_csv(result: &StudyResult, k: usize) -> String {
     let j = JOINTS[k];
     let mut s = format!("{j}_angle,{j}_velocity,{j}_acceleration,{j}_moment\n");
+    s.reserve(result.states.n_frames() * 80);
     for f in 0..result.states.n_frames() {
         let (q, v, a) = result.states.frame(f);
         let d = 3 + k;
-        s.push_str(&format!("{},{},{},{}\n", q[d], v[d], a[d], result.actuator[f][k]));
+        push_row(&mut s, &[q[d], v[d], a[d], result.actuator[f][k]]);
     }
     s
 }
@@ -467,13 +492,7 @@ pub fn anfis_band_csv(
                 t + sign * fraction * u
             }
         };
-        s.push_str(&format!(
-            "{},{},{},{}\n",
-            lerp(q0[d], q1[d]),
-            lerp(v0[d], v1[d]),
-            lerp(a0[d], a1[d]),
-            m
-        ));
+        push_row(&mut s, &[lerp(q0[d], q1[d]), lerp(v0[d], v1[d]), lerp(a0[d], a1[d]), m]);
     }
     s
 }
