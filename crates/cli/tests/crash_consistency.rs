@@ -117,8 +117,11 @@ fn kill_test(case: Case, seed: u64, trials: usize) {
     while killed < trials {
         assert!(trial < 4 * trials, "{}: only {killed} of {trial} runs killed", case.name);
         let args = if current_is_b { &case.a } else { &case.b };
+        // even trials anywhere in a run; odd ones around its end, past it too, so that some
+        // kills land after the publication even when the machine is slower than when `run` was
+        // measured
         let frac =
-            if trial % 2 == 0 { rng.random_range(0.0..1.0) } else { rng.random_range(0.5..1.0) };
+            if trial % 2 == 0 { rng.random_range(0.0..1.0) } else { rng.random_range(0.5..1.5) };
         let delay = run.mul_f64(frac);
         let mut child = exodyn().args(args).arg("--force").stderr(Stdio::null()).spawn().unwrap();
         std::thread::sleep(delay);
@@ -167,7 +170,10 @@ fn kill_test(case: Case, seed: u64, trials: usize) {
         // every 20th trial (and the last): a complete run removes what the killed ones left
         if trial % 20 == 19 || killed == trials {
             let args = if current_is_b { &case.a } else { &case.b };
+            // the length of a run under the load of now (other tests run beside this one)
+            let t0 = Instant::now();
             run_to_end(args);
+            run = t0.elapsed();
             current_is_b = !current_is_b;
             let left = temporaries(&case.work);
             assert!(left.is_empty(), "{}: after a complete run, left: {left:?}", case.name);
