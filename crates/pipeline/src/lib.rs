@@ -12,21 +12,27 @@
 //! - [`rsm_fit`]: response surfaces fitted to design points (`exodyn rsm fit`).
 //! - [`anfis_fit`]: ANFIS surrogates trained on data (`exodyn anfis train`).
 //! - [`linkage_input`]: the mechanism of a planar-linkage analysis (file or preset).
+//! - [`device`]: assistive-device requirements (`exodyn device`): passive moments, Eq. 8
+//!   uncertainty bands, actuator requirements, the knee actuator of a prosthesis, stage peaks.
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
+//! - [`analysis_folder`], [`states`]: reading an `exodyn analyze` folder and a states CSV.
 //!
 //! Nothing here prints: what a run has to say is in its result (messages, warnings). Errors in
 //! how an analysis was asked for (options that exclude each other, out-of-range values) are
 //! [`UsageError`]s; rejected data are any other error.
 
+pub mod analysis_folder;
 pub mod analyze;
 pub mod anfis_fit;
 pub mod demo_walk;
+pub mod device;
 pub mod gait_step;
 pub mod id;
 pub mod ik;
 pub mod linkage_input;
 pub mod osim_input;
 pub mod rsm_fit;
+pub mod states;
 pub mod toml_input;
 
 /// An error in how an analysis was asked for (the command line's exit code 2), e.g. two
