@@ -14,6 +14,7 @@
 //! - [`linkage_input`]: the mechanism of a planar-linkage analysis (file or preset).
 //! - [`device`]: assistive-device requirements (`exodyn device`): passive moments, Eq. 8
 //!   uncertainty bands, actuator requirements, the knee actuator of a prosthesis, stage peaks.
+//! - [`dyn_table`]: rigid-body algorithms over a states table (`exodyn dyn`).
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
 //! - [`analysis_folder`], [`states`]: reading an `exodyn analyze` folder and a states CSV.
 //!
@@ -26,6 +27,7 @@ pub mod analyze;
 pub mod anfis_fit;
 pub mod demo_walk;
 pub mod device;
+pub mod dyn_table;
 pub mod gait_step;
 pub mod id;
 pub mod ik;

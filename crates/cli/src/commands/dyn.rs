@@ -10,12 +10,13 @@
 //! `link:<segment>:<quantity>:x|y|z` (world frame; origin, origin_vel, origin_acc, com, com_vel,
 //! com_acc, omega, alpha).
 
-use anyhow::{Context, bail};
-use exodyn_dynamics::{
-    LinkState, ReactionFrame, Workspace, aba, bias_forces, center_of_mass, crba, fk, fk_positions,
-    frame_pose, joint_reactions, kinetic_energy, link_kinematics, potential_energy, rnea,
-};
-use exodyn_model::{FrameId, Model, Vec3, samples};
+//!
+//! The algorithms run in the pipeline ([`exodyn_pipeline::dyn_table`]); this file parses,
+//! calls, writes and prints.
+
+use exodyn_dynamics::{ReactionFrame, Workspace, aba, fk, kinetic_energy, potential_energy, rnea};
+use exodyn_model::{Model, Vec3, samples};
+use exodyn_pipeline::dyn_table::{self, DynOptions, dyn_table};
 use exodyn_report::{Provenance, write_atomic};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -82,10 +83,6 @@ pub fn parse_reaction_frame(s: &str) -> Result<ReactionFrame, String> {
     ReactionFrame::parse(s).ok_or_else(|| format!("`{s}`: expected child, parent or world"))
 }
 
-/// The quantities `dyn kinematics` writes per link, in column order.
-const LINK_QUANTITIES: [&str; 8] =
-    ["origin", "origin_vel", "origin_acc", "com", "com_vel", "com_acc", "omega", "alpha"];
-
 /// Parses `x,y,z` into a vector.
 pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
@@ -110,30 +107,6 @@ pub fn load_model(arg: &str) -> anyhow::Result<Model> {
 
 pub use exodyn_pipeline::states::States;
 
-/// Normalises the quaternions of `q` in place; a quaternion whose norm is off by more than
-/// 1e-3 is rejected (the row is probably not a configuration of this model).
-fn check_quaternions(model: &Model, q: &mut [f64], path: &Path, line: u64) -> anyhow::Result<()> {
-    use exodyn_model::JointModel;
-    for j in model.joints() {
-        let o = match j.model {
-            JointModel::Spherical => j.q_offset,
-            JointModel::Free => j.q_offset + 3,
-            _ => continue,
-        };
-        let n = q[o..o + 4].iter().map(|x| x * x).sum::<f64>().sqrt();
-        if (n - 1.0).abs() > 1e-3 {
-            bail!(
-                "{}: line {line}: quaternion of joint `{}` has norm {n:.6} (hint: columns q:{}_qw..qz must hold a unit quaternion)",
-                path.display(),
-                j.name,
-                j.name
-            );
-        }
-    }
-    model.normalize_q(q);
-    Ok(())
-}
-
 /// Runs `exodyn dyn`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let loaded = super::model::load_model(&args.model)?;
@@ -143,246 +116,53 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     // a coupled model's inverse dynamics is over its independent coordinates (Gᵀτ) with the
     // couplings' shares; the other algorithms work on the full coordinates as given
-    let mut coupled = match (args.algorithm, loaded.couplings.is_empty()) {
-        (_, true) => None,
-        (Algorithm::Rnea, false) => Some(
-            exodyn_dynamics::CoupledModel::new(&model, &loaded.couplings)
-                .with_context(|| format!("model {}", args.model))?,
-        ),
-        (_, false) => {
-            eprintln!(
-                "note: model {} has {} coupling(s); `dyn` applies them in rnea only (the other algorithms take the coordinates as given)",
-                args.model,
-                loaded.couplings.len()
-            );
-            None
-        }
-    };
-    let states = States::read(&args.input)?;
-    let time_col = states.column("time").ok();
-    let q_cols = states.columns("q:", model.q_names())?;
-    let needs_v = matches!(
-        args.algorithm,
-        Algorithm::Rnea
-            | Algorithm::Aba
-            | Algorithm::Bias
-            | Algorithm::Energy
-            | Algorithm::Reactions
-            | Algorithm::Kinematics
-    );
-    let v_cols = if needs_v { states.columns("v:", model.dof_names())? } else { vec![] };
-    let x_cols = match args.algorithm {
-        Algorithm::Rnea | Algorithm::Reactions | Algorithm::Kinematics => {
-            states.columns("a:", model.dof_names())?
-        }
-        Algorithm::Aba => states.columns("tau:", model.dof_names())?,
-        _ => vec![],
-    };
-    let dofs = model.dof_names();
-    let mut header: Vec<String> = time_col.iter().map(|_| "time".to_string()).collect();
-    match args.algorithm {
-        Algorithm::Rnea if coupled.is_some() => {
-            let c = coupled.as_ref().map_or(&[][..], |c| c.independent_dofs());
-            header.extend(c.iter().map(|&d| format!("tau:{}", dofs[d])));
-            let c = coupled.as_ref().map_or(&[][..], |c| c.dependent_dofs());
-            header.extend(c.iter().map(|&d| format!("coupling_share:{}", dofs[d])));
-        }
-        Algorithm::Rnea | Algorithm::Bias => header.extend(dofs.iter().map(|d| format!("tau:{d}"))),
-        Algorithm::Aba => header.extend(dofs.iter().map(|d| format!("a:{d}"))),
-        Algorithm::Crba => {
-            for di in dofs {
-                header.extend(dofs.iter().map(|dj| format!("M:{di}:{dj}")));
-            }
-        }
-        Algorithm::Fk => {
-            for f in model.frames() {
-                header.extend(["x", "y", "z"].iter().map(|c| format!("frame:{}:{c}", f.name)));
-            }
-            header.extend(["com:x", "com:y", "com:z"].map(String::from));
-        }
-        Algorithm::Energy => header.extend(["kinetic", "potential", "total"].map(String::from)),
-        Algorithm::Reactions => {
-            for j in model.joints() {
-                header.extend(
-                    ["fx", "fy", "fz", "mx", "my", "mz"]
-                        .iter()
-                        .map(|c| format!("reaction:{}:{c}", j.name)),
-                );
-            }
-        }
-        Algorithm::Kinematics => {
-            for s in model.segments() {
-                for quantity in LINK_QUANTITIES {
-                    header.extend(
-                        ["x", "y", "z"].iter().map(|c| format!("link:{}:{quantity}:{c}", s.name)),
-                    );
-                }
-            }
-        }
+    if args.algorithm != Algorithm::Rnea && !loaded.couplings.is_empty() {
+        eprintln!(
+            "note: model {} has {} coupling(s); `dyn` applies them in rnea only (the other algorithms take the coordinates as given)",
+            args.model,
+            loaded.couplings.len()
+        );
     }
-    let mut links = vec![LinkState::zero(); model.n_segments()];
-
-    let mut ws = Workspace::new(&model);
-    let (nq, nv) = (model.nq(), model.nv());
-    let (mut q, mut v, mut x) = (vec![0.0; nq], vec![0.0; nv], vec![0.0; nv]);
-    let zeros = vec![0.0; nv];
-    let mut out = String::new();
-    out.push_str(&header.join(","));
-    out.push('\n');
-    let mut row: Vec<f64> = Vec::with_capacity(header.len());
-    let mut peak = vec![0.0f64; header.len()];
-    let mut nonfinite = 0usize;
-    for r in 0..states.n_rows() {
-        states.fill(r, &q_cols, &mut q)?;
-        check_quaternions(&model, &mut q, &args.input, states.line(r))?;
-        states.fill(r, &v_cols, &mut v[..v_cols.len()])?;
-        states.fill(r, &x_cols, &mut x[..x_cols.len()])?;
-        row.clear();
-        if let Some(tc) = time_col {
-            let mut t = [0.0];
-            states.fill(r, &[tc], &mut t)?;
-            row.push(t[0]);
-        }
-        let ctx = || format!("{}: line {}", args.input.display(), states.line(r));
-        match args.algorithm {
-            Algorithm::Rnea => match coupled.as_mut() {
-                Some(c) => {
-                    let (tau, share) =
-                        c.inverse_dynamics(&model, &mut ws, &q, &v, &x, None).with_context(ctx)?;
-                    row.extend_from_slice(tau);
-                    row.extend_from_slice(share);
-                }
-                None => row
-                    .extend_from_slice(rnea(&model, &mut ws, &q, &v, &x, None).with_context(ctx)?),
-            },
-            Algorithm::Bias => {
-                row.extend_from_slice(bias_forces(&model, &mut ws, &q, &v).with_context(ctx)?)
-            }
-            Algorithm::Aba => {
-                row.extend_from_slice(aba(&model, &mut ws, &q, &v, &x, None).with_context(ctx)?)
-            }
-            Algorithm::Crba => {
-                let m = crba(&model, &mut ws, &q).with_context(ctx)?;
-                for i in 0..nv {
-                    for j in 0..nv {
-                        row.push(m[(i, j)]);
-                    }
-                }
-            }
-            Algorithm::Fk => {
-                fk_positions(&model, &mut ws, &q).with_context(ctx)?;
-                for f in 0..model.frames().len() {
-                    let p = frame_pose(&model, &ws, FrameId(f)).with_context(ctx)?.trans;
-                    row.extend_from_slice(&[p.x, p.y, p.z]);
-                }
-                let c = center_of_mass(&model, &ws);
-                row.extend_from_slice(&[c.x, c.y, c.z]);
-            }
-            Algorithm::Energy => {
-                fk(&model, &mut ws, &q, &v, &zeros).with_context(ctx)?;
-                let (t, p) = (kinetic_energy(&model, &ws), potential_energy(&model, &ws));
-                row.extend_from_slice(&[t, p, t + p]);
-            }
-            Algorithm::Reactions => {
-                let f = joint_reactions(&model, &mut ws, &q, &v, &x, None, args.frame)
-                    .with_context(ctx)?;
-                for w in f {
-                    row.extend_from_slice(&[w.lin.x, w.lin.y, w.lin.z, w.ang.x, w.ang.y, w.ang.z]);
-                }
-            }
-            Algorithm::Kinematics => {
-                link_kinematics(&model, &mut ws, &q, &v, &x, &mut links).with_context(ctx)?;
-                for l in &links {
-                    for p in [
-                        l.origin,
-                        l.origin_vel,
-                        l.origin_acc,
-                        l.com,
-                        l.com_vel,
-                        l.com_acc,
-                        l.omega,
-                        l.alpha,
-                    ] {
-                        row.extend_from_slice(&[p.x, p.y, p.z]);
-                    }
-                }
-            }
-        }
-        for (k, val) in row.iter().enumerate() {
-            if !val.is_finite() {
-                if !args.allow_nonfinite {
-                    anyhow::bail!(
-                        "{}: line {}: the result {} is {val} (not finite): the row's values are beyond what double precision can compute with; check them, or pass --allow-nonfinite to write such results",
-                        args.input.display(),
-                        states.line(r),
-                        header[k]
-                    );
-                }
-                nonfinite += 1;
-            }
-            peak[k] = peak[k].max(val.abs());
-            if k > 0 {
-                out.push(',');
-            }
-            let _ = write!(out, "{val}");
-        }
-        out.push('\n');
-    }
-
-    let mut prov = Provenance::for_this_run()
-        .setting("algorithm", format!("{:?}", args.algorithm).to_lowercase())
-        .setting("model", &args.model)
-        .setting("gravity_m_per_s2", format!("{},{},{}", model.gravity().x, model.gravity().y, model.gravity().z))
-        .unit("q", "rad (revolute), m (prismatic/translation), unit quaternion (w,x,y,z)")
-        .unit("v", "rad/s or m/s")
-        .unit("a", "rad/s^2 or m/s^2")
-        .unit("tau", "N m (rotational DOF) or N (translational DOF)")
-        .unit("M", "kg m^2, kg m or kg")
-        .unit("position", "m")
-        .unit("energy", "J")
-        .convention("tau: generalised force applied by the joint to its child segment, positive along the DOF (internal joint moment)")
-        .convention("angles: relative, child segment with respect to parent, right-hand rule about the joint axis")
-        .convention("positions: world frame of the model")
-        .unit("reaction", "N (fx, fy, fz), N m (mx, my, mz)")
-        .unit("link", "m, m/s, m/s^2 (origin*, com*); rad/s (omega), rad/s^2 (alpha)")
-        .convention("link kinematics: world frame; accelerations are the classical ones (d/dt of the velocities), without gravity");
-    if args.allow_nonfinite {
-        prov = prov.setting("nonfinite_results_written", nonfinite);
-    }
-    if let Some(c) = &coupled {
-        prov = prov
-            .setting("couplings", c.names().join(", "))
-            .convention("coupled model: tau:<dof> over the independent coordinates, tau_y = G^T tau (conjugate to their rates); coupling_share:<dof> the full generalised force at each dependent DOF, which the coupling carries; dependent coordinates recomputed from the independent ones (docs/theory/coupling.md)");
-    }
-    if args.algorithm == Algorithm::Reactions {
-        prov = prov
-            .setting("reaction_frame", args.frame.name())
-            .convention("reaction:<joint>: the wrench the parent (or the world) applies to the child segment through the joint, moment about the joint origin (the joint's child frame origin), axes of the --frame (child: the joint's child frame, Pinocchio's data.f)");
-    }
-    prov.add_input(&args.input)
-        .with_context(|| format!("{}: cannot read", args.input.display()))?;
-    let model_path = Path::new(&args.model);
-    if model_path.exists() {
-        prov.add_input(model_path)?;
-    }
-    exodyn_report::write_with_sidecar(&args.output, out, &prov, args.force)?;
+    let r = dyn_table(&DynOptions {
+        algorithm: match args.algorithm {
+            Algorithm::Rnea => dyn_table::Algorithm::Rnea,
+            Algorithm::Crba => dyn_table::Algorithm::Crba,
+            Algorithm::Aba => dyn_table::Algorithm::Aba,
+            Algorithm::Bias => dyn_table::Algorithm::Bias,
+            Algorithm::Fk => dyn_table::Algorithm::Fk,
+            Algorithm::Energy => dyn_table::Algorithm::Energy,
+            Algorithm::Reactions => dyn_table::Algorithm::Reactions,
+            Algorithm::Kinematics => dyn_table::Algorithm::Kinematics,
+        },
+        model: &model,
+        couplings: &loaded.couplings,
+        model_label: args.model.clone(),
+        input: args.input.clone(),
+        frame: args.frame,
+        allow_nonfinite: args.allow_nonfinite,
+    })?;
+    exodyn_report::write_with_sidecar(&args.output, r.csv.as_str(), &r.provenance, args.force)?;
 
     println!(
         "exodyn dyn {}: model {} ({} DOFs, {} segments), {} rows from {} -> {}",
         format!("{:?}", args.algorithm).to_lowercase(),
         model.name(),
-        nv,
+        model.nv(),
         model.n_segments(),
-        states.n_rows(),
+        r.rows,
         args.input.display(),
         args.output.display()
     );
-    if nonfinite > 0 {
-        println!("note: {nonfinite} result(s) are not finite (written as --allow-nonfinite asks)");
+    if r.nonfinite > 0 {
+        println!(
+            "note: {} result(s) are not finite (written as --allow-nonfinite asks)",
+            r.nonfinite
+        );
     }
-    let first = usize::from(time_col.is_some());
+    let (header, peak) = (&r.header, &r.peak);
+    let first = usize::from(r.has_time);
     let shown: Vec<String> =
-        header.iter().zip(&peak).skip(first).take(8).map(|(h, p)| format!("{h} {p:.4}")).collect();
+        header.iter().zip(peak).skip(first).take(8).map(|(h, p)| format!("{h} {p:.4}")).collect();
     println!(
         "max |value| per column: {}{}",
         shown.join(", "),
