@@ -15,6 +15,7 @@
 //! - [`device`]: assistive-device requirements (`exodyn device`): passive moments, Eq. 8
 //!   uncertainty bands, actuator requirements, the knee actuator of a prosthesis, stage peaks.
 //! - [`dyn_table`]: rigid-body algorithms over a states table (`exodyn dyn`).
+//! - [`effort`]: static muscular effort TME and seed 001's factorial study (`exodyn effort`).
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
 //! - [`analysis_folder`], [`states`]: reading an `exodyn analyze` folder and a states CSV.
 //!
@@ -28,6 +29,7 @@ pub mod anfis_fit;
 pub mod demo_walk;
 pub mod device;
 pub mod dyn_table;
+pub mod effort;
 pub mod gait_step;
 pub mod id;
 pub mod ik;
