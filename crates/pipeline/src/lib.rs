@@ -16,6 +16,8 @@
 //!   uncertainty bands, actuator requirements, the knee actuator of a prosthesis, stage peaks.
 //! - [`dyn_table`]: rigid-body algorithms over a states table (`exodyn dyn`).
 //! - [`effort`]: static muscular effort TME and seed 001's factorial study (`exodyn effort`).
+//! - [`linkage_walk`]: the seed 003 walking scenarios of a leg mechanism (`exodyn linkage
+//!   simulate --scenario`).
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
 //! - [`analysis_folder`], [`states`]: reading an `exodyn analyze` folder and a states CSV.
 //!
@@ -34,6 +36,7 @@ pub mod gait_step;
 pub mod id;
 pub mod ik;
 pub mod linkage_input;
+pub mod linkage_walk;
 pub mod osim_input;
 pub mod rsm_fit;
 pub mod states;
