@@ -16,6 +16,10 @@
 //!   uncertainty bands, actuator requirements, the knee actuator of a prosthesis, stage peaks.
 //! - [`dyn_table`]: rigid-body algorithms over a states table (`exodyn dyn`).
 //! - [`effort`]: static muscular effort TME and seed 001's factorial study (`exodyn effort`).
+//! - [`linkage_synth`]: the seed 003 leg's link lengths fitted to a foot path (`exodyn linkage
+//!   synth`).
+//! - [`linkage_tables`]: a mechanism's positions, angles and loads over a crank turn, and its
+//!   torque-driven motion (`exodyn linkage solve`, `loads`, `simulate --torque`).
 //! - [`linkage_walk`]: the seed 003 walking scenarios of a leg mechanism (`exodyn linkage
 //!   simulate --scenario`).
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
@@ -36,6 +40,8 @@ pub mod gait_step;
 pub mod id;
 pub mod ik;
 pub mod linkage_input;
+pub mod linkage_synth;
+pub mod linkage_tables;
 pub mod linkage_walk;
 pub mod osim_input;
 pub mod rsm_fit;

@@ -1,15 +1,15 @@
 //! `exodyn linkage`: planar mechanisms. `solve` writes positions and joint angles over one crank
 //! turn, `loads` the joint reactions and drive torque, `synth` fits the seed 003 leg's link
 //! lengths to a target foot path and hip/knee ranges.
+//!
+//! The tables are the pipeline's ([`exodyn_pipeline::linkage_tables`],
+//! [`exodyn_pipeline::linkage_walk`]); this file parses, calls, writes and prints.
 
 use std::path::{Path, PathBuf};
 
-use anyhow::bail;
-use exodyn_linkage::mannequin::{CarriedSegment, carry_segment};
-use exodyn_linkage::sweep::{Sweep, sweep};
+use exodyn_linkage::sweep::Sweep;
 use exodyn_linkage::{Mechanism, MechanismSpec};
-use exodyn_model::anthropometry::{BspTable, Subject};
-use exodyn_pipeline::linkage_input::speed_driven;
+use exodyn_pipeline::linkage_tables;
 use exodyn_report::{Provenance, write_atomic};
 
 use crate::exit::UsageError;
@@ -188,20 +188,6 @@ fn save_mechanism(input: &Input, spec: &MechanismSpec, force: bool) -> anyhow::R
     Ok(())
 }
 
-fn base_provenance(mech: &Mechanism, steps: usize) -> Provenance {
-    Provenance::for_this_run()
-        .unit("crank_angle", "rad")
-        .unit("time", "s")
-        .unit("<point>_x, <point>_y", "m")
-        .unit("angles", "rad")
-        .setting("mechanism", &mech.name)
-        .setting("steps", steps)
-        .setting("crank_speed_rad_per_s", mech.driver.omega)
-        .setting("gravity_m_per_s2", format!("{},{}", mech.gravity.x, mech.gravity.y))
-        .convention("x horizontal, y up, in the mechanism file's frame; angles counter-clockwise positive unless the angle's sign is -1")
-        .convention("crank_angle: direction of the driven joint -> driver.toward point; one row per crank position over one turn from phi0")
-}
-
 fn write_csv_with_sidecar(
     path: &Path,
     text: &str,
@@ -243,51 +229,10 @@ fn run_simulate(a: SimulateArgs) -> anyhow::Result<()> {
     if mannequin.is_some() {
         return Err(UsageError("--mannequin is used only with --scenario".into()).into());
     }
-    let duration = a.duration.unwrap_or(2.0);
-    if !(a.dt > 0.0 && duration > 0.0 && duration / a.dt <= 1e7) {
-        return Err(
-            UsageError("--dt and --duration must be positive, at most 1e7 steps".into()).into()
-        );
-    }
-    let torque = a.torque.or(mech.driver.torque).unwrap_or(0.0);
-    let steps = (duration / a.dt).round() as usize;
-    let states = exodyn_linkage::dynamics::simulate(
-        &mech,
-        torque,
-        mech.driver.phi0,
-        mech.driver.omega,
-        a.dt,
-        steps,
-    )?;
-    let mut an = exodyn_linkage::Analysis::new(&mech)?;
-    let mut text = String::from("time,crank_angle,crank_rate,crank_accel");
-    for p in &mech.points {
-        text.push_str(&format!(",{0}_x,{0}_y", p.name));
-    }
-    for ang in &mech.angles {
-        text.push_str(&format!(",{}", ang.name));
-    }
-    text.push('\n');
-    for st in &states {
-        an.solve_position(st.phi)?;
-        text.push_str(&format!("{},{},{},{}", st.t, st.phi, st.rate, st.accel));
-        for p in 0..mech.points.len() {
-            let v = an.point_position(p);
-            text.push_str(&format!(",{},{}", v.x, v.y));
-        }
-        for k in 0..mech.angles.len() {
-            text.push_str(&format!(",{}", an.angle(k)));
-        }
-        text.push('\n');
-    }
-    let p = base_provenance(&mech, steps)
-        .unit("crank_rate", "rad/s")
-        .unit("crank_accel", "rad/s^2")
-        .setting("drive_torque_n_m", torque)
-        .setting("dt_s", a.dt)
-        .setting("integrator", "RK4 on (crank angle, crank rate), reduced equation (V^T M V) phi'' = tau + V^T (Q - M A)");
-    let p = Provenance { inputs: prov.inputs, ..p };
-    write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
+    let r =
+        linkage_tables::simulate_torque(&mech, a.torque, a.dt, a.duration.unwrap_or(2.0), &prov)?;
+    let (torque, steps, states) = (r.torque, r.steps, &r.states);
+    write_csv_with_sidecar(&a.output, &r.csv, &r.provenance, a.force)?;
     let last = states.last().copied();
     if let Some(l) = last {
         say!(
@@ -308,53 +253,11 @@ fn run_solve(a: SolveArgs) -> anyhow::Result<()> {
     let mut prov = Provenance::for_this_run();
     let spec = load_spec(&a.input, &mut prov)?;
     let mech = build(&a.input, &spec)?;
-    speed_driven(&mech)?;
-    let s = sweep(&mech, a.input.steps, false)?;
-    let mut text = String::from("crank_angle,time");
-    for p in &mech.points {
-        text.push_str(&format!(",{0}_x,{0}_y", p.name));
-    }
-    for ang in &mech.angles {
-        text.push_str(&format!(",{}", ang.name));
-    }
-    if a.derivatives {
-        for p in &mech.points {
-            text.push_str(&format!(",{0}_vx,{0}_vy,{0}_ax,{0}_ay", p.name));
-        }
-        for ang in &mech.angles {
-            text.push_str(&format!(",{}_rate", ang.name));
-        }
-    }
-    text.push('\n');
-    for k in 0..s.crank_angle.len() {
-        text.push_str(&format!("{},{}", s.crank_angle[k], s.time[k]));
-        for p in &s.points[k] {
-            text.push_str(&format!(",{},{}", p.x, p.y));
-        }
-        for v in &s.angles[k] {
-            text.push_str(&format!(",{v}"));
-        }
-        if a.derivatives {
-            for (v, acc) in s.point_velocities[k].iter().zip(&s.point_accelerations[k]) {
-                text.push_str(&format!(",{},{},{},{}", v.x, v.y, acc.x, acc.y));
-            }
-            for r in &s.angle_rates[k] {
-                text.push_str(&format!(",{r}"));
-            }
-        }
-        text.push('\n');
-    }
-    let mut p = base_provenance(&mech, a.input.steps);
-    if a.derivatives {
-        p = p
-            .unit("<point>_vx, <point>_vy", "m/s")
-            .unit("<point>_ax, <point>_ay", "m/s^2")
-            .unit("<angle>_rate", "rad/s");
-    }
-    let p = Provenance { inputs: prov.inputs, ..p };
-    write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
+    let r = linkage_tables::solve(&mech, a.input.steps, a.derivatives, &prov)?;
+    let s = &r.sweep;
+    write_csv_with_sidecar(&a.output, &r.csv, &r.provenance, a.force)?;
     save_mechanism(&a.input, &spec, a.force)?;
-    say_raw!("{}", kinematic_summary(&mech, &s));
+    say_raw!("{}", kinematic_summary(&mech, s));
     say!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
     Ok(())
 }
@@ -423,39 +326,6 @@ pub fn kinematic_summary(mech: &Mechanism, s: &Sweep) -> String {
     out
 }
 
-fn mannequin(spec: &mut MechanismSpec, body_mass: f64, height: f64) -> anyhow::Result<String> {
-    let at = |n: &str| {
-        spec.points
-            .iter()
-            .find(|p| p.name == n)
-            .map(|p| exodyn_linkage::Vec2::new(p.at[0], p.at[1]))
-    };
-    let (Some(f), Some(h), Some(_m)) = (at("F"), at("H"), at("M")) else {
-        bail!("--mannequin needs points F (hip), H (knee) and M (ankle) and links femur and tibia");
-    };
-    let subject = Subject::new(body_mass, height)?.with_length("Thigh", (h - f).norm())?;
-    let thigh = subject.scale(BspTable::DempsterWinter, "Thigh")?;
-    let shank = subject.scale(BspTable::DempsterWinter, "Leg")?;
-    let seg = |name: &str, s: &exodyn_model::anthropometry::SegmentInertia| CarriedSegment {
-        name: name.into(),
-        mass: s.mass,
-        com_from_proximal: s.com_from_proximal,
-        inertia_com: s.inertia_com[0].unwrap_or(0.0),
-    };
-    carry_segment(spec, "femur", "F", "H", &seg("thigh", &thigh))?;
-    carry_segment(spec, "tibia", "H", "M", &seg("shank", &shank))?;
-    Ok(format!(
-        "mannequin (Dempster/Winter, {body_mass} kg, {height} m): thigh {:.2} kg, COM {:.3} m from F, I {:.4} kg m²; shank {:.2} kg, length {:.3} m, COM {:.3} m from H along H→M, I {:.4} kg m²\n",
-        thigh.mass,
-        thigh.com_from_proximal,
-        thigh.inertia_com[0].unwrap_or(0.0),
-        shank.mass,
-        shank.length,
-        shank.com_from_proximal,
-        shank.inertia_com[0].unwrap_or(0.0)
-    ))
-}
-
 fn run_loads(a: LoadsArgs) -> anyhow::Result<()> {
     let mut prov = Provenance::for_this_run();
     let mut spec = load_spec(&a.input, &mut prov)?;
@@ -464,64 +334,26 @@ fn run_loads(a: LoadsArgs) -> anyhow::Result<()> {
         let (Some(bm), Some(h)) = (a.body_mass, a.height) else {
             return Err(UsageError("--mannequin needs --body-mass KG and --height M".into()).into());
         };
-        notes = mannequin(&mut spec, bm, h)?;
+        notes = linkage_tables::carry_mannequin(&mut spec, bm, h)?;
     } else if a.body_mass.is_some() || a.height.is_some() {
         return Err(
             UsageError("--body-mass and --height are used only with --mannequin".into()).into()
         );
     }
     let mech = build(&a.input, &spec)?;
-    speed_driven(&mech)?;
-    let s = sweep(&mech, a.input.steps, true)?;
-    let mut text = String::from("crank_angle,time,drive_torque,drive_power");
-    for j in &mech.joints {
-        text.push_str(&format!(",{0}_fx,{0}_fy,{0}_f", j.name));
-    }
-    text.push_str(",power_balance_residual\n");
-    for k in 0..s.crank_angle.len() {
-        let tau = s.drive_torque[k];
-        text.push_str(&format!(
-            "{},{},{},{}",
-            s.crank_angle[k],
-            s.time[k],
-            tau,
-            tau * mech.driver.omega
-        ));
-        for f in &s.reactions[k] {
-            text.push_str(&format!(",{},{},{}", f.x, f.y, f.norm()));
-        }
-        text.push_str(&format!(",{}\n", s.power_residual[k]));
-    }
-    let p = base_provenance(&mech, a.input.steps)
-        .unit("drive_torque", "N m")
-        .unit("drive_power", "W")
-        .unit("<joint>_fx, <joint>_fy, <joint>_f", "N")
-        .setting("link_density_kg_per_m", a.input.density)
-        .setting("mannequin", if a.mannequin { notes.trim() } else { "none" })
-        .convention("<joint>_fx/_fy: force of the joint's first link on its second, world axes (for the preset: ground on femur at F, femur on tibia at H)")
-        .convention("drive_torque: torque on the crank from the link it is pivoted on, counter-clockwise positive; kinetostatics with the crank law prescribed")
-        .convention("power_balance_residual: |tau*omega - (dT/dt + dV/dt - P_ext)| / largest term");
-    let p = Provenance { inputs: prov.inputs, ..p };
-    write_csv_with_sidecar(&a.output, &text, &p, a.force)?;
+    let (r, pk) = linkage_tables::loads(&mech, a.input.steps, a.input.density, &notes, &prov)?;
+    let s = &r.sweep;
+    write_csv_with_sidecar(&a.output, &r.csv, &r.provenance, a.force)?;
     save_mechanism(&a.input, &spec, a.force)?;
-    let total: f64 = mech.links.iter().map(|l| l.mass).sum();
     say_raw!("{}", notes);
-    say!("{}: total moving mass {:.3} kg", mech.name, total);
-    let (tmin, tmax) = s
-        .drive_torque
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
-    let rms =
-        (s.drive_torque.iter().map(|v| v * v).sum::<f64>() / s.drive_torque.len() as f64).sqrt();
-    let pmax = s.drive_torque.iter().fold(0.0_f64, |m, v| m.max((v * mech.driver.omega).abs()));
+    say!("{}: total moving mass {:.3} kg", mech.name, pk.total_mass_kg);
+    let ((tmin, tmax), rms, pmax) = (pk.torque_range, pk.torque_rms, pk.peak_power_w);
     say!("  drive torque {tmin:.3} … {tmax:.3} N m (RMS {rms:.3}); peak |power| {pmax:.3} W");
     say!("  peak joint reaction [N]:");
-    for (j, jt) in mech.joints.iter().enumerate() {
-        let peak =
-            s.reactions.iter().filter_map(|r| r.get(j)).fold(0.0_f64, |m, f| m.max(f.norm()));
+    for (jt, peak) in mech.joints.iter().zip(&pk.joint_peaks) {
         say!("    {:<6} {peak:9.2}", jt.name);
     }
-    let worst = s.power_residual.iter().fold(0.0_f64, |m, v| m.max(*v));
+    let worst = pk.worst_power_residual;
     say!("  power balance: largest relative residual {worst:.2e}");
     say!("wrote {} ({} rows)", a.output.display(), s.crank_angle.len());
     Ok(())
