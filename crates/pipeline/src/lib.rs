@@ -22,6 +22,7 @@
 //!   torque-driven motion (`exodyn linkage solve`, `loads`, `simulate --torque`).
 //! - [`linkage_walk`]: the seed 003 walking scenarios of a leg mechanism (`exodyn linkage
 //!   simulate --scenario`).
+//! - [`segment_angles`]: segment frames and Cardan angles from marker triads (`exodyn angles`).
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
 //! - [`analysis_folder`], [`states`]: reading an `exodyn analyze` folder and a states CSV.
 //!
@@ -45,6 +46,7 @@ pub mod linkage_tables;
 pub mod linkage_walk;
 pub mod osim_input;
 pub mod rsm_fit;
+pub mod segment_angles;
 pub mod states;
 pub mod toml_input;
 
