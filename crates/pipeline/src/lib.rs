@@ -23,6 +23,8 @@
 //! - [`linkage_walk`]: the seed 003 walking scenarios of a leg mechanism (`exodyn linkage
 //!   simulate --scenario`).
 //! - [`segment_angles`]: segment frames and Cardan angles from marker triads (`exodyn angles`).
+//! - [`fk_compare`]: a model's markers by forward kinematics against a trial's (`exodyn
+//!   fk-compare`).
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
 //! - [`analysis_folder`], [`states`]: reading an `exodyn analyze` folder and a states CSV.
 //!
@@ -37,6 +39,7 @@ pub mod demo_walk;
 pub mod device;
 pub mod dyn_table;
 pub mod effort;
+pub mod fk_compare;
 pub mod gait_step;
 pub mod id;
 pub mod ik;
