@@ -11,6 +11,7 @@
 //! Files import only downwards: `table` ← `window` ← the analyses.
 
 pub mod actuator;
+pub mod balance_study;
 pub mod passive;
 pub mod prosthesis;
 pub mod stage_peaks;
