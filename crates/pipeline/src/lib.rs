@@ -25,6 +25,7 @@
 //! - [`segment_angles`]: segment frames and Cardan angles from marker triads (`exodyn angles`).
 //! - [`fk_compare`]: a model's markers by forward kinematics against a trial's (`exodyn
 //!   fk-compare`).
+//! - [`speed_bench`]: timings of RNEA, CRBA and ABA on the sample models (`exodyn bench`).
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
 //! - [`analysis_folder`], [`states`]: reading an `exodyn analyze` folder and a states CSV.
 //!
@@ -50,6 +51,7 @@ pub mod linkage_walk;
 pub mod osim_input;
 pub mod rsm_fit;
 pub mod segment_angles;
+pub mod speed_bench;
 pub mod states;
 pub mod toml_input;
 

@@ -1,9 +1,10 @@
 //! `exodyn bench`: times RNEA, CRBA and ABA on the sample models (like MuJoCo's `testspeed`).
 
-use exodyn_dynamics::{Workspace, aba, crba, rnea};
-use exodyn_model::{Model, samples};
-use std::hint::black_box;
-use std::time::Instant;
+//!
+//! The timing is the pipeline's ([`exodyn_pipeline::speed_bench`]); this file parses, calls
+//! and prints.
+
+use exodyn_pipeline::speed_bench::bench;
 
 /// Arguments of `exodyn bench`.
 #[derive(clap::Args, Debug)]
@@ -22,79 +23,14 @@ pub struct Args {
     pub models: Vec<String>,
 }
 
-/// Deterministic pseudo-random states (SplitMix64), as the criterion benchmarks use.
-fn states(model: &Model, n: usize) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
-    let mut s = 0x1234_5678u64;
-    let mut next = move || {
-        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
-    (0..n)
-        .map(|_| {
-            let mut q: Vec<f64> = (0..model.nq()).map(|_| 3.0 * next()).collect();
-            model.normalize_q(&mut q);
-            let v = (0..model.nv()).map(|_| next()).collect();
-            let a = (0..model.nv()).map(|_| next()).collect();
-            (q, v, a)
-        })
-        .collect()
-}
-
-/// Median ns per call of `f` over `batches` batches of `calls` calls, after a warm-up batch.
-fn time(batches: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
-    for k in 0..calls {
-        f(k);
-    }
-    let mut per_call: Vec<f64> = (0..batches.max(1))
-        .map(|_| {
-            let t0 = Instant::now();
-            for k in 0..calls.max(1) {
-                f(k);
-            }
-            t0.elapsed().as_nanos() as f64 / calls.max(1) as f64
-        })
-        .collect();
-    per_call.sort_by(f64::total_cmp);
-    per_call[per_call.len() / 2]
-}
-
-/// Runs `exodyn bench`.
+/// Runs `exodyn bench` ([`exodyn_pipeline::speed_bench::bench`]).
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let names: Vec<String> = if args.models.is_empty() {
-        samples::NAMES.iter().map(|s| s.to_string()).collect()
-    } else {
-        args.models.clone()
-    };
-    let mut rows = Vec::new();
-    for name in &names {
-        let model = samples::by_name(name).ok_or_else(|| {
-            crate::exit::UsageError(format!(
-                "unknown sample model `{name}` (known: {})",
-                samples::NAMES.join(", ")
-            ))
-        })?;
-        let mut ws = Workspace::new(&model);
-        let xs = states(&model, 64);
-        let pick = |k: usize| &xs[k % xs.len()];
-        let t_rnea = time(args.batches, args.calls, |k| {
-            let (q, v, a) = pick(k);
-            black_box(rnea(&model, &mut ws, q, v, a, None).map(|t| t[0]).ok());
-        });
-        let t_crba = time(args.batches, args.calls, |k| {
-            black_box(crba(&model, &mut ws, &pick(k).0).map(|m| m[(0, 0)]).ok());
-        });
-        let t_aba = time(args.batches, args.calls, |k| {
-            let (q, v, a) = pick(k);
-            black_box(aba(&model, &mut ws, q, v, a, None).map(|t| t[0]).ok());
-        });
-        for (alg, t) in [("rnea", t_rnea), ("crba", t_crba), ("aba", t_aba)] {
-            rows.push(serde_json::json!({"model": name, "algorithm": alg, "dofs": model.nv(), "ns_per_call": (t * 10.0).round() / 10.0}));
-        }
-    }
+    let rows = bench(&args.models, args.batches, args.calls)?;
     if args.json {
+        let rows: Vec<serde_json::Value> = rows
+            .iter()
+            .map(|r| serde_json::json!({"model": r.model, "algorithm": r.algorithm, "dofs": r.dofs, "ns_per_call": r.ns_per_call}))
+            .collect();
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else {
         println!(
@@ -102,18 +38,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "model", "dofs", "rnea ns", "crba ns", "aba ns"
         );
         for chunk in rows.chunks(3) {
-            // Display of a JSON value ignores widths: format plain strings first
-            let g = |i: usize, k: &str| match &chunk[i][k] {
-                serde_json::Value::String(s) => s.clone(),
-                v => v.to_string(),
-            };
+            // as a JSON number prints: the shortest form (an integral value with `.0`)
+            let ns = |i: usize| serde_json::json!(chunk[i].ns_per_call).to_string();
             println!(
                 "{:<20} {:>5} {:>12} {:>12} {:>12}",
-                g(0, "model"),
-                g(0, "dofs"),
-                g(0, "ns_per_call"),
-                g(1, "ns_per_call"),
-                g(2, "ns_per_call")
+                chunk[0].model,
+                chunk[0].dofs.to_string(),
+                ns(0),
+                ns(1),
+                ns(2)
             );
         }
         println!(
