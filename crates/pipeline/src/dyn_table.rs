@@ -112,7 +112,7 @@ pub fn dyn_table(o: &DynOptions) -> anyhow::Result<DynTable> {
     let mut coupled = match (o.algorithm, o.couplings.is_empty()) {
         (_, true) => None,
         (Algorithm::Rnea, false) => Some(
-            exodyn_dynamics::CoupledModel::new(model, &o.couplings)
+            exodyn_dynamics::CoupledModel::new(model, o.couplings)
                 .with_context(|| format!("model {}", o.model_label))?,
         ),
         (_, false) => None,

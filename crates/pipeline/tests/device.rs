@@ -103,13 +103,9 @@ fn uncertainty_bands_of_a_pendulum_are_the_closed_form() {
         }
         peak = peak.max(tau.abs());
     }
-    for k in 0..2 {
-        let cf = peak_up[k] / peak;
-        assert!(
-            (r.correction_factors[k][0] - cf).abs() < 1e-9,
-            "{:?} vs {cf}",
-            r.correction_factors[k]
-        );
+    for (up, got) in peak_up.iter().zip(&r.correction_factors) {
+        let cf = up / peak;
+        assert!((got[0] - cf).abs() < 1e-9, "{got:?} vs {cf}");
     }
     assert!((r.peaks[0] - peak).abs() < 1e-9);
 }

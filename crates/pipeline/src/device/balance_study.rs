@@ -69,7 +69,7 @@ pub fn read_motion(
                 std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
             digests
                 .push((path.display().to_string(), exodyn_report::provenance::sha256_hex(&bytes)));
-            let (time, q) = marker_ik(&model, path)?;
+            let (time, q) = marker_ik(model, path)?;
             (time, q, None, None, path.clone())
         }
         (Some(path), None) => {
