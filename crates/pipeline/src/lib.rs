@@ -36,6 +36,7 @@
 pub mod analysis_folder;
 pub mod analyze;
 pub mod anfis_fit;
+pub mod demo_swing;
 pub mod demo_walk;
 pub mod device;
 pub mod dyn_table;

@@ -12,6 +12,7 @@
 
 pub mod actuator;
 pub mod balance_study;
+pub mod demo;
 pub mod passive;
 pub mod prosthesis;
 pub mod stage_peaks;
