@@ -17,7 +17,7 @@ use crate::states::States;
 /// actuator plan; returns the summary lines.
 pub fn device_demo(path: &Path) -> anyhow::Result<String> {
     use exodyn_device::actuator::requirements as req;
-    let states = States::read(&path)?;
+    let states = States::read(path)?;
     let model = exodyn_model::samples::seven_segment_swing();
     let (nq, nv, rows) = (model.nq(), model.nv(), states.n_rows());
     let qc = states.columns("q:", model.q_names())?;
