@@ -13,22 +13,49 @@
 //! - [`rsm_fit`]: response surfaces fitted to design points (`exodyn rsm fit`).
 //! - [`anfis_fit`]: ANFIS surrogates trained on data (`exodyn anfis train`).
 //! - [`linkage_input`]: the mechanism of a planar-linkage analysis (file or preset).
+//! - [`device`]: assistive-device requirements (`exodyn device`): passive moments, Eq. 8
+//!   uncertainty bands, actuator requirements, the knee actuator of a prosthesis, stage peaks.
+//! - [`dyn_table`]: rigid-body algorithms over a states table (`exodyn dyn`).
+//! - [`effort`]: static muscular effort TME and seed 001's factorial study (`exodyn effort`).
+//! - [`linkage_synth`]: the seed 003 leg's link lengths fitted to a foot path (`exodyn linkage
+//!   synth`).
+//! - [`linkage_tables`]: a mechanism's positions, angles and loads over a crank turn, and its
+//!   torque-driven motion (`exodyn linkage solve`, `loads`, `simulate --torque`).
+//! - [`linkage_walk`]: the seed 003 walking scenarios of a leg mechanism (`exodyn linkage
+//!   simulate --scenario`).
+//! - [`segment_angles`]: segment frames and Cardan angles from marker triads (`exodyn angles`).
+//! - [`fk_compare`]: a model's markers by forward kinematics against a trial's (`exodyn
+//!   fk-compare`).
+//! - [`speed_bench`]: timings of RNEA, CRBA and ABA on the sample models (`exodyn bench`).
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
+//! - [`analysis_folder`], [`states`]: reading an `exodyn analyze` folder and a states CSV.
 //!
 //! Nothing here prints: what a run has to say is in its result (messages, warnings). Errors in
 //! how an analysis was asked for (options that exclude each other, out-of-range values) are
 //! [`UsageError`]s; rejected data are any other error.
 
+pub mod analysis_folder;
 pub mod analyze;
 pub mod anfis_fit;
+pub mod demo_swing;
 pub mod demo_walk;
+pub mod device;
+pub mod dyn_table;
+pub mod effort;
 pub mod exo;
+pub mod fk_compare;
 pub mod gait_step;
 pub mod id;
 pub mod ik;
 pub mod linkage_input;
+pub mod linkage_synth;
+pub mod linkage_tables;
+pub mod linkage_walk;
 pub mod osim_input;
 pub mod rsm_fit;
+pub mod segment_angles;
+pub mod speed_bench;
+pub mod states;
 pub mod toml_input;
 
 /// An error in how an analysis was asked for (the command line's exit code 2), e.g. two
