@@ -9,6 +9,7 @@
 pub mod anatomical_joint;
 pub mod body_load;
 pub mod cardan;
+pub mod cgm1;
 pub mod configuration_rates;
 pub mod coordinate_id;
 pub mod error;

@@ -26,6 +26,7 @@ use crate::UsageError;
 use crate::gait_step::{GaitStep, GaitStepOptions, gait_step};
 use crate::toml_input::{is_toml, read_toml_model};
 
+pub mod cgm1;
 pub mod common;
 pub mod lower_body_3d;
 pub mod model_file;
@@ -59,9 +60,10 @@ pub fn analyze(args: &AnalyzeOptions) -> anyhow::Result<Analysis> {
         .into());
     }
     let three_d = args.model == "lower_body_3d" || args.model == "bipedal_7";
-    if !model_file && args.model != "sagittal" && !three_d {
+    let cgm1 = args.model == "cgm1";
+    if !model_file && args.model != "sagittal" && !three_d && !cgm1 {
         return Err(UsageError(format!(
-            "--model {}: `sagittal` (Winter-like leg model), `lower_body_3d` (multibody IK and inverse dynamics), `bipedal_7` (the same with spherical knees and ankles, seed 004) or a model file (.osim, .toml)",
+            "--model {}: `sagittal` (Winter-like leg model), `cgm1` (Plug-in Gait / Conventional Gait Model 1.0), `lower_body_3d` (multibody IK and inverse dynamics), `bipedal_7` (the same with spherical knees and ankles, seed 004) or a model file (.osim, .toml)",
             args.model
         ))
         .into());
@@ -83,8 +85,16 @@ pub fn analyze(args: &AnalyzeOptions) -> anyhow::Result<Analysis> {
         }
         Some(_) => {}
     }
-    if args.static_trial.is_some() && !three_d {
-        return Err(UsageError("--static needs --model lower_body_3d or bipedal_7".into()).into());
+    if args.static_trial.is_some() && !three_d && !cgm1 {
+        return Err(
+            UsageError("--static needs --model cgm1, lower_body_3d or bipedal_7".into()).into()
+        );
+    }
+    if !cgm1 && (args.knee_width.is_some() || args.ankle_width.is_some() || args.flat_foot) {
+        return Err(UsageError(
+            "--knee-width, --ankle-width and --flat-foot need --model cgm1".into(),
+        )
+        .into());
     }
     if !(args.lowpass_hz.is_finite() && args.lowpass_hz > 0.0) {
         return Err(UsageError("--lowpass-hz must be positive".into()).into());
@@ -149,7 +159,7 @@ pub fn analyze(args: &AnalyzeOptions) -> anyhow::Result<Analysis> {
     };
     let GaitStep { report, options: opts, provenance: gait_prov, trial, read_warnings } =
         gait_step(&gargs)?;
-    let prov = if three_d || model_file {
+    let prov = if three_d || model_file || cgm1 {
         gait_prov
     } else {
         gait_prov
@@ -172,13 +182,20 @@ pub fn analyze(args: &AnalyzeOptions) -> anyhow::Result<Analysis> {
     let mut out = Outputs::default();
     out.add("gait.json", serde_json::to_string_pretty(&doc)?)?;
     let messages: Vec<String> = report.warnings.clone();
-    if three_d || model_file {
+    if three_d || model_file || cgm1 {
         let have_plates = !trial.force_plates.is_empty() || args.grf.is_some();
         let plates = if have_plates {
-            plate_grfs(&trial, args.grf.as_deref(), report.vertical_axis, args.lowpass_hz)?
+            // CGM 1.0 takes the plates unfiltered, as Plug-in Gait does
+            let lowpass = if cgm1 { None } else { Some(args.lowpass_hz) };
+            plate_grfs(&trial, args.grf.as_deref(), report.vertical_axis, lowpass)?
         } else {
             Vec::new()
         };
+        if cgm1 {
+            let a =
+                cgm1::run(args, &report, &opts, prov, &trial, &plates, have_plates, messages, out)?;
+            return Ok(Analysis { read_warnings, ..a });
+        }
         let result = match file_model {
             Some(m) => model_file::run(
                 m,

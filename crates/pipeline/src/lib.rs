@@ -20,6 +20,7 @@
 
 pub mod analyze;
 pub mod anfis_fit;
+pub mod conventions;
 pub mod demo_walk;
 pub mod gait_step;
 pub mod id;

@@ -75,6 +75,18 @@ pub struct AnalyzeOptions {
     pub lowpass_hz: f64,
     /// Kinematic event detector, as `exodyn gait --events` (default foot-velocity,zeni).
     pub events: Option<String>,
+    /// `--model cgm1`: knee width [m] (both sides; default: the C3D PROCESSING group's).
+    pub knee_width: Option<f64>,
+    /// `--model cgm1`: ankle width [m] (both sides; default: the C3D PROCESSING group's).
+    pub ankle_width: Option<f64>,
+    /// `--model cgm1`: marker diameter [m] (default: PROCESSING `MarkerDiameter`, else 14 mm).
+    pub marker_diameter: Option<f64>,
+    /// `--model cgm1`: the static trial's heel is brought to the toe's height (Plug-in Gait's
+    /// flat-foot option) when measuring the foot offsets.
+    pub flat_foot: bool,
+    /// Sign convention of the moments in `cycles.csv`, `summary.json` and the report (the time
+    /// series files keep the OpenSim convention).
+    pub moment_convention: crate::conventions::MomentConvention,
 }
 
 impl AnalyzeOptions {
@@ -98,6 +110,11 @@ impl AnalyzeOptions {
             leg_length: None,
             lowpass_hz: 6.0,
             events: None,
+            knee_width: None,
+            ankle_width: None,
+            marker_diameter: None,
+            flat_foot: false,
+            moment_convention: crate::conventions::MomentConvention::Clinical,
         }
     }
 }
@@ -137,12 +154,13 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 }
 
 /// Force on the body and its moment about the lab origin; below the COP threshold the COP is
-/// undefined and the (small) force is taken as acting at the plate centre.
+/// undefined and the (small) force is taken as acting at the plate centre. Filtered at
+/// `lowpass` [Hz] when given.
 pub(super) fn plate_grfs(
     trial: &exodyn_mocap::Trial,
     grf: Option<&Path>,
     vertical: usize,
-    lowpass: f64,
+    lowpass: Option<f64>,
 ) -> anyhow::Result<Vec<PlateGrf>> {
     let mut out = Vec::new();
     if let Some(path) = grf {
@@ -200,6 +218,7 @@ pub(super) fn plate_grfs(
     }
     // Same zero-lag low-pass as the markers (Bisseling & Hof 2006).
     for p in out.iter_mut() {
+        let Some(lowpass) = lowpass else { break };
         if let Ok(mut filt) = ZeroLag::lowpass(4, lowpass, p.rate) {
             for series in [&mut p.force, &mut p.moment] {
                 for a in 0..3 {
@@ -402,7 +421,7 @@ pub(super) fn run(
     let mut legs: Vec<(Side, SagittalLeg, bool)> = Vec::new();
     let have_plates = !trial.force_plates.is_empty() || args.grf.is_some();
     let plates = if have_plates {
-        plate_grfs(trial, args.grf.as_deref(), report.vertical_axis, args.lowpass_hz)?
+        plate_grfs(trial, args.grf.as_deref(), report.vertical_axis, Some(args.lowpass_hz))?
     } else {
         Vec::new()
     };
@@ -561,7 +580,7 @@ pub(super) fn write_outputs(
     for c in &columns {
         let (scale, unit) = match c.quantity {
             Quantity::Angle => (1.0, "deg"),
-            Quantity::Moment => (1.0 / args.mass, "N m/kg"),
+            Quantity::Moment => (args.moment_convention.factor(&c.name) / args.mass, "N m/kg"),
             Quantity::Power => (1.0 / args.mass, "W/kg"),
         };
         let (side, name, values) = (c.side, &c.name, &c.values);
@@ -626,6 +645,7 @@ pub(super) fn write_outputs(
     let summary = serde_json::json!({
         "provenance": prov,
         "subject": { "mass_kg": args.mass, "height_m": args.height },
+        "moment_convention": args.moment_convention.to_string(),
         "files": written,
         "kinematics": !kin_cols.is_empty(),
         "kinetics": kinetics,

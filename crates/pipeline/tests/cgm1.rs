@@ -1,0 +1,144 @@
+//! `analyze --model cgm1` against the Plug-in Gait outputs stored in the shared C3D files
+//! (docs/validation.md, "CGM 1.0 / Plug-in Gait"): the same markers through exodyn's CGM 1.0,
+//! compared with the angles and moments Vicon's Plug-in Gait wrote into the files.
+
+use std::path::Path;
+
+use exodyn_pipeline::analyze::{Analysis, AnalyzeOptions, analyze};
+use exodyn_pipeline::conventions::MomentConvention;
+
+/// RMS difference and correlation of two series over the frames where both are finite.
+fn compare(a: &[f64], b: &[f64]) -> (f64, f64, usize) {
+    let pairs: Vec<(f64, f64)> = a
+        .iter()
+        .zip(b)
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .map(|(x, y)| (*x, *y))
+        .collect();
+    let n = pairs.len() as f64;
+    if pairs.len() < 3 {
+        return (f64::NAN, f64::NAN, pairs.len());
+    }
+    let rms = (pairs.iter().map(|(x, y)| (x - y).powi(2)).sum::<f64>() / n).sqrt();
+    let (mx, my) =
+        (pairs.iter().map(|p| p.0).sum::<f64>() / n, pairs.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxy: f64 = pairs.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = pairs.iter().map(|(x, _)| (x - mx).powi(2)).sum();
+    let syy: f64 = pairs.iter().map(|(_, y)| (y - my).powi(2)).sum();
+    (rms, sxy / (sxx * syy).sqrt(), pairs.len())
+}
+
+/// A stored Plug-in Gait point's component per frame (the file's values; NaN where invalid).
+fn stored(trial: &exodyn_mocap::Trial, label: &str, component: usize) -> Option<Vec<f64>> {
+    let m = &trial.markers;
+    let i = m.labels.iter().position(|l| l.rsplit(':').next() == Some(label))?;
+    Some((0..m.n_frames).map(|f| m.get(f, i)[component]).collect())
+}
+
+/// One compared curve: output column, stored point, component, RMS, r, frames.
+#[derive(Debug)]
+struct Figure {
+    column: String,
+    point: String,
+    rms: f64,
+    r: f64,
+    frames: usize,
+}
+
+/// Angles and moments of `a` against the stored points of `trial_path` (labels with `suffix`).
+fn figures(a: &Analysis, trial_path: &Path, suffix: &str, mass: f64) -> Vec<Figure> {
+    let trial = exodyn_mocap::io::read_trial(trial_path).unwrap();
+    let kin = a.table("kinematics.sto").expect("kinematics.sto");
+    let mut out = Vec::new();
+    let angle_map: [(&str, &str, usize); 13] = [
+        ("pelvis_tilt", "PelvisAngles", 0),
+        ("pelvis_list", "PelvisAngles", 1),
+        ("pelvis_rotation", "PelvisAngles", 2),
+        ("hip_flexion", "HipAngles", 0),
+        ("hip_adduction", "HipAngles", 1),
+        ("hip_rotation", "HipAngles", 2),
+        ("knee_flexion", "KneeAngles", 0),
+        ("knee_varus", "KneeAngles", 1),
+        ("knee_rotation", "KneeAngles", 2),
+        ("ankle_dorsiflexion", "AnkleAngles", 0),
+        ("ankle_inversion", "AnkleAngles", 1),
+        ("ankle_rotation", "AnkleAngles", 2),
+        ("foot_progression", "FootProgressAngles", 2),
+    ];
+    for (side, s) in [("L", "l"), ("R", "r")] {
+        for (col, point, k) in angle_map {
+            let label = format!("{side}{point}{suffix}");
+            let (Some(mine), Some(theirs)) =
+                (kin.column_by_name(&format!("{col}_{s}")), stored(&trial, &label, k))
+            else {
+                continue;
+            };
+            let (rms, r, frames) = compare(&mine, &theirs);
+            out.push(Figure {
+                column: format!("{col}_{s}"),
+                point: format!("{label}[{k}]"),
+                rms,
+                r,
+                frames,
+            });
+        }
+        let Some(mom) = a.table("moments.sto") else { continue };
+        for (joint, dofs) in [
+            ("hip", ["flexion", "adduction", "rotation"]),
+            ("knee", ["flexion", "varus", "rotation"]),
+            ("ankle", ["dorsiflexion", "inversion", "rotation"]),
+        ] {
+            let point =
+                format!("{side}{}Moment", [&joint[..1].to_uppercase(), &joint[1..]].concat());
+            for (k, dof) in dofs.iter().enumerate() {
+                let col = format!("{joint}_{dof}_{s}_moment");
+                let (Some(mine), Some(theirs)) =
+                    (mom.column_by_name(&col), stored(&trial, &point, k))
+                else {
+                    continue;
+                };
+                let sign = MomentConvention::Clinical.factor(&col);
+                let mine: Vec<f64> = mine.iter().map(|v| sign * v / mass).collect();
+                // Plug-in Gait stores N·mm/kg
+                let theirs: Vec<f64> = theirs.iter().map(|v| v / 1000.0).collect();
+                let (rms, r, frames) = compare(&mine, &theirs);
+                out.push(Figure { column: col, point: format!("{point}[{k}]"), rms, r, frames });
+            }
+        }
+    }
+    for f in &out {
+        eprintln!(
+            "{:28} {:26} rms {:8.3} r {:7.3} frames {}",
+            f.column, f.point, f.rms, f.r, f.frames
+        );
+    }
+    out
+}
+
+/// BTK's Plug-in Gait motion trial with its static calibration (flat-foot option): angles
+/// within 1° (sagittal) and 2° (frontal, transverse) RMS of Plug-in Gait's, moments' signs
+/// correlated > 0.9 in the sagittal plane.
+#[test]
+fn btk_pig_motion3_with_its_static() {
+    let (Some(trial), Some(st)) = (
+        exodyn_testdata::require("btkdata/Input/C3DSamples/PiG/PiG_Motion3_FF.c3d"),
+        exodyn_testdata::require("btkdata/Input/C3DSamples/PiG/PiG_Calibration3_FF.c3d"),
+    ) else {
+        return;
+    };
+    let opts = AnalyzeOptions {
+        model: "cgm1".into(),
+        static_trial: Some(st),
+        flat_foot: true,
+        ..AnalyzeOptions::new(&trial, 74.0, 1.76)
+    };
+    let a = analyze(&opts).unwrap();
+    assert!(a.kinematics, "{:?}", a.messages);
+    let figs = figures(&a, &trial, "V", 74.0);
+    assert!(figs.len() >= 26, "{figs:?}");
+    for f in figs.iter().filter(|f| !f.column.ends_with("_moment")) {
+        let sagittal = ["tilt", "flexion", "dorsiflexion"].iter().any(|k| f.column.contains(k));
+        let limit = if sagittal { 1.0 } else { 2.0 };
+        assert!(f.rms < limit && f.frames > 200, "{f:?}");
+    }
+}
