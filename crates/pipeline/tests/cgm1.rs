@@ -102,6 +102,16 @@ fn figures(a: &Analysis, trial_path: &Path, suffix: &str, mass: f64) -> Vec<Figu
                 // Plug-in Gait stores N·mm/kg
                 let theirs: Vec<f64> = theirs.iter().map(|v| v / 1000.0).collect();
                 let (rms, r, frames) = compare(&mine, &theirs);
+                // stance only: where Plug-in Gait has a ground reaction on this foot
+                if let Some(grf) = stored(&trial, &format!("{side}GroundReactionForce"), 2) {
+                    let m: Vec<f64> = mine
+                        .iter()
+                        .zip(&grf)
+                        .map(|(v, g)| if g.is_finite() && g.abs() > 1e-6 { *v } else { f64::NAN })
+                        .collect();
+                    let (srms, sr, sn) = compare(&m, &theirs);
+                    eprintln!("  stance {col}: rms {srms:.3} r {sr:.3} frames {sn}");
+                }
                 out.push(Figure { column: col, point: format!("{point}[{k}]"), rms, r, frames });
             }
         }
@@ -140,5 +150,10 @@ fn btk_pig_motion3_with_its_static() {
         let sagittal = ["tilt", "flexion", "dorsiflexion"].iter().any(|k| f.column.contains(k));
         let limit = if sagittal { 1.0 } else { 2.0 };
         assert!(f.rms < limit && f.frames > 200, "{f:?}");
+    }
+    // moments (Plug-in Gait's, N·m/kg): the clinical signs correlate, the curves agree
+    for f in figs.iter().filter(|f| f.column.ends_with("_moment")) {
+        assert!(f.r > 0.9 && f.frames > 100, "{f:?}");
+        assert!(f.rms < 0.05, "{f:?}");
     }
 }

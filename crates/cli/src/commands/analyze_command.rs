@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use exodyn_gait::trial_analysis::GaitReport;
 use exodyn_pipeline::analyze::{AnalyzeOptions, analyze};
+use exodyn_pipeline::conventions::MomentConvention;
 
 use crate::commands::gait;
 
@@ -24,7 +25,10 @@ pub struct Args {
     #[arg(long)]
     pub height: f64,
     /// Model: `sagittal` (the Winter-like sagittal leg model: angles, moments, powers and
-    /// reactions from the markers alone), `lower_body_3d` (IK and inverse dynamics over the 3-D
+    /// reactions from the markers alone), `cgm1` (the Conventional Gait Model 1.0 of Plug-in
+    /// Gait: its angles and moments from the Plug-in Gait lower-body markers, measurements from
+    /// the C3D PROCESSING group or --leg-length/--knee-width/--ankle-width, foot offsets from
+    /// --static), `lower_body_3d` (IK and inverse dynamics over the 3-D
     /// multibody preset with its Plug-in-Gait-like markers, scaled to the subject from --mass,
     /// --height and the markers of --static or of the trial itself), or a
     /// model file, `.osim` or `.toml` (as `exodyn scale` writes): IK over its markers and
@@ -56,7 +60,7 @@ pub struct Args {
     /// Pelvis markers for the gait events (as `exodyn gait --pelvis`).
     #[arg(long, value_delimiter = ',')]
     pub pelvis: Option<Vec<String>>,
-    /// `--model lower_body_3d` only: a static calibration trial (.c3d or .trc, the same lab as
+    /// `--model cgm1`, `lower_body_3d`, `bipedal_7`: a static calibration trial (.c3d or .trc, the same lab as
     /// the trial) on which segment lengths and marker placement are measured. Default: the
     /// walking trial itself.
     #[arg(long = "static", value_name = "STATIC")]
@@ -87,6 +91,26 @@ pub struct Args {
     /// Also write report.html (as `exodyn report DIR` does).
     #[arg(long)]
     pub report: bool,
+    /// `--model cgm1`: knee width (femoral epicondyles) [m], both sides. Default: the C3D
+    /// PROCESSING group's LKneeWidth/RKneeWidth (of --static, else of the trial).
+    #[arg(long)]
+    pub knee_width: Option<f64>,
+    /// `--model cgm1`: ankle width (malleoli) [m], both sides. Default: the C3D PROCESSING
+    /// group's LAnkleWidth/RAnkleWidth.
+    #[arg(long)]
+    pub ankle_width: Option<f64>,
+    /// `--model cgm1`: marker diameter [m]. Default: PROCESSING MarkerDiameter, else 0.014.
+    #[arg(long)]
+    pub marker_diameter: Option<f64>,
+    /// `--model cgm1`: Plug-in Gait's flat-foot option (the static trial's heel is taken at
+    /// the toe's height when the foot offsets are measured).
+    #[arg(long)]
+    pub flat_foot: bool,
+    /// Sign of the moments in cycles.csv, summary.json and the report: `clinical` (extensor,
+    /// plantarflexor, abductor, external rotator positive, as Plug-in Gait) or `opensim`
+    /// (along each coordinate, as moments.sto always is).
+    #[arg(long, default_value = "clinical", value_name = "clinical|opensim")]
+    pub moment_convention: String,
 }
 
 impl Args {
@@ -109,12 +133,24 @@ impl Args {
             leg_length: self.leg_length,
             lowpass_hz: self.lowpass_hz,
             events: self.events.clone(),
+            knee_width: self.knee_width,
+            ankle_width: self.ankle_width,
+            marker_diameter: self.marker_diameter,
+            flat_foot: self.flat_foot,
+            moment_convention: MomentConvention::parse(&self.moment_convention).unwrap_or_default(),
         }
     }
 }
 
 /// Runs `exodyn analyze`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if MomentConvention::parse(&args.moment_convention).is_none() {
+        return Err(exodyn_pipeline::UsageError(format!(
+            "--moment-convention {}: clinical or opensim",
+            args.moment_convention
+        ))
+        .into());
+    }
     let a = analyze(&args.options())?;
     for w in &a.read_warnings {
         eprintln!("warning: {w}");

@@ -2,8 +2,8 @@
 //! by segment Newton–Euler from the ground reaction on the foot up to the hip
 //! ([`crate::newton_euler::solve_chain`]), Dempster's segment parameters as Plug-in Gait uses
 //! them (mass fractions foot 0.0145, shank 0.0465, thigh 0.100 of body mass; centres of mass at
-//! 0.5 of ankle→toe, and 0.567 of the distal→proximal joint line from the distal joint of
-//! shank and thigh; transverse radii of gyration 0.475, 0.302, 0.323 of the segment length,
+//! 0.5 of ankle→toe, and 0.567 of the joint line from the proximal joint of shank and thigh
+//! ([`COM_FRACTION`]); transverse radii of gyration 0.475, 0.302, 0.323 of the segment length,
 //! none about the long axis), and segment velocities and accelerations by central
 //! differences of the segment frames.
 //!
@@ -26,8 +26,11 @@ use crate::segment_frame::SegmentFrame;
 pub const MASS_FRACTION: [f64; 3] = [0.0145, 0.0465, 0.100];
 /// Transverse radii of gyration about the centre of mass, fraction of segment length.
 pub const RADIUS_OF_GYRATION: [f64; 3] = [0.475, 0.302, 0.323];
-/// Centre of mass along the segment: foot from the ankle centre toward the toe; shank and
-/// thigh from the distal joint toward the proximal one.
+/// Centre of mass along the segment: the foot's from the ankle centre toward the toe; the
+/// shank's and thigh's from the proximal joint toward the distal one, as Plug-in Gait applies
+/// its table's 0.567 (docs/validation.md: measured from the distal joint, Dempster's anatomical
+/// placement, the swing-phase moments differ from Plug-in Gait's by 0.055–0.066 N·m/kg RMS
+/// instead of 0.044–0.049).
 pub const COM_FRACTION: [f64; 3] = [0.5, 0.567, 0.567];
 
 /// One side's moments [N·m] (per frame: hip, knee, ankle, each along its three angles) and
@@ -57,6 +60,30 @@ fn angular_velocity(frames: &[Option<Matrix3<f64>>], rate: f64) -> Vec<Option<Ve
         .collect()
 }
 
+/// Zero-lag low-pass of each run of known values of a vector series, in place.
+fn smooth(x: &mut [Option<Vector3<f64>>], cutoff_hz: f64, rate: f64) {
+    let Ok(mut filter) = exodyn_signal::ZeroLag::lowpass(4, cutoff_hz, rate) else { return };
+    let mut start = 0;
+    while start < x.len() {
+        if x[start].is_none() {
+            start += 1;
+            continue;
+        }
+        let end = (start..x.len()).find(|&i| x[i].is_none()).unwrap_or(x.len());
+        for a in 0..3 {
+            let mut v: Vec<f64> = x[start..end].iter().map(|p| p.map_or(0.0, |p| p[a])).collect();
+            if filter.filter_in_place(&mut v).is_ok() {
+                for (p, y) in x[start..end].iter_mut().zip(v) {
+                    if let Some(p) = p {
+                        p[a] = y;
+                    }
+                }
+            }
+        }
+        start = end;
+    }
+}
+
 fn central<T: Copy + std::ops::Sub<Output = T> + std::ops::Mul<f64, Output = T>>(
     x: &[Option<T>],
     f: usize,
@@ -71,7 +98,9 @@ fn central<T: Copy + std::ops::Sub<Output = T> + std::ops::Mul<f64, Output = T>>
 /// Moments and powers of side `side` over the trial: `poses` per frame, `loads` the ground
 /// reaction on that foot per frame (force and moment about the lab origin, `point` unused;
 /// `None` where unknown; a zero wrench in swing), body `mass` [kg], frame `rate` [Hz],
-/// `gravity` [m/s²].
+/// `gravity` [m/s²]; with `smoothing_hz`, the centres of mass and angular velocities are
+/// low-pass filtered (4th-order zero-lag Butterworth) over each run of known frames before
+/// they are differentiated.
 pub fn leg_kinetics(
     poses: &[Option<Cgm1Pose>],
     loads: &[Option<Wrench>],
@@ -79,6 +108,7 @@ pub fn leg_kinetics(
     mass: f64,
     rate: f64,
     gravity: &Vector3<f64>,
+    smoothing_hz: Option<f64>,
 ) -> LegKinetics {
     let n = poses.len();
     let seg = |p: &Cgm1Pose, j: usize| -> SegmentFrame {
@@ -95,7 +125,9 @@ pub fn leg_kinetics(
             1 => (p.ankle[side], p.knee[side]),
             _ => (p.knee[side], p.hip[side]),
         };
-        (distal + COM_FRACTION[j] * (proximal - distal), (proximal - distal).norm())
+        // the foot's fraction runs from the ankle, the shank's and thigh's from the proximal joint
+        let from_distal = if j == 0 { COM_FRACTION[j] } else { 1.0 - COM_FRACTION[j] };
+        (distal + from_distal * (proximal - distal), (proximal - distal).norm())
     };
     let mut com: [Vec<Option<Vector3<f64>>>; 3] = Default::default();
     let mut rot: [Vec<Option<Matrix3<f64>>>; 4] = Default::default();
@@ -106,8 +138,16 @@ pub fn leg_kinetics(
         }
         rot[3].push(p.as_ref().map(|p| p.pelvis.rotation));
     }
-    let omega: Vec<Vec<Option<Vector3<f64>>>> =
+    let mut omega: Vec<Vec<Option<Vector3<f64>>>> =
         rot.iter().map(|r| angular_velocity(r, rate)).collect();
+    if let Some(fc) = smoothing_hz {
+        for c in com.iter_mut() {
+            smooth(c, fc, rate);
+        }
+        for w in omega.iter_mut() {
+            smooth(w, fc, rate);
+        }
+    }
     let velocity: Vec<Vec<Option<Vector3<f64>>>> =
         com.iter().map(|c| (0..n).map(|f| central(c, f, rate)).collect()).collect();
     let k = if side == RIGHT { 1.0 } else { -1.0 };

@@ -305,7 +305,7 @@ pub(super) fn run(
         gravity[report.vertical_axis] = -9.80665;
         for (s, side) in [Side::Left, Side::Right].into_iter().enumerate() {
             let suffix = if s == 0 { "l" } else { "r" };
-            let k = leg_kinetics(&poses, &loads[s], s, args.mass, rate, &gravity);
+            let k = leg_kinetics(&poses, &loads[s], s, args.mass, rate, &gravity, None);
             for (j, joint) in ["hip", "knee", "ankle"].into_iter().enumerate() {
                 for c in 0..3 {
                     let name = ANGLE_NAMES[3 + 3 * j + c].split_once('_').map_or("", |x| x.1);

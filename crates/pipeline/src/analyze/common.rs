@@ -59,8 +59,9 @@ pub struct AnalyzeOptions {
     pub toe: Option<Vec<String>>,
     /// Pelvis markers for the gait events (as `exodyn gait --pelvis`).
     pub pelvis: Option<Vec<String>>,
-    /// `--model lower_body_3d` only: a static calibration trial (.c3d or .trc, the same lab as
-    /// the trial) on which segment lengths and marker placement are measured. Default: the
+    /// `--model cgm1` (the feet's offsets), `lower_body_3d`, `bipedal_7`: a static calibration
+    /// trial (.c3d or .trc, the same lab as the trial) on which segment lengths and marker
+    /// placement are measured. Default: the
     /// walking trial itself.
     pub static_trial: Option<PathBuf>,
     /// Ground reactions as an OpenSim .mot (instead of the trial's own plates).
@@ -68,7 +69,8 @@ pub struct AnalyzeOptions {
     /// Hip joint centre regression (default harrington): harrington (needs SACR or PSIS), bell,
     /// or davis (needs --leg-length).
     pub hip: String,
-    /// Leg length ASIS to medial malleolus [m], for --hip davis.
+    /// Leg length ASIS to medial malleolus [m], for --hip davis and --model cgm1 (both sides;
+    /// cgm1's default: the C3D PROCESSING group's LLegLength/RLegLength).
     pub leg_length: Option<f64>,
     /// Low-pass cut-off for markers and plates [Hz] (default 6; 4th-order zero-lag Butterworth,
     /// the same for both, CONVENTIONS.md).
