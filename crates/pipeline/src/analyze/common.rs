@@ -576,7 +576,7 @@ pub(super) fn write_outputs(
     }
 
     // 4. Per-cycle curves, 101 points, mean ± SD (angles deg, moments N·m/kg, powers W/kg).
-    let mut csv = String::from("side,variable,unit,percent,mean,sd,n_cycles\n");
+    let mut csv = String::from("side,variable,unit,percent,mean,sd,n_cycles,moment_convention\n");
     let mut cycle_summary = Vec::new();
     let mut curves_out = Vec::new();
     for c in &columns {
@@ -586,6 +586,11 @@ pub(super) fn write_outputs(
             Quantity::Power => (1.0 / args.mass, "W/kg"),
         };
         let (side, name, values) = (c.side, &c.name, &c.values);
+        let convention = if c.quantity == Quantity::Moment {
+            args.moment_convention.to_string()
+        } else {
+            String::new()
+        };
         let cycles: Vec<_> = report.cycles.iter().filter(|c| c.side == side).collect();
         let mut curves = Vec::new();
         for c in &cycles {
@@ -623,7 +628,7 @@ pub(super) fn write_outputs(
                 0.0
             };
             csv.push_str(&format!(
-                "{},{name},{unit},{i},{:.6},{:.6},{}\n",
+                "{},{name},{unit},{i},{:.6},{:.6},{},{convention}\n",
                 side.name(),
                 m * scale,
                 sd * scale,
