@@ -257,3 +257,69 @@ fn c3d_org_gait_pig_needs_its_measurements() {
         assert!(f.rms < 0.01, "{f:?}");
     }
 }
+
+/// The curves the report plots (the analysis's per-cycle means, clinical convention by
+/// default) against Plug-in Gait's stored sagittal moments averaged over the same cycles:
+/// correlation > 0.9 (the signs agree); with `--moment-convention opensim` they are the
+/// opposite (r < −0.9).
+#[test]
+fn report_moment_curves_have_plug_in_gaits_signs() {
+    let (Some(trial), Some(st)) = (
+        exodyn_testdata::require("btkdata/Input/C3DSamples/PiG/PiG_Motion3_FF.c3d"),
+        exodyn_testdata::require("btkdata/Input/C3DSamples/PiG/PiG_Calibration3_FF.c3d"),
+    ) else {
+        return;
+    };
+    let stored_trial = exodyn_mocap::io::read_trial(&trial).unwrap();
+    let base = AnalyzeOptions {
+        model: "cgm1".into(),
+        static_trial: Some(st),
+        flat_foot: true,
+        ..AnalyzeOptions::new(&trial, 74.0, 1.76)
+    };
+    for (convention, expect) in
+        [(MomentConvention::Clinical, 1.0), (MomentConvention::OpenSim, -1.0)]
+    {
+        let a = analyze(&AnalyzeOptions { moment_convention: convention, ..base.clone() }).unwrap();
+        let rate = stored_trial.rate_hz;
+        let mut checked = 0;
+        for c in a.cycles.iter().filter(|c| {
+            c.variable.ends_with("_moment")
+                && (c.variable.contains("_flexion_") || c.variable.contains("dorsiflexion"))
+        }) {
+            let (side, s) = if c.variable.contains("_l_") {
+                ("L", exodyn_gait::Side::Left)
+            } else {
+                ("R", exodyn_gait::Side::Right)
+            };
+            let joint = c.variable.split('_').next().unwrap();
+            let point = format!("{side}{}{}Moment", joint[..1].to_uppercase(), &joint[1..]);
+            let theirs = stored(&stored_trial, &point, 0).unwrap();
+            let mut mean = vec![0.0; 101];
+            let mut k = 0.0;
+            for cy in a.report.cycles.iter().filter(|cy| cy.side == s) {
+                let (i, j) = ((cy.start * rate).round() as usize, (cy.end * rate).round() as usize);
+                let Some(seg) = theirs.get(i..=j) else { continue };
+                if !seg.iter().all(|v| v.is_finite()) {
+                    continue;
+                }
+                for (m, v) in mean.iter_mut().zip(exodyn_signal::normalize_cycle(seg, 101).unwrap())
+                {
+                    *m += v / 1000.0;
+                }
+                k += 1.0;
+            }
+            if k == 0.0 {
+                // Plug-in Gait left this side's moments out where exodyn has them
+                eprintln!("{}: no cycle with stored moments", c.variable);
+                continue;
+            }
+            let mean: Vec<f64> = mean.iter().map(|m| m / k).collect();
+            let (rms, r, _) = compare(&c.mean, &mean);
+            eprintln!("{convention}: {} vs {point}: r {r:.3}, rms {rms:.3} N m/kg", c.variable);
+            assert!(expect * r > 0.9, "{convention}: {} vs {point}: r {r}", c.variable);
+            checked += 1;
+        }
+        assert!(checked >= 3, "{convention}: {checked} sagittal moment curves");
+    }
+}

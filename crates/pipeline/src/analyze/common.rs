@@ -631,13 +631,13 @@ pub(super) fn write_outputs(
                 "{},{name},{unit},{i},{:.6},{:.6},{},{convention}\n",
                 side.name(),
                 m * scale,
-                sd * scale,
+                sd * scale.abs(),
                 curves.len()
             ));
             peak = peak.max(m * scale);
             trough = trough.min(m * scale);
             curve.mean.push(m * scale);
-            curve.sd.push(sd * scale);
+            curve.sd.push(sd * scale.abs());
         }
         curves_out.push(curve);
         cycle_summary.push(serde_json::json!({ "side": side.name(), "variable": name, "unit": unit, "cycles": curves.len(), "max_of_mean": peak, "min_of_mean": trough }));
