@@ -50,33 +50,4 @@ impl fmt::Display for MomentConvention {
     }
 }
 
-/// From a moment along the coordinate to the clinical (Plug-in Gait) sign: `−1` for
-/// flexion/dorsiflexion (extensor and plantarflexor positive), adduction/varus (abductor and
-/// valgus positive) and rotation (external rotator positive), `+1` for ankle inversion
-/// (invertor positive). Checked against the moments Plug-in Gait stored in BTK's
-/// PiG_Motion3_FF.c3d (tests/cgm1.rs: every component correlates with its sign).
-pub fn clinical_sign(variable: &str) -> f64 {
-    let v = variable.to_ascii_lowercase();
-    if v.contains("inversion") { 1.0 } else { -1.0 }
-}
-
-/// What the clinical convention's positive direction is called for `variable`, for axis
-/// labels ("plantarflexor +").
-pub fn positive_label(variable: &str, convention: MomentConvention) -> &'static str {
-    let v = variable.to_ascii_lowercase();
-    let clinical = convention == MomentConvention::Clinical;
-    let pick = |c: &'static str, o: &'static str| if clinical { c } else { o };
-    if v.starts_with("ankle") && v.contains("dorsiflexion") {
-        pick("plantarflexor +", "dorsiflexor +")
-    } else if v.contains("flexion") {
-        pick("extensor +", "flexor +")
-    } else if v.contains("adduction") || v.contains("varus") {
-        pick("abductor +", "adductor +")
-    } else if v.contains("inversion") {
-        "invertor +"
-    } else if v.contains("rotation") {
-        pick("external rotator +", "internal rotator +")
-    } else {
-        ""
-    }
-}
+pub use exodyn_report::conventions::{clinical_sign, moment_positive};

@@ -39,6 +39,18 @@ pub struct Panel {
     pub svg: String,
 }
 
+/// A joint × plane grid of panels: a heading, the three column names, and rows (a name and
+/// one optional panel per column).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct GridSection {
+    /// Section heading, e.g. "Joint angles".
+    pub heading: String,
+    /// Column names, e.g. sagittal, frontal, transverse.
+    pub columns: Vec<String>,
+    /// Rows: name (e.g. "Knee") and a panel or nothing per column.
+    pub rows: Vec<(String, Vec<Option<Panel>>)>,
+}
+
 /// Everything on the page.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Page {
@@ -53,6 +65,8 @@ pub struct Page {
     pub table: Vec<TableRow>,
     /// Plot panels, in grid order.
     pub panels: Vec<Panel>,
+    /// Joint × plane grids, drawn before `panels` (which then go under "Other curves").
+    pub sections: Vec<GridSection>,
     /// Notes: what could not be done, warnings.
     pub notes: Vec<String>,
     /// Provenance blocks as (heading, provenance), e.g. the analysis and the report itself.
@@ -64,12 +78,20 @@ h1{font-size:1.5em;margin-bottom:0.2em}h2{font-size:1.15em;margin-top:1.5em}\
 .subtitle{color:#555}table{border-collapse:collapse;font-size:0.9em}\
 td,th{border:1px solid #ccc;padding:2px 8px}td.num{text-align:right;font-variant-numeric:tabular-nums}\
 .grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(380px,1fr));gap:8px}\
+.jp{display:grid;grid-template-columns:6em repeat(3,minmax(300px,1fr));gap:6px;align-items:start}\
+.colh{font-weight:bold;text-align:center}.rowh{font-weight:bold;align-self:center}\
 .panel{border:1px solid #ddd;padding:4px}.panel h3{font-size:0.95em;margin:2px 0}\
 code{font-size:0.85em;word-break:break-all}";
 
 /// A number with 3 significant decimals for the table (NaN and infinities as a dash).
-fn num(v: f64) -> String {
-    if v.is_finite() { format!("{v:.3}") } else { "–".into() }
+/// A table value with the precision its unit deserves: 1 decimal for %, degrees, steps/min
+/// and cm-scale quantities, 3 for s and m.
+fn num(v: f64, unit: &str) -> String {
+    let digits = match unit {
+        "s" | "m" | "m/s" => 3,
+        _ => 1,
+    };
+    if v.is_finite() { format!("{v:.digits$}") } else { "–".into() }
 }
 
 /// The page as a complete HTML5 document.
@@ -99,8 +121,8 @@ pub fn page(p: &Page) -> String {
                         let _ = write!(
                             s,
                             "<td class=\"num\">{} ± {} ({})</td>",
-                            num(c.mean),
-                            num(c.sd),
+                            num(c.mean, &r.unit),
+                            num(c.sd, &r.unit),
                             c.n
                         );
                     }
@@ -112,10 +134,40 @@ pub fn page(p: &Page) -> String {
         let _ = writeln!(s, "</table>");
     }
 
-    let _ = writeln!(s, "<h2>Gait cycle curves</h2>");
-    if p.panels.is_empty() {
+    for sec in &p.sections {
+        let _ = writeln!(s, "<h2>{}</h2>", escape(&sec.heading));
+        let _ = writeln!(s, "<div class=\"jp\"><div></div>");
+        for c in &sec.columns {
+            let _ = write!(s, "<div class=\"colh\">{}</div>", escape(c));
+        }
+        let _ = writeln!(s);
+        for (name, cells) in &sec.rows {
+            let _ = write!(s, "<div class=\"rowh\">{}</div>", escape(name));
+            for c in cells {
+                match c {
+                    Some(panel) => {
+                        let _ = writeln!(
+                            s,
+                            "<div class=\"panel\">\n<h3>{}</h3>\n{}</div>",
+                            escape(&panel.title),
+                            panel.svg
+                        );
+                    }
+                    None => s.push_str("<div class=\"empty\"></div>"),
+                }
+            }
+            let _ = writeln!(s);
+        }
+        let _ = writeln!(s, "</div>");
+    }
+    if !p.sections.is_empty() && !p.panels.is_empty() {
+        let _ = writeln!(s, "<h2>Other curves</h2>");
+    } else if p.sections.is_empty() {
+        let _ = writeln!(s, "<h2>Gait cycle curves</h2>");
+    }
+    if p.panels.is_empty() && p.sections.is_empty() {
         let _ = writeln!(s, "<p>No per-cycle curves.</p>");
-    } else {
+    } else if !p.panels.is_empty() {
         let _ = writeln!(s, "<div class=\"grid\">");
         for panel in &p.panels {
             let _ = writeln!(

@@ -15,6 +15,7 @@
 //! - [`gait_report`]: the gait report of an `exodyn analyze` folder (cycles.csv, summary.json).
 
 pub mod atomic;
+pub mod conventions;
 pub mod gait_report;
 pub mod html;
 pub mod manifest;
@@ -24,7 +25,7 @@ pub mod publish;
 pub mod svg;
 
 pub use atomic::{WriteError, write_atomic};
-pub use gait_report::{GaitReportInputs, ReportError, gait_report};
+pub use gait_report::{GaitReportInputs, ReportError, builtin_normative, gait_report, pool_curves};
 pub use manifest::{MANIFEST, Manifest, SetError, check_committed, read_committed};
 pub use output_set::{OutputSet, sidecar_json, sidecar_matches, write_with_sidecar};
 pub use provenance::Provenance;

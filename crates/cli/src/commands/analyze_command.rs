@@ -174,7 +174,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         inputs.extend(
             cycles.map(|c| (args.output.join("cycles.csv").display().to_string(), c.as_bytes())),
         );
-        let html = super::report::page(&args.output, cycles, summary, None, &inputs)?;
+        let html = super::report::page(&args.output, cycles, summary, None, true, &inputs)?;
         out.add(args.output.join("report.html"), html)?;
         written.push("report.html".into());
     }

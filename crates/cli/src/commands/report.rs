@@ -27,17 +27,40 @@ pub struct Args {
     /// Replace an existing report.
     #[arg(long)]
     pub force: bool,
+    /// More output folders of the same subject: the curves become the mean ± SD over the
+    /// cycles of all the trials (`exodyn report DIR1 DIR2 …`); the table is DIR's.
+    #[arg(value_name = "MORE_DIRS")]
+    pub more: Vec<PathBuf>,
+    /// Draw no normative band (default: --normative, else the built-in Schwartz et al. 2008
+    /// free-speed curves).
+    #[arg(long)]
+    pub no_normative: bool,
 }
 
 /// The report page from the folder's texts; `inputs` are (name, bytes) recorded with their
 /// SHA-256 in the report's provenance.
+/// `normative` `None` with `builtin`: the built-in normative curves (Schwartz et al. 2008), in
+/// the summary's moment convention.
 pub fn page(
     dir: &Path,
     cycles: Option<&str>,
     summary: &str,
     normative: Option<(&str, &str)>,
+    builtin: bool,
     inputs: &[(String, &[u8])],
 ) -> anyhow::Result<String> {
+    let clinical = serde_json::from_str::<serde_json::Value>(summary)
+        .ok()
+        .and_then(|v| v.get("moment_convention").and_then(|c| c.as_str()).map(|c| c == "clinical"))
+        .unwrap_or(false);
+    let shipped = exodyn_report::builtin_normative(clinical);
+    let normative = match normative {
+        Some(n) => Some(n),
+        None if builtin => {
+            Some((shipped.as_str(), exodyn_report::gait_report::SCHWARTZ_2008_SOURCE))
+        }
+        None => None,
+    };
     let mut prov = Provenance::for_this_run()
         .setting("curves", "mean ± 1 SD over the cycles, as cycles.csv gives them")
         .setting(
@@ -84,8 +107,55 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // only a committed set: an interrupted or edited analyze folder is refused
     exodyn_report::check_committed(&args.dir)?;
     let cycles_path = args.dir.join("cycles.csv");
-    let cycles =
+    let mut cycles =
         if cycles_path.exists() { Some(read(&cycles_path, "per-cycle curves")?) } else { None };
+    // several trials: their curves pooled (mean ± SD over all their cycles)
+    let mut more_texts: Vec<(PathBuf, String)> = Vec::new();
+    if !args.more.is_empty() {
+        let convention = |text: &str, path: &Path| -> anyhow::Result<String> {
+            let v: serde_json::Value = serde_json::from_str(text).with_context(|| {
+                format!("{} is not JSON: rerun `exodyn analyze`", path.display())
+            })?;
+            Ok(v.get("moment_convention").and_then(|c| c.as_str()).unwrap_or("opensim").to_string())
+        };
+        let first = convention(&summary, &summary_path)?;
+        let mut sets = Vec::new();
+        if let Some(c) = &cycles {
+            sets.push(exodyn_report::gait_report::read_curves(
+                c,
+                &cycles_path.display().to_string(),
+            )?);
+        }
+        for d in &args.more {
+            anyhow::ensure!(
+                d.is_dir(),
+                "{} is not a folder: give output folders of `exodyn analyze`",
+                d.display()
+            );
+            exodyn_report::check_committed(d)?;
+            let sp = d.join("summary.json");
+            let other = convention(&read(&sp, "is this an `exodyn analyze` output folder?")?, &sp)?;
+            anyhow::ensure!(
+                other == first,
+                "{}: moments in the {other} convention, {} in the {first}: rerun analyze with the same --moment-convention",
+                d.display(),
+                args.dir.display()
+            );
+            let cp = d.join("cycles.csv");
+            if cp.exists() {
+                let text = read(&cp, "per-cycle curves")?;
+                sets.push(exodyn_report::gait_report::read_curves(
+                    &text,
+                    &cp.display().to_string(),
+                )?);
+                more_texts.push((cp, text));
+            }
+        }
+        if !sets.is_empty() {
+            cycles =
+                Some(exodyn_report::gait_report::curves_csv(&exodyn_report::pool_curves(&sets)));
+        }
+    }
     let gait_path = args.dir.join("gait.json");
     let gait = if gait_path.exists() { Some(read(&gait_path, "gait events")?) } else { None };
     if let Some(g) = &gait {
@@ -105,11 +175,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let (Some(p), Some((t, _))) = (&args.normative, &normative) {
         inputs.push((p.display().to_string(), t.as_bytes()));
     }
+    for (p, t) in &more_texts {
+        inputs.push((p.display().to_string(), t.as_bytes()));
+    }
     let html = page(
         &args.dir,
         cycles.as_deref(),
         &summary,
         normative.as_ref().map(|(t, n)| (t.as_str(), n.as_str())),
+        !args.no_normative,
         &inputs,
     )?;
     let out = args.output.clone().unwrap_or_else(|| args.dir.join("report.html"));
@@ -118,7 +192,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "report: {} panel(s){}{}",
         html.matches("<svg").count(),
         if cycles.is_none() { " (no cycles.csv: table and notes only)" } else { "" },
-        if normative.is_some() { ", with the normative band" } else { "" }
+        if args.no_normative { "" } else { ", with the normative band" }
     );
     println!("wrote {}", out.display());
     Ok(())
@@ -133,7 +207,7 @@ pub fn demo_part(dir: &Path) -> anyhow::Result<String> {
     if let Some(c) = &cycles {
         inputs.push(("synthetic_analysis/cycles.csv".to_string(), c.as_bytes()));
     }
-    let html = page(&analysis, cycles.as_deref(), &summary, None, &inputs)?;
+    let html = page(&analysis, cycles.as_deref(), &summary, None, true, &inputs)?;
     let path = analysis.join("report.html");
     exodyn_report::write_atomic(&path, html.as_bytes(), true)?;
     let panels = html.matches("<svg").count();

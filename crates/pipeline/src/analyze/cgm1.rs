@@ -305,6 +305,24 @@ pub(super) fn run(
         gravity[report.vertical_axis] = -9.80665;
         for (s, side) in [Side::Left, Side::Right].into_iter().enumerate() {
             let suffix = if s == 0 { "l" } else { "r" };
+            // the ground reaction on this foot in the progression frame: anterior, lateral, up
+            let lateral = exodyn_kinetics::cgm1::lateral_to_left(s);
+            let axes = [
+                progression.column(0).into_owned(),
+                lateral * progression.column(1).into_owned(),
+                progression.column(2).into_owned(),
+            ];
+            for (a, name) in ["anterior", "lateral", "vertical"].into_iter().enumerate() {
+                columns.push(Column {
+                    side,
+                    name: format!("grf_{name}_{suffix}"),
+                    quantity: Quantity::Force,
+                    values: loads[s]
+                        .iter()
+                        .map(|w| w.map_or(f64::NAN, |w| w.force.dot(&axes[a])))
+                        .collect(),
+                });
+            }
             let k = leg_kinetics(&poses, &loads[s], s, args.mass, rate, &gravity, None);
             for (j, joint) in ["hip", "knee", "ankle"].into_iter().enumerate() {
                 for c in 0..3 {

@@ -313,6 +313,8 @@ pub(crate) enum Quantity {
     Moment,
     /// Joint power [W] (`powers.sto`, cycles in W/kg).
     Power,
+    /// Ground reaction on a foot [N] (no time-series file; cycles in N/kg).
+    Force,
 }
 
 /// One output time series of one leg, a value per trial frame (NaN where unknown).
@@ -584,6 +586,7 @@ pub(super) fn write_outputs(
             Quantity::Angle => (1.0, "deg"),
             Quantity::Moment => (args.moment_convention.factor(&c.name) / args.mass, "N m/kg"),
             Quantity::Power => (1.0 / args.mass, "W/kg"),
+            Quantity::Force => (1.0 / args.mass, "N/kg"),
         };
         let (side, name, values) = (c.side, &c.name, &c.values);
         let convention = if c.quantity == Quantity::Moment {
@@ -659,6 +662,7 @@ pub(super) fn write_outputs(
         "spatiotemporal": report.summary,
         "curves": cycle_summary,
         "phases": phase_summary(report),
+        "cycle_events": cycle_events(report),
         "messages": messages,
     });
     let summary = serde_json::to_string_pretty(&summary)?;
@@ -675,6 +679,28 @@ pub(super) fn write_outputs(
         listed: written,
         outputs: out,
     })
+}
+
+/// Each side's mean events inside its cycles for summary.json [% cycle]: foot off, opposite
+/// foot off and opposite foot strike (the report draws them as lines).
+fn cycle_events(report: &GaitReport) -> Vec<serde_json::Value> {
+    let mut v = Vec::new();
+    for side in [Side::Left, Side::Right] {
+        let mut sums = [(0.0, 0usize); 3];
+        for c in report.cycles.iter().filter(|c| c.side == side && c.end > c.start) {
+            for (k, e) in
+                [c.foot_off, c.opposite_foot_off, c.opposite_foot_strike].iter().enumerate()
+            {
+                if let Some(t) = e {
+                    sums[k].0 += 100.0 * (t - c.start) / (c.end - c.start);
+                    sums[k].1 += 1;
+                }
+            }
+        }
+        let mean = |k: usize| (sums[k].1 > 0).then(|| sums[k].0 / sums[k].1 as f64);
+        v.push(serde_json::json!({ "side": side.name(), "foot_off_pct": mean(0), "opposite_foot_off_pct": mean(1), "opposite_foot_strike_pct": mean(2) }));
+    }
+    v
 }
 
 /// Perry's phases for summary.json: per side, each phase's mean start and end [% cycle]

@@ -94,6 +94,7 @@ fn sample() -> Page {
             "analysis".into(),
             Provenance::for_this_run().setting("lowpass", "6 Hz").convention("a < b"),
         )],
+        sections: Vec::new(),
     }
 }
 
