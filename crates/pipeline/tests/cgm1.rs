@@ -323,3 +323,86 @@ fn report_moment_curves_have_plug_in_gaits_signs() {
         assert!(checked >= 3, "{convention}: {checked} sagittal moment curves");
     }
 }
+
+/// The report of a CGM 1.0 analysis (PiG_Motion3_FF): every panel of the joint × plane grids
+/// has curves (the page is built as `exodyn report` builds it, with the built-in normative
+/// band), and it renders in headless Chromium when `chromium` is installed (else skipped with a
+/// message; CI has it: Debian's package).
+#[test]
+fn report_panels_have_curves_and_render_in_chromium() {
+    let (Some(trial), Some(st)) = (
+        exodyn_testdata::require("btkdata/Input/C3DSamples/PiG/PiG_Motion3_FF.c3d"),
+        exodyn_testdata::require("btkdata/Input/C3DSamples/PiG/PiG_Calibration3_FF.c3d"),
+    ) else {
+        return;
+    };
+    let opts = AnalyzeOptions {
+        model: "cgm1".into(),
+        static_trial: Some(st),
+        flat_foot: true,
+        ..AnalyzeOptions::new(&trial, 74.0, 1.76)
+    };
+    let a = analyze(&opts).unwrap();
+    let text = |n: &str| a.file(n).map(|f| f.text.clone()).unwrap();
+    let (cycles, summary) = (text("cycles.csv"), text("summary.json"));
+    let normative = exodyn_report::builtin_normative(true);
+    let prov = exodyn_report::Provenance::for_this_run();
+    let html = exodyn_report::gait_report(&exodyn_report::GaitReportInputs {
+        cycles_csv: Some(&cycles),
+        summary_json: &summary,
+        normative: Some((&normative, exodyn_report::gait_report::SCHWARTZ_2008_SOURCE)),
+        title: "PiG_Motion3_FF (CGM 1.0)",
+        provenance: &prov,
+    })
+    .unwrap();
+    let panels: Vec<&str> = html.split("<div class=\"panel\">").skip(1).collect();
+    // 13 angles, 9 moments, 3 powers, 3 ground reactions
+    assert_eq!(panels.len(), 28, "panels");
+    for p in &panels {
+        let body = &p[..p.find("</div>").unwrap()];
+        assert!(
+            body.contains("<path") || body.contains("<polyline"),
+            "a panel without curves: {}",
+            &body[..body.len().min(200)]
+        );
+    }
+    for h in [
+        "Knee flexion (°), flexion +",
+        "Ankle moment, sagittal (N·m/kg), plantarflexor +",
+        "Joint moments (internal, clinical convention)",
+        "Schwartz",
+    ] {
+        assert!(html.contains(h), "{h}");
+    }
+    assert!(html.contains("74.0 kg, 1.76 m"), "subject line");
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cgm1-report");
+    std::fs::create_dir_all(&dir).unwrap();
+    let page = dir.join("report.html");
+    std::fs::write(&page, &html).unwrap();
+    let png = dir.join("report.png");
+    let _ = std::fs::remove_file(&png);
+    let run = std::process::Command::new("chromium")
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--hide-scrollbars",
+            "--window-size=1300,2000",
+        ])
+        .arg(format!("--screenshot={}", png.display()))
+        .arg(format!("file://{}", page.display()))
+        .output();
+    match run {
+        Err(e) if std::env::var_os("CI").is_none() => {
+            eprintln!(
+                "skipped: chromium not installed ({e}); apt-get install chromium to render the report"
+            );
+        }
+        Err(e) => panic!("chromium under CI: {e}"),
+        Ok(out) => {
+            assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+            let size = std::fs::metadata(&png).map(|m| m.len()).unwrap_or(0);
+            assert!(size > 50_000, "screenshot of {size} bytes");
+        }
+    }
+}
