@@ -65,7 +65,7 @@ fn report_of_an_analyze_folder() {
     if analyze(&dir, &[]).is_none() {
         return;
     }
-    let r = exodyn().arg("report").arg(&dir).output().unwrap();
+    let r = exodyn().arg("report").arg(&dir).arg("--no-normative").output().unwrap();
     assert_eq!(r.status.code(), Some(0), "{}", text(&r));
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     balanced(&html);
@@ -89,7 +89,7 @@ fn report_of_an_analyze_folder() {
         .collect();
     assert_eq!(cadences.len(), 3);
     for c in cadences {
-        assert!(html.contains(&format!("{c:.3} ± ")), "cadence {c:.3} not in the table");
+        assert!(html.contains(&format!("{c:.1} ± ")), "cadence {c:.1} not in the table");
     }
     // provenance: the report's inputs with their SHA-256, and the analysis's trial
     assert!(html.contains("Walk1.c3d"));
@@ -122,6 +122,28 @@ fn report_of_an_analyze_folder() {
     let h2 = std::fs::read_to_string(&with).unwrap();
     assert_eq!(h2.matches(">normative</text>").count(), 1);
     assert_eq!(h2.matches("<polygon").count(), html.matches("<polygon").count() + 1);
+
+    // by default the built-in normative band, its source named
+    let builtin = dir.join("builtin.html");
+    let r = exodyn().arg("report").arg(&dir).arg("-o").arg(&builtin).output().unwrap();
+    assert_eq!(r.status.code(), Some(0), "{}", text(&r));
+    let hb = std::fs::read_to_string(&builtin).unwrap();
+    assert!(hb.contains("Schwartz") && hb.matches(">normative</text>").count() >= 3);
+    // two trials (here the same folder twice): the curves pooled over all their cycles
+    let first_n: usize = cycles.lines().nth(1).unwrap().split(',').nth(6).unwrap().parse().unwrap();
+    let pooled = dir.join("pooled.html");
+    let r = exodyn()
+        .arg("report")
+        .arg(&dir)
+        .arg(&dir)
+        .args(["--no-normative", "-o"])
+        .arg(&pooled)
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(0), "{}", text(&r));
+    let hp = std::fs::read_to_string(&pooled).unwrap();
+    assert!(hp.contains(&format!("({} cycles)</text>", 2 * first_n)), "pooled legend");
+    assert_eq!(hp.matches("<svg").count(), html.matches("<svg").count());
 
     // a bad normative line: exit 1, naming the file and the line
     std::fs::write(

@@ -369,7 +369,8 @@ pub fn gait_report(inp: &GaitReportInputs) -> Result<String, ReportError> {
             .as_ref()
             .map_or_else(|| format!("{} ({unit})", key.replace('_', " ")), |p| p.3.clone());
         let plot = Plot {
-            title: String::new(),
+            title: key.clone(),
+            show_title: false,
             x_label: "gait cycle [%]".into(),
             y_label: y_label(&unit),
             size: (370.0, 240.0),

@@ -46,6 +46,9 @@ pub struct Marker {
 pub struct Plot {
     /// Title above the plot area.
     pub title: String,
+    /// Draw the title above the plot (false: only as the SVG's `<title>`, when the page heads
+    /// the panel itself).
+    pub show_title: bool,
     /// x-axis label, with its unit (e.g. `gait cycle [%]`).
     pub x_label: String,
     /// y-axis label, with its unit (e.g. `angle [deg]`).
@@ -244,12 +247,14 @@ pub fn line_plot(plot: &Plot) -> String {
         px(h)
     );
     let _ = writeln!(s, "<title>{}</title>", escape(&plot.title));
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="13" font-size="13" font-weight="bold">{}</text>"#,
-        px(l),
-        escape(&plot.title)
-    );
+    if plot.show_title {
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="13" font-size="13" font-weight="bold">{}</text>"#,
+            px(l),
+            escape(&plot.title)
+        );
+    }
     // grid and ticks
     let xstep = xt.windows(2).next().map_or(1.0, |w| w[1] - w[0]); // ok: windows(2) has 2
     let ystep = yt.windows(2).next().map_or(1.0, |w| w[1] - w[0]); // ok: windows(2) has 2

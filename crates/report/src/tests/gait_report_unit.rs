@@ -37,15 +37,16 @@ fn panels_pair_the_sides_and_the_table_has_the_summary() {
     well_formed(&html).unwrap();
     assert_eq!(html.matches("<svg").count(), 2);
     assert!(
-        html.contains("<h3>knee_flexion [deg]</h3>") && html.contains("<h3>hip_power [W/kg]</h3>")
+        html.contains("<h3>Knee flexion (°), flexion +</h3>")
+            && html.contains("<h3>Hip power (W/kg), generation +</h3>")
     );
-    assert!(html.contains("101.989 ± 0.500 (2)") && html.contains("102.936 ± 1.339 (2)"));
+    assert!(html.contains("102.0 ± 0.5 (2)") && html.contains("102.9 ± 1.3 (2)"));
     // table columns in the order Left, Right, Both; Right has no cadence
     assert!(html.contains("<th>Left (mean ± SD, n)</th><th>Both (mean ± SD, n)</th>"));
     assert!(html.contains("FO L") && html.contains("a note") && html.contains("walk.c3d"));
     // the legend says how many cycles each mean is over; no right foot off in the summary
     assert!(html.contains(">Left (2 cycles)</text>") && !html.contains("FO R"));
-    assert!(html.contains("trial walk.c3d; subject 70 kg, 1.75 m"));
+    assert!(html.contains("trial walk.c3d; subject 70.0 kg, 1.75 m"));
 }
 
 #[test]
@@ -81,7 +82,7 @@ fn no_cycles_still_gives_the_table_and_a_note() {
     let html = gait_report(&inputs(None, None, &prov)).unwrap();
     well_formed(&html).unwrap();
     assert!(html.contains("No per-cycle curves.") && html.contains("no cycles.csv"));
-    assert!(html.contains("101.989"));
+    assert!(html.contains("102.0"));
     assert!(
         gait_report(&GaitReportInputs { summary_json: "{", ..inputs(None, None, &prov) }).is_err()
     );

@@ -61,6 +61,7 @@ pub(crate) fn well_formed(html: &str) -> Result<Vec<String>, String> {
 fn sample() -> Page {
     let svg = crate::svg::line_plot(&crate::svg::Plot {
         title: "knee_flexion".into(),
+        show_title: true,
         x_label: "gait cycle [%]".into(),
         y_label: "deg".into(),
         size: (370.0, 240.0),
@@ -104,7 +105,7 @@ fn page_has_panels_table_values_and_is_well_formed() {
     let names = well_formed(&html).unwrap();
     assert_eq!(names.iter().filter(|n| *n == "svg").count(), 2);
     assert!(html.contains("<h3>knee_flexion</h3>") && html.contains("<h3>hip_flexion</h3>"));
-    assert!(html.contains("101.989 ± 0.000 (1)"));
+    assert!(html.contains("102.0 ± 0.0 (1)"));
     assert!(html.contains("<td>cadence</td><td>steps/min</td>"));
     assert!(html.contains("Gait report &lt;walk1&gt;") && html.contains("70 kg &amp; 1.75 m"));
     assert!(html.contains("a &lt; b") && html.contains("no plates: kinematics only"));

@@ -5,6 +5,7 @@ use super::*;
 fn plot(series: Vec<Series>) -> Plot {
     Plot {
         title: "knee <flexion> & \"extension\"".into(),
+        show_title: true,
         x_label: "gait cycle [%]".into(),
         y_label: "angle [deg]".into(),
         size: (370.0, 240.0),
