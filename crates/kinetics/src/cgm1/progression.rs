@@ -41,7 +41,7 @@ pub fn progression_frame(
         }
         let h = mean - up * up.dot(&mean);
         let n = h.norm();
-        if !(n > 1e-9) {
+        if n.is_nan() || n <= 1e-9 {
             return None;
         }
         h / n

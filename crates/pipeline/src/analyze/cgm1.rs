@@ -141,7 +141,7 @@ fn read_markers(
         }
         Ok([get(left, &mut missing)?, get(right, &mut missing)?])
     };
-    let [thi, kne, tib, ank, toe, hee] = ["THI", "KNE", "TIB", "ANK", "TOE", "HEE"].map(|m| per(m));
+    let [thi, kne, tib, ank, toe, hee] = ["THI", "KNE", "TIB", "ANK", "TOE", "HEE"].map(&mut per);
     let (thi, kne, tib, ank, toe, hee) = (thi?, kne?, tib?, ank?, toe?, hee?);
     if !missing.is_empty() {
         anyhow::bail!(
