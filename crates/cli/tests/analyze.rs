@@ -53,8 +53,10 @@ fn analyze_c3d_with_plates() {
         s["curves"].as_array().unwrap().iter().find(|c| c["variable"] == var).cloned().unwrap()
     };
     let ankle = curve("ankle_dorsiflexion_l_moment");
-    let m = ankle["min_of_mean"].as_f64().unwrap();
-    assert!((-2.5..-1.0).contains(&m), "ankle moment {m}");
+    // summary.json's curves carry the clinical convention (plantarflexor positive) by default
+    assert_eq!(s["moment_convention"], "clinical");
+    let m = ankle["max_of_mean"].as_f64().unwrap();
+    assert!((1.0..2.5).contains(&m), "ankle moment {m}");
     let p = curve("ankle_l_power")["max_of_mean"].as_f64().unwrap();
     assert!((2.0..5.0).contains(&p), "ankle power {p}");
     let k = curve("knee_flexion_l")["max_of_mean"].as_f64().unwrap();
