@@ -69,6 +69,7 @@ fn per_side(
     option_name: &str,
     groups: &[&Processing],
     name: &str,
+    looked: &str,
 ) -> anyhow::Result<([f64; 2], String)> {
     if let Some(v) = option {
         anyhow::ensure!(v.is_finite() && v > 0.0, "{option_name} {v}: give a length in metres");
@@ -82,10 +83,8 @@ fn per_side(
             ));
         }
     }
-    let tried: Vec<&str> = groups.iter().map(|g| g.path.as_str()).collect();
     Err(crate::UsageError(format!(
-        "--model cgm1 needs the {name} of both sides: give {option_name} (metres), or a C3D whose PROCESSING group has L{name} and R{name} (looked in: {})",
-        if tried.is_empty() { "no C3D".to_string() } else { tried.join(", ") }
+        "--model cgm1 needs the {name} of both sides: give {option_name} (metres), or a C3D whose PROCESSING group has L{name} and R{name} (looked in: {looked})"
     ))
     .into())
 }
@@ -201,10 +200,21 @@ pub(super) fn run(
     let static_proc = args.static_trial.as_deref().map(Processing::read);
     let groups: Vec<&Processing> =
         static_proc.iter().chain([&trial_proc]).filter(|p| !p.values.is_empty()).collect();
-    let (leg_length, leg_from) = per_side(args.leg_length, "--leg-length", &groups, "LegLength")?;
-    let (knee_width, knee_from) = per_side(args.knee_width, "--knee-width", &groups, "KneeWidth")?;
+    let looked: Vec<String> = static_proc
+        .iter()
+        .chain([&trial_proc])
+        .map(|p| {
+            let what = if p.values.is_empty() { " (no PROCESSING values)" } else { "" };
+            format!("{}{what}", p.path)
+        })
+        .collect();
+    let looked = looked.join(", ");
+    let (leg_length, leg_from) =
+        per_side(args.leg_length, "--leg-length", &groups, "LegLength", &looked)?;
+    let (knee_width, knee_from) =
+        per_side(args.knee_width, "--knee-width", &groups, "KneeWidth", &looked)?;
     let (ankle_width, ankle_from) =
-        per_side(args.ankle_width, "--ankle-width", &groups, "AnkleWidth")?;
+        per_side(args.ankle_width, "--ankle-width", &groups, "AnkleWidth", &looked)?;
     let first = |name: &str| groups.iter().find_map(|g| g.mm(name));
     let marker_radius =
         0.5 * args.marker_diameter.or_else(|| first("MarkerDiameter")).unwrap_or(0.014);
