@@ -37,6 +37,7 @@
 pub mod analysis_folder;
 pub mod analyze;
 pub mod anfis_fit;
+pub mod conventions;
 pub mod demo_swing;
 pub mod demo_walk;
 pub mod device;

@@ -59,8 +59,9 @@ pub struct AnalyzeOptions {
     pub toe: Option<Vec<String>>,
     /// Pelvis markers for the gait events (as `exodyn gait --pelvis`).
     pub pelvis: Option<Vec<String>>,
-    /// `--model lower_body_3d` only: a static calibration trial (.c3d or .trc, the same lab as
-    /// the trial) on which segment lengths and marker placement are measured. Default: the
+    /// `--model cgm1` (the feet's offsets), `lower_body_3d`, `bipedal_7`: a static calibration
+    /// trial (.c3d or .trc, the same lab as the trial) on which segment lengths and marker
+    /// placement are measured. Default: the
     /// walking trial itself.
     pub static_trial: Option<PathBuf>,
     /// Ground reactions as an OpenSim .mot (instead of the trial's own plates).
@@ -68,13 +69,26 @@ pub struct AnalyzeOptions {
     /// Hip joint centre regression (default harrington): harrington (needs SACR or PSIS), bell,
     /// or davis (needs --leg-length).
     pub hip: String,
-    /// Leg length ASIS to medial malleolus [m], for --hip davis.
+    /// Leg length ASIS to medial malleolus [m], for --hip davis and --model cgm1 (both sides;
+    /// cgm1's default: the C3D PROCESSING group's LLegLength/RLegLength).
     pub leg_length: Option<f64>,
     /// Low-pass cut-off for markers and plates [Hz] (default 6; 4th-order zero-lag Butterworth,
     /// the same for both, CONVENTIONS.md).
     pub lowpass_hz: f64,
     /// Kinematic event detector, as `exodyn gait --events` (default foot-velocity,zeni).
     pub events: Option<String>,
+    /// `--model cgm1`: knee width [m] (both sides; default: the C3D PROCESSING group's).
+    pub knee_width: Option<f64>,
+    /// `--model cgm1`: ankle width [m] (both sides; default: the C3D PROCESSING group's).
+    pub ankle_width: Option<f64>,
+    /// `--model cgm1`: marker diameter [m] (default: PROCESSING `MarkerDiameter`, else 14 mm).
+    pub marker_diameter: Option<f64>,
+    /// `--model cgm1`: the static trial's heel is brought to the toe's height (Plug-in Gait's
+    /// flat-foot option) when measuring the foot offsets.
+    pub flat_foot: bool,
+    /// Sign convention of the moments in `cycles.csv`, `summary.json` and the report (the time
+    /// series files keep the OpenSim convention).
+    pub moment_convention: crate::conventions::MomentConvention,
 }
 
 impl AnalyzeOptions {
@@ -98,6 +112,11 @@ impl AnalyzeOptions {
             leg_length: None,
             lowpass_hz: 6.0,
             events: None,
+            knee_width: None,
+            ankle_width: None,
+            marker_diameter: None,
+            flat_foot: false,
+            moment_convention: crate::conventions::MomentConvention::Clinical,
         }
     }
 }
@@ -137,12 +156,13 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 }
 
 /// Force on the body and its moment about the lab origin; below the COP threshold the COP is
-/// undefined and the (small) force is taken as acting at the plate centre.
+/// undefined and the (small) force is taken as acting at the plate centre. Filtered at
+/// `lowpass` [Hz] when given.
 pub(super) fn plate_grfs(
     trial: &exodyn_mocap::Trial,
     grf: Option<&Path>,
     vertical: usize,
-    lowpass: f64,
+    lowpass: Option<f64>,
 ) -> anyhow::Result<Vec<PlateGrf>> {
     let mut out = Vec::new();
     if let Some(path) = grf {
@@ -200,6 +220,7 @@ pub(super) fn plate_grfs(
     }
     // Same zero-lag low-pass as the markers (Bisseling & Hof 2006).
     for p in out.iter_mut() {
+        let Some(lowpass) = lowpass else { break };
         if let Ok(mut filt) = ZeroLag::lowpass(4, lowpass, p.rate) {
             for series in [&mut p.force, &mut p.moment] {
                 for a in 0..3 {
@@ -292,6 +313,8 @@ pub(crate) enum Quantity {
     Moment,
     /// Joint power [W] (`powers.sto`, cycles in W/kg).
     Power,
+    /// Ground reaction on a foot [N] (no time-series file; cycles in N/kg).
+    Force,
 }
 
 /// One output time series of one leg, a value per trial frame (NaN where unknown).
@@ -402,7 +425,7 @@ pub(super) fn run(
     let mut legs: Vec<(Side, SagittalLeg, bool)> = Vec::new();
     let have_plates = !trial.force_plates.is_empty() || args.grf.is_some();
     let plates = if have_plates {
-        plate_grfs(trial, args.grf.as_deref(), report.vertical_axis, args.lowpass_hz)?
+        plate_grfs(trial, args.grf.as_deref(), report.vertical_axis, Some(args.lowpass_hz))?
     } else {
         Vec::new()
     };
@@ -555,16 +578,22 @@ pub(super) fn write_outputs(
     }
 
     // 4. Per-cycle curves, 101 points, mean ± SD (angles deg, moments N·m/kg, powers W/kg).
-    let mut csv = String::from("side,variable,unit,percent,mean,sd,n_cycles\n");
+    let mut csv = String::from("side,variable,unit,percent,mean,sd,n_cycles,moment_convention\n");
     let mut cycle_summary = Vec::new();
     let mut curves_out = Vec::new();
     for c in &columns {
         let (scale, unit) = match c.quantity {
             Quantity::Angle => (1.0, "deg"),
-            Quantity::Moment => (1.0 / args.mass, "N m/kg"),
+            Quantity::Moment => (args.moment_convention.factor(&c.name) / args.mass, "N m/kg"),
             Quantity::Power => (1.0 / args.mass, "W/kg"),
+            Quantity::Force => (1.0 / args.mass, "N/kg"),
         };
         let (side, name, values) = (c.side, &c.name, &c.values);
+        let convention = if c.quantity == Quantity::Moment {
+            args.moment_convention.to_string()
+        } else {
+            String::new()
+        };
         let cycles: Vec<_> = report.cycles.iter().filter(|c| c.side == side).collect();
         let mut curves = Vec::new();
         for c in &cycles {
@@ -602,16 +631,16 @@ pub(super) fn write_outputs(
                 0.0
             };
             csv.push_str(&format!(
-                "{},{name},{unit},{i},{:.6},{:.6},{}\n",
+                "{},{name},{unit},{i},{:.6},{:.6},{},{convention}\n",
                 side.name(),
                 m * scale,
-                sd * scale,
+                sd * scale.abs(),
                 curves.len()
             ));
             peak = peak.max(m * scale);
             trough = trough.min(m * scale);
             curve.mean.push(m * scale);
-            curve.sd.push(sd * scale);
+            curve.sd.push(sd * scale.abs());
         }
         curves_out.push(curve);
         cycle_summary.push(serde_json::json!({ "side": side.name(), "variable": name, "unit": unit, "cycles": curves.len(), "max_of_mean": peak, "min_of_mean": trough }));
@@ -626,12 +655,14 @@ pub(super) fn write_outputs(
     let summary = serde_json::json!({
         "provenance": prov,
         "subject": { "mass_kg": args.mass, "height_m": args.height },
+        "moment_convention": args.moment_convention.to_string(),
         "files": written,
         "kinematics": !kin_cols.is_empty(),
         "kinetics": kinetics,
         "spatiotemporal": report.summary,
         "curves": cycle_summary,
         "phases": phase_summary(report),
+        "cycle_events": cycle_events(report),
         "messages": messages,
     });
     let summary = serde_json::to_string_pretty(&summary)?;
@@ -648,6 +679,28 @@ pub(super) fn write_outputs(
         listed: written,
         outputs: out,
     })
+}
+
+/// Each side's mean events inside its cycles for summary.json [% cycle]: foot off, opposite
+/// foot off and opposite foot strike (the report draws them as lines).
+fn cycle_events(report: &GaitReport) -> Vec<serde_json::Value> {
+    let mut v = Vec::new();
+    for side in [Side::Left, Side::Right] {
+        let mut sums = [(0.0, 0usize); 3];
+        for c in report.cycles.iter().filter(|c| c.side == side && c.end > c.start) {
+            for (k, e) in
+                [c.foot_off, c.opposite_foot_off, c.opposite_foot_strike].iter().enumerate()
+            {
+                if let Some(t) = e {
+                    sums[k].0 += 100.0 * (t - c.start) / (c.end - c.start);
+                    sums[k].1 += 1;
+                }
+            }
+        }
+        let mean = |k: usize| (sums[k].1 > 0).then(|| sums[k].0 / sums[k].1 as f64);
+        v.push(serde_json::json!({ "side": side.name(), "foot_off_pct": mean(0), "opposite_foot_off_pct": mean(1), "opposite_foot_strike_pct": mean(2) }));
+    }
+    v
 }
 
 /// Perry's phases for summary.json: per side, each phase's mean start and end [% cycle]
