@@ -10,13 +10,30 @@ pub fn code(result: anyhow::Result<()>) -> i32 {
     match result {
         Ok(()) => 0,
         Err(e) => {
-            eprintln!("error: {}", clip(&e.to_string()));
-            for cause in e.chain().skip(1) {
-                eprintln!("  caused by: {}", clip(&cause.to_string()));
+            for line in message_lines(&e) {
+                eprintln!("{line}");
             }
             if e.downcast_ref::<UsageError>().is_some() { 2 } else { 1 }
         }
     }
+}
+
+/// The lines printed for a failed command: `error: …`, then each cause not already said by
+/// the lines before it (an error that quotes its source, as `cannot read the file: No such file
+/// or directory`, would otherwise print the source's text again).
+pub fn message_lines(e: &anyhow::Error) -> Vec<String> {
+    let mut said = e.to_string();
+    let mut lines = vec![format!("error: {}", clip(&said))];
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if said.contains(&c) {
+            continue;
+        }
+        lines.push(format!("  caused by: {}", clip(&c)));
+        said.push('\n');
+        said.push_str(&c);
+    }
+    lines
 }
 
 /// Longest message line printed whole [characters]: exodyn's own messages (a file, line and
@@ -46,6 +63,33 @@ pub fn clip(msg: &str) -> String {
 
 #[cfg(test)]
 mod tests {
+    /// "caused by: No such file or directory" was printed twice under an error that quotes it.
+    #[test]
+    fn a_cause_already_said_is_not_repeated() {
+        #[derive(Debug)]
+        struct Quoting(std::io::Error);
+        impl std::fmt::Display for Quoting {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                write!(f, "x.osim: cannot read the file: {}", self.0)
+            }
+        }
+        impl std::error::Error for Quoting {
+            fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+                Some(&self.0)
+            }
+        }
+        let io = std::io::Error::from(std::io::ErrorKind::NotFound);
+        let e = anyhow::Error::new(Quoting(io)).context("generic model x.osim");
+        let lines = super::message_lines(&e);
+        let text = lines.join("\n");
+        assert_eq!(text.matches("not found").count(), 1, "{text}");
+        assert_eq!(lines.len(), 2, "{text}");
+        assert!(lines[1].contains("x.osim: cannot read the file"), "{text}");
+        // a cause with new information is kept
+        let e = anyhow::anyhow!("disk on fire").context("writing y");
+        assert_eq!(super::message_lines(&e).len(), 2);
+    }
+
     #[test]
     fn long_lines_are_cut_short_ones_kept() {
         let long = format!("bad value {} here", "x".repeat(1_000_000));

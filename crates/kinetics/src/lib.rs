@@ -13,6 +13,7 @@ pub mod configuration_rates;
 pub mod coordinate_id;
 pub mod error;
 pub mod external_loads;
+pub mod id_setup;
 pub mod ik;
 pub mod ik_tasks;
 pub mod joint_centres;

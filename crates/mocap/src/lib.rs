@@ -5,8 +5,10 @@
 
 pub mod c3d;
 pub mod csv;
+pub mod external_loads_xml;
 pub mod forceplate;
 pub mod io;
+pub mod lab_frame;
 pub mod sto;
 pub mod trc;
 pub mod trial;

@@ -34,6 +34,18 @@ pub struct Args {
     /// Overwrite the output file if it exists.
     #[arg(long)]
     pub force: bool,
+    /// Frame of the written marker coordinates (and C3D plate corners): `lab` (the input's) or
+    /// `opensim` (y up, x forward along the detected progression, z right), so that a z-up
+    /// trial stands upright in OpenSim.
+    #[arg(long, value_enum, default_value_t = super::lab_frame_args::FrameArg::Lab)]
+    pub frame: super::lab_frame_args::FrameArg,
+    /// With --frame opensim: the input's vertical axis (x, y or z). Default: z (C3D).
+    #[arg(long, value_name = "AXIS")]
+    pub vertical: Option<String>,
+    /// With --frame opensim: the input's forward axis (+x, -y, …) instead of the progression
+    /// detected from the markers (needed for treadmill and standing trials).
+    #[arg(long, value_name = "AXIS", allow_hyphen_values = true)]
+    pub forward: Option<String>,
 }
 
 /// Length unit choices of `--units`.
@@ -227,6 +239,22 @@ pub fn run(args: Args) -> Result<()> {
             if let Some(names) = &args.markers {
                 select_markers(&mut trial, names)?;
                 summary.push(format!("kept {} markers: {}", names.len(), names.join(", ")));
+                // markers were asked for: a table output holds them, not the analogs
+                if !matches!(out_fmt, Format::Trc | Format::C3d) {
+                    trial.analogs = None;
+                }
+            }
+            let frame = super::lab_frame_args::frame_for(
+                &trial,
+                args.frame,
+                args.vertical.as_deref(),
+                args.forward.as_deref(),
+            )
+            .with_context(|| format!("{}", args.input.display()))?;
+            if let Some(fr) = &frame {
+                fr.rotate_trial(&mut trial);
+                summary.push(fr.describe());
+                prov = prov.convention(&fr.describe());
             }
             if args.units.is_some() && out_fmt == Format::C3d && !trial.force_plates.is_empty() {
                 bail!(
@@ -320,7 +348,8 @@ pub fn run(args: Args) -> Result<()> {
                 }
             }
             extra.extend(prov.sto_lines());
-            let keep_source = args.markers.is_none() && args.units.is_none();
+            let keep_source =
+                args.markers.is_none() && args.units.is_none() && args.frame == super::lab_frame_args::FrameArg::Lab;
             write_trial_from(
                 &args.output,
                 &trial,
@@ -336,6 +365,13 @@ pub fn run(args: Args) -> Result<()> {
             if args.markers.is_some() || args.units.is_some() {
                 return Err(UsageError(format!(
                     "--markers and --units apply to marker files (.c3d, .trc); {} is a table",
+                    args.input.display()
+                ))
+                .into());
+            }
+            if args.frame != super::lab_frame_args::FrameArg::Lab {
+                return Err(UsageError(format!(
+                    "--frame applies to marker files (.c3d, .trc); {} is a table",
                     args.input.display()
                 ))
                 .into());

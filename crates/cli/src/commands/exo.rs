@@ -25,7 +25,7 @@ pub struct Args {
     #[arg(long)]
     pub coordinates: PathBuf,
     /// Body mass [kg].
-    #[arg(long)]
+    #[arg(long, value_parser = super::cli_values::body_mass)]
     pub mass: f64,
     /// Body height [m].
     #[arg(long)]

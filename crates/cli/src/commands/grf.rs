@@ -4,7 +4,7 @@ use anyhow::Context;
 use exodyn_mocap::c3d::read_c3d;
 use exodyn_mocap::forceplate::{PlateOptions, all_plate_loads};
 use exodyn_mocap::sto::{Table, write_sto};
-use exodyn_report::{Provenance, write_atomic};
+use exodyn_report::Provenance;
 use std::path::PathBuf;
 
 /// Arguments of `exodyn grf`.
@@ -25,6 +25,26 @@ pub struct Args {
     /// Overwrite the output if it exists.
     #[arg(long)]
     pub force: bool,
+    /// Frame of the written forces, points and torques: `lab` (the C3D's) or `opensim` (y up,
+    /// x forward along the detected progression, z right), so that they match a TRC written
+    /// by `exodyn convert --frame opensim` of the same trial.
+    #[arg(long, value_enum, default_value_t = super::lab_frame_args::FrameArg::Lab)]
+    pub frame: super::lab_frame_args::FrameArg,
+    /// With --frame opensim: the lab's vertical axis (x, y or z). Default: z (C3D).
+    #[arg(long, value_name = "AXIS")]
+    pub vertical: Option<String>,
+    /// With --frame opensim: the lab's forward axis (+x, -y, …) instead of the progression
+    /// detected from the markers (needed for treadmill and standing trials).
+    #[arg(long, value_name = "AXIS", allow_hyphen_values = true)]
+    pub forward: Option<String>,
+    /// Also write an OpenSim ExternalLoads XML binding the plates to bodies (needs --apply);
+    /// OpenSim's Inverse Dynamics tool and `exodyn id --external-loads` read it.
+    #[arg(long, value_name = "FILE.xml")]
+    pub external_loads: Option<PathBuf>,
+    /// With --external-loads: which plate acts on which body, BODY=PLATE (PLATE is plate1,
+    /// plate2, … or the plate number), e.g. --apply calcn_r=plate1 (repeatable).
+    #[arg(long, value_name = "BODY=PLATE")]
+    pub apply: Vec<String>,
 }
 
 /// Runs `exodyn grf`.
@@ -36,6 +56,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ))
         .into());
     }
+    let bindings = super::grf_loads_xml::bindings(&args.apply, args.external_loads.is_some())?;
     let f = read_c3d(&args.trial)?;
     let t = &f.trial;
     if t.force_plates.is_empty() {
@@ -45,8 +66,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     let opts = PlateOptions { threshold_n: args.threshold, subtract_zero: !args.no_zero };
-    let (loads, mut warnings) =
+    let (mut loads, mut warnings) =
         all_plate_loads(t, &opts).with_context(|| format!("{}", args.trial.display()))?;
+    let frame = super::lab_frame_args::frame_for(
+        t,
+        args.frame,
+        args.vertical.as_deref(),
+        args.forward.as_deref(),
+    )
+    .with_context(|| format!("{}", args.trial.display()))?;
+    if let Some(fr) = &frame {
+        super::grf_loads_xml::rotate_loads(&mut loads, fr);
+    }
     warnings.extend(f.warnings.iter().cloned());
     let mut columns = Vec::new();
     for k in 1..=loads.len() {
@@ -96,9 +127,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .convention(
             "below the vertical-force threshold a plate's force, point and torque are written as 0",
         );
+    if let Some(fr) = &frame {
+        prov = prov.convention(&fr.describe());
+    }
     prov.add_input(&args.trial).with_context(|| format!("cannot hash {}", args.trial.display()))?;
     let text = write_sto(&table, &prov.sto_lines())?;
-    write_atomic(&args.output, text.as_bytes(), args.force)?;
+    let xml = match &args.external_loads {
+        Some(x) => Some(super::grf_loads_xml::external_loads(x, &args.output, &bindings, loads.len(), &prov)?),
+        None => None,
+    };
+    let mut out = exodyn_report::OutputSet::new(args.force);
+    out.add(&args.output, text)?;
+    if let (Some(x), Some(body)) = (&args.external_loads, xml) {
+        out.add(x, body)?;
+    }
+    out.commit()?;
     println!(
         "{}: {} plates, {n} samples at {rate} Hz → {}",
         args.trial.display(),
@@ -115,6 +158,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             args.threshold,
             if l.zero_applied { "subtracted" } else { "not applied" }
         );
+    }
+    if let Some(fr) = &frame {
+        println!("  {}", fr.describe());
+    }
+    if let Some(x) = &args.external_loads {
+        println!("  wrote {} (OpenSim ExternalLoads: {})", x.display(), args.apply.join(", "));
     }
     for w in &warnings {
         println!("  warning: {w}");

@@ -36,12 +36,13 @@ use exodyn_pipeline::toml_input::{is_toml, read_toml_model};
 pub struct Args {
     /// Model: an OpenSim model file (.osim, OpenSim 3 or 4), the preset `lower_body_3d`, or an
     /// exodyn model file (.toml, e.g. the lower_body_3d_scaled.toml of `exodyn analyze`);
-    /// for the last two, coordinates as `exodyn ik` writes them.
-    #[arg(long)]
+    /// for the last two, coordinates as `exodyn ik` writes them. Required unless --setup names it.
+    #[arg(long, default_value = "", hide_default_value = true)]
     pub model: String,
     /// Generalized coordinates over time (.mot/.sto): OpenSim IK output for a .osim model
     /// (degrees if its header says inDegrees=yes), or the preset's q names in rad and m.
-    #[arg(long)]
+    /// Required unless --setup names it.
+    #[arg(long, default_value = "", hide_default_value = true, value_parser = super::cli_values::path_or_empty)]
     pub coordinates: PathBuf,
     /// .osim only: OpenSim ExternalLoads XML (forces bound to the columns of its datafile).
     #[arg(long)]
@@ -75,8 +76,9 @@ pub struct Args {
     /// Last time to write [s] (default: last sample).
     #[arg(long)]
     pub end: Option<f64>,
-    /// Output .sto.
-    #[arg(short, long)]
+    /// Output .sto. Required unless --setup is given (then: its results_directory and
+    /// output_gen_force_file).
+    #[arg(short, long, default_value = "", hide_default_value = true, value_parser = super::cli_values::path_or_empty)]
     pub output: PathBuf,
     /// Also write the joint reactions of every joint to this .sto:
     /// <joint>_reaction_fx|fy|fz [N], _mx|my|mz [N m] (the wrench the parent applies to the
@@ -98,10 +100,17 @@ pub struct Args {
     /// their default value (without it, such a file is refused, listing them).
     #[arg(long)]
     pub allow_missing: bool,
+    /// OpenSim Inverse Dynamics tool setup (Setup_InverseDynamics.xml): its model_file,
+    /// coordinates_file, external_loads_file, time_range, coordinate cut-off and output file,
+    /// each overridden by the option of the same meaning when given. Add --opensim-compat to
+    /// mirror OpenSim's numerics too.
+    #[arg(long, value_name = "FILE.xml")]
+    pub setup: Option<PathBuf>,
 }
 
 /// Runs `exodyn id`: the OpenSim pipeline for a `.osim` model, the preset pipeline otherwise.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let args = super::id_setup::resolve(args)?;
     let is_osim =
         Path::new(&args.model).extension().is_some_and(|e| e.eq_ignore_ascii_case("osim"));
     if is_osim {

@@ -46,10 +46,11 @@ pub struct Args {
     #[arg(long = "static")]
     pub static_trial: Option<PathBuf>,
     /// Subject mass [kg], instead of the setup's <mass>; the scaled model's total mass.
-    #[arg(long)]
+    #[arg(long, value_parser = super::cli_values::body_mass)]
     pub mass: Option<f64>,
-    /// Output: the scaled model in exodyn TOML (provenance in its leading comments). The scale
-    /// factors go to `<output stem>.scale.csv` beside it, with a JSON provenance sidecar.
+    /// Output: the scaled model, as OpenSim 4 XML if the name ends in `.osim` (OpenSim opens
+    /// it), else in exodyn TOML (provenance in its leading comments). The scale factors go to
+    /// `<output stem>.scale.csv` beside it, with a JSON provenance sidecar.
     #[arg(short, long)]
     pub output: PathBuf,
     /// Skip marker placement even if the setup's MarkerPlacer is applied.
@@ -198,10 +199,29 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         prov.add_input(p).with_context(|| format!("reading {} for provenance", p.display()))?;
     }
     let mut model_text = String::new();
-    for line in prov.sto_lines() {
-        let _ = writeln!(model_text, "# {line}");
+    let is_osim = args.output.extension().is_some_and(|e| e.eq_ignore_ascii_case("osim"));
+    if is_osim {
+        // OpenSim XML (provenance in its leading comment), which OpenSim 4 opens
+        let written = osim::write(
+            &scaled,
+            &osim::WriteOptions {
+                coordinates: &generic.coordinates,
+                couplings: &generic.couplings,
+                fixed_markers: &fixed,
+                comment_lines: &prov.sto_lines(),
+            },
+        )
+        .with_context(|| format!("writing {}", args.output.display()))?;
+        for n in &written.notes {
+            eprintln!("note: {n}");
+        }
+        model_text = written.text;
+    } else {
+        for line in prov.sto_lines() {
+            let _ = writeln!(model_text, "# {line}");
+        }
+        model_text.push_str(&write_toml(&scaled));
     }
-    model_text.push_str(&write_toml(&scaled));
     // the model, its factor table with sidecar and the static pose: written together
     let mut out = OutputSet::new(args.force);
     out.add(&args.output, model_text)?;

@@ -67,3 +67,27 @@ fn missing_columns_and_bad_xml_are_errors() {
     assert!(e.to_string().starts_with("grf.xml:5: <ExternalForce>"), "{e}");
     assert!(ExternalLoadsSpec::parse("<a>", "grf.xml").is_err());
 }
+
+/// exodyn_mocap's ExternalLoads writer is read back by this reader as written.
+#[test]
+fn the_mocap_writer_reads_back() {
+    use exodyn_mocap::external_loads_xml::{ExternalForceSpec as W, write_external_loads};
+    let forces = [
+        W { name: "plate1".into(), body: "calcn_r".into(), prefix: "plate1_".into() },
+        W { name: "plate2".into(), body: "calcn_l".into(), prefix: "plate2_".into() },
+    ];
+    let text = write_external_loads(&forces, "walk grf.mot", &["made -- by a test".into()]);
+    let s = ExternalLoadsSpec::parse(&text, "w.xml").unwrap();
+    assert_eq!(s.forces.len(), 2);
+    for (f, w) in s.forces.iter().zip(&forces) {
+        assert_eq!(f.name, w.name);
+        assert_eq!(f.applied_to_body, w.body);
+        assert_eq!(f.force_expressed_in_body, "ground");
+        assert_eq!(f.point_expressed_in_body, "ground");
+        assert_eq!(f.force_identifier, format!("{}force_v", w.prefix));
+        assert_eq!(f.point_identifier, format!("{}force_p", w.prefix));
+        assert_eq!(f.torque_identifier, format!("{}torque_", w.prefix));
+    }
+    assert_eq!(s.datafile, Some(std::path::PathBuf::from("walk grf.mot")));
+    assert!(s.disabled.is_empty());
+}

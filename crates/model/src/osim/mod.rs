@@ -35,6 +35,7 @@ mod function;
 mod joint;
 mod marker_set;
 mod prune;
+mod writer;
 mod xml;
 
 use crate::{
@@ -47,6 +48,7 @@ use std::path::Path;
 
 pub use marker_set::{OsimMarker, parse_marker_set, read_marker_set, update_marker_set};
 pub(crate) use xml::Ctx;
+pub use writer::{WriteError, WriteOptions, Written, write, xyz_body_fixed_angles};
 
 /// What an OpenSim coordinate moves (OpenSim's `Coordinate::MotionType`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
