@@ -4,6 +4,7 @@
 //! 1 the input data or model was rejected, 2 usage error.
 
 mod commands;
+mod convention;
 mod exit;
 
 use clap::{ArgMatches, Command};
@@ -134,20 +135,44 @@ const SUBCOMMANDS: &[Sub] = &[
         "Forward kinematics of a model's markers against a trial's: RMSE per marker (lab or a segment's frame)"
     ),
     sub!(
+        "completions",
+        completions,
+        "Shell completion script for bash, zsh, fish, elvish or powershell, on stdout"
+    ),
+    sub!(
         "effort",
         effort,
         "Static muscular effort TME = Σ τ² of a (coupled) model, and seed 001's 2^k response-surface study"
     ),
 ];
 
+/// `exodyn --version`: the package version, the git commit and the cargo profile of the build
+/// (build.rs), e.g. `0.1.0 (commit 4968196abcde, release)`.
+const VERSION: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    " (commit ",
+    env!("EXODYN_GIT_COMMIT"),
+    ", ",
+    env!("EXODYN_BUILD_PROFILE"),
+    ")"
+);
+
 /// The whole command line: `exodyn <SUBCOMMAND> ...`.
 fn cli() -> Command {
     SUBCOMMANDS.iter().fold(
         Command::new("exodyn")
-            .version(env!("CARGO_PKG_VERSION"))
+            .version(VERSION)
             .about(env!("CARGO_PKG_DESCRIPTION"))
             .subcommand_required(true)
-            .arg_required_else_help(true),
+            .arg_required_else_help(true)
+            .arg(
+                clap::Arg::new("quiet")
+                    .long("quiet")
+                    .short('q')
+                    .global(true)
+                    .action(clap::ArgAction::SetTrue)
+                    .help("Print nothing on stdout (summaries); errors and warnings still go to stderr"),
+            ),
         |cmd, s| cmd.subcommand(Command::new(s.name).about(s.about).defer(s.args)),
     )
 }
@@ -155,7 +180,13 @@ fn cli() -> Command {
 fn main() {
     restore_default_sigpipe();
     keep_freed_memory();
+    for w in convention::deprecation_warnings(&std::env::args().collect::<Vec<_>>()) {
+        eprintln!("{w}");
+    }
     let matches = cli().get_matches();
+    if matches.subcommand().is_some_and(|(_, m)| m.get_flag("quiet")) {
+        silence_stdout();
+    }
     let result = match matches.subcommand() {
         Some((name, m)) => match SUBCOMMANDS.iter().find(|s| s.name == name) {
             Some(s) => (s.run)(m),
@@ -177,6 +208,19 @@ fn keep_freed_memory() {
     unsafe {
         libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
         libc::mallopt(libc::M_TRIM_THRESHOLD, 256 << 20);
+    }
+}
+
+/// `--quiet`: stdout goes to the null device (files are written as usual; stderr stays).
+fn silence_stdout() {
+    #[cfg(unix)]
+    // SAFETY: open/dup2/close on a path literal and the process's own fd 1, before any output.
+    unsafe {
+        let fd = libc::open(c"/dev/null".as_ptr(), libc::O_WRONLY);
+        if fd >= 0 {
+            libc::dup2(fd, 1);
+            libc::close(fd);
+        }
     }
 }
 

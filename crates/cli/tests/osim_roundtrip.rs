@@ -253,6 +253,12 @@ fn zup_trial_round_trips_through_opensim_id() {
     }
     eprintln!("converted TRC vs OpenSim's original: worst {worst:.2e} mm");
     assert!(worst < 1e-3, "{worst} mm"); // C3D stores float32 coordinates
+    // `convert X.c3d out.csv --markers …` wrote the analogs: now the markers asked for
+    let csv = d.join("asis.csv");
+    ok(&exodyn(&["convert", s(&c3d), s(&csv), "--markers", "R.ASIS,L.ASIS"]));
+    let head = std::fs::read_to_string(&csv).unwrap();
+    let head = head.lines().next().unwrap();
+    assert!(head.contains("R.ASIS_x") && head.contains("L.ASIS_z") && !head.contains("Fx1"), "{head}");
     // plates: OpenSim frame, ExternalLoads XML
     let grf = d.join("walk_grf.mot");
     let xml = d.join("walk_grf.xml");

@@ -9,6 +9,7 @@ pub mod external_loads_xml;
 pub mod forceplate;
 pub mod io;
 pub mod lab_frame;
+pub mod marker_map;
 pub mod sto;
 pub mod trc;
 pub mod trial;

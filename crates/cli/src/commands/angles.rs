@@ -39,7 +39,7 @@ pub struct Args {
     pub fill_gaps: usize,
     /// Low-pass cut-off [Hz] of the markers (4th-order zero-lag Butterworth; seed 001: 5 Hz).
     /// Default: no filtering.
-    #[arg(long, value_name = "HZ")]
+    #[arg(long = "lowpass-hz", alias = "filter-hz", value_name = "HZ")]
     pub filter_hz: Option<f64>,
     /// Overwrite the output.
     #[arg(long)]

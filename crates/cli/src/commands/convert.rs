@@ -19,7 +19,7 @@ pub struct Args {
     pub output: PathBuf,
     /// Low-pass cut-off in Hz: 4th-order zero-lag Butterworth (2nd order forward and backward,
     /// cut-off corrected for the double pass, -3 dB at this frequency). Default: no filtering.
-    #[arg(long, value_name = "HZ")]
+    #[arg(long = "lowpass-hz", alias = "filter-hz", value_name = "HZ")]
     pub filter_hz: Option<f64>,
     /// Fill gaps of at most N frames with a cubic spline (longer gaps stay empty and are
     /// reported). Default: no filling.
@@ -46,6 +46,17 @@ pub struct Args {
     /// detected from the markers (needed for treadmill and standing trials).
     #[arg(long, value_name = "AXIS", allow_hyphen_values = true)]
     pub forward: Option<String>,
+    /// Rename markers first: a map file of FROM TO lines, or builtin:opensim (OpenSim's
+    /// example TRC names → Plug-in Gait) or builtin:underscore (R_ASIS → RASI).
+    #[arg(long, value_name = "FILE|builtin:NAME")]
+    pub marker_map: Option<String>,
+    /// Markers the output must have (after --marker-map), comma-separated: missing ones are an
+    /// error (exit 1) naming them, unless --allow-partial.
+    #[arg(long, value_delimiter = ',', value_name = "A,B,C")]
+    pub require: Option<Vec<String>>,
+    /// With --require: write the output anyway, listing the missing markers.
+    #[arg(long)]
+    pub allow_partial: bool,
 }
 
 /// Length unit choices of `--units`.
@@ -236,6 +247,27 @@ pub fn run(args: Args) -> Result<()> {
                     .map(|a| format!(", {} analog channels at {} Hz", a.labels.len(), a.rate_hz))
                     .unwrap_or_default()
             ));
+            if let Some(spec) = &args.marker_map {
+                let map = exodyn_mocap::marker_map::MarkerMap::load(spec).map_err(anyhow::Error::msg)?;
+                let done = map.apply(&mut trial).map_err(anyhow::Error::msg)?;
+                summary.push(format!("marker map {spec}: {} markers renamed", done.len()));
+                prov = prov.setting("marker_map", spec);
+            }
+            if let Some(req) = &args.require {
+                let req: Vec<&str> = req.iter().map(String::as_str).collect();
+                let missing = exodyn_mocap::marker_map::missing_markers(&trial, &req);
+                if !missing.is_empty() && !args.allow_partial {
+                    bail!(
+                        "{}: required markers missing: {} (the trial has: {}; hint: --marker-map FILE or builtin:opensim to rename, or --allow-partial)",
+                        args.input.display(),
+                        missing.join(", "),
+                        trial.markers.labels.join(", ")
+                    );
+                }
+                if !missing.is_empty() {
+                    summary.push(format!("warning: required markers missing (--allow-partial): {}", missing.join(", ")));
+                }
+            }
             if let Some(names) = &args.markers {
                 select_markers(&mut trial, names)?;
                 summary.push(format!("kept {} markers: {}", names.len(), names.join(", ")));

@@ -34,7 +34,7 @@ pub struct Args {
     #[arg(long, value_name = "SEGMENT")]
     pub reference: Option<String>,
     /// Low-pass cut-off [Hz] of the measured markers (default: none).
-    #[arg(long, value_name = "HZ")]
+    #[arg(long = "lowpass-hz", alias = "filter-hz", value_name = "HZ")]
     pub filter_hz: Option<f64>,
     /// Rotational coordinates of a CSV states file are in degrees.
     #[arg(long)]

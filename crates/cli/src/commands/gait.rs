@@ -13,7 +13,7 @@ use crate::exit::UsageError;
 /// Arguments of `exodyn gait`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Marker trial (.trc; .c3d once the C3D reader is in this build).
+    /// Marker trial (.c3d, with its force plates and events, or .trc).
     pub trial: PathBuf,
     /// Ground reactions as an OpenSim .mot/.sto (columns `<prefix>vx..vz`, `<prefix>px..pz`,
     /// e.g. `ground_force_` and `1_ground_force_`), lab frame of the trial, N and m.
@@ -35,7 +35,7 @@ pub struct Args {
     #[arg(long, default_value_t = 6.0)]
     pub lowpass_hz: f64,
     /// Force-plate contact threshold [N].
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long = "threshold", alias = "threshold-n", value_name = "N", default_value_t = 20.0)]
     pub threshold_n: f64,
     /// Kinematic event detector: METHOD for both events, or STRIKE,OFF. Methods: zeni
     /// (Zeni 2008), foot-velocity (O'Connor 2007), hreljac-marshall (Hreljac & Marshall 2000),

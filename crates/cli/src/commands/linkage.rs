@@ -76,7 +76,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub mannequin: bool,
     /// Body mass for --mannequin [kg].
-    #[arg(long)]
+    #[arg(long = "mass", alias = "body-mass", value_parser = super::cli_values::body_mass)]
     pub body_mass: Option<f64>,
     /// Stature for --mannequin [m].
     #[arg(long)]
@@ -136,7 +136,7 @@ pub struct LoadsArgs {
     #[arg(long)]
     pub mannequin: bool,
     /// Body mass for --mannequin [kg].
-    #[arg(long)]
+    #[arg(long = "mass", alias = "body-mass", value_parser = super::cli_values::body_mass)]
     pub body_mass: Option<f64>,
     /// Stature for --mannequin [m] (gives the shank length; the thigh is |FH|).
     #[arg(long)]

@@ -10,6 +10,7 @@ pub mod body_load_args;
 pub mod cli_values;
 pub mod compare;
 pub mod compare_chain;
+pub mod completions;
 pub mod convert;
 pub mod demo;
 pub mod demo_c3d;

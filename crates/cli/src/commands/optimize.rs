@@ -48,7 +48,7 @@ pub struct Args {
     #[arg(long, value_name = "NAME=V1,V2,...|bounds")]
     pub levels: Vec<String>,
     /// NSGA-II population size.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long = "population", alias = "pop", default_value_t = 100)]
     pub pop: usize,
     /// NSGA-II generations.
     #[arg(long, default_value_t = 200)]
