@@ -74,7 +74,11 @@ mod tests {
 
     fn walk(cmd: &Command, path: &str, out: &mut Vec<(String, Command)>) {
         for sub in cmd.get_subcommands() {
-            let p = if path.is_empty() { sub.get_name().to_string() } else { format!("{path} {}", sub.get_name()) };
+            let p = if path.is_empty() {
+                sub.get_name().to_string()
+            } else {
+                format!("{path} {}", sub.get_name())
+            };
             out.push((p.clone(), sub.clone()));
             walk(sub, &p, out);
         }
@@ -99,10 +103,11 @@ mod tests {
         for (path, sub) in &subs {
             for a in sub.get_arguments() {
                 let Some(long) = a.get_long() else { continue };
-                let ok_case = long.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')
-                    && !long.starts_with('-')
-                    && !long.ends_with('-')
-                    && !long.contains("--");
+                let ok_case =
+                    long.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')
+                        && !long.starts_with('-')
+                        && !long.ends_with('-')
+                        && !long.contains("--");
                 if !ok_case {
                     bad.push(format!("exodyn {path} --{long}: not kebab-case"));
                 }
@@ -127,13 +132,19 @@ mod tests {
                 }
                 for alias in a.get_all_aliases().unwrap_or_default() {
                     if OUTSIDE.iter().any(|(o, _)| *o == alias)
-                        && !DEPRECATED.iter().any(|(p, old, new)| p == path && *old == alias && *new == long)
+                        && !DEPRECATED
+                            .iter()
+                            .any(|(p, old, new)| p == path && *old == alias && *new == long)
                     {
-                        bad.push(format!("exodyn {path} --{alias}: an old spelling not in DEPRECATED"));
+                        bad.push(format!(
+                            "exodyn {path} --{alias}: an old spelling not in DEPRECATED"
+                        ));
                     }
                 }
                 if a.get_visible_aliases().is_some_and(|v| !v.is_empty()) {
-                    bad.push(format!("exodyn {path} --{long}: aliases are hidden (deprecated spellings)"));
+                    bad.push(format!(
+                        "exodyn {path} --{long}: aliases are hidden (deprecated spellings)"
+                    ));
                 }
             }
         }
@@ -146,7 +157,10 @@ mod tests {
     fn deprecated_spellings_are_hidden_aliases_that_still_work() {
         let subs = all();
         for (path, old, new) in DEPRECATED {
-            let (_, sub) = subs.iter().find(|(p, _)| p == path).unwrap_or_else(|| panic!("no subcommand {path}"));
+            let (_, sub) = subs
+                .iter()
+                .find(|(p, _)| p == path)
+                .unwrap_or_else(|| panic!("no subcommand {path}"));
             let a = sub
                 .get_arguments()
                 .find(|a| a.get_long() == Some(new))
@@ -163,7 +177,8 @@ mod tests {
             assert_eq!(w.len(), 1, "{args:?}");
             assert!(w[0].contains(&format!("--{new}")), "{}", w[0]);
         }
-        let none = deprecation_warnings(&["exodyn".into(), "convert".into(), "--lowpass-hz".into()]);
+        let none =
+            deprecation_warnings(&["exodyn".into(), "convert".into(), "--lowpass-hz".into()]);
         assert!(none.is_empty());
     }
 }

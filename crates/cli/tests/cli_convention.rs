@@ -51,7 +51,10 @@ fn deprecated_spellings_warn_and_still_parse() {
     let o = exodyn(&["convert", "/nonexistent/in.trc", "/tmp/out.trc", "--filter-hz", "6"]);
     assert_eq!(o.status.code(), Some(1));
     let e = text(&o.stderr);
-    assert!(e.contains("`exodyn convert --filter-hz` is deprecated") && e.contains("--lowpass-hz"), "{e}");
+    assert!(
+        e.contains("`exodyn convert --filter-hz` is deprecated") && e.contains("--lowpass-hz"),
+        "{e}"
+    );
     let o = exodyn(&["convert", "/nonexistent/in.trc", "/tmp/out.trc", "--lowpass-hz", "6"]);
     assert!(!text(&o.stderr).contains("deprecated"));
     // the help lists the new spelling only
@@ -94,7 +97,11 @@ fn a_missing_file_is_reported_once() {
 fn id_setup_refusals() {
     let o = exodyn(&["id", "-o", "/tmp/x.sto"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).contains("--model MODEL is required (or give --setup"), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("--model MODEL is required (or give --setup"),
+        "{}",
+        text(&o.stderr)
+    );
     let d = std::env::temp_dir().join(format!("exodyn-idsetup-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     let setup = d.join("setup.xml");
@@ -125,7 +132,9 @@ fn quiet_silences_stdout_only() {
 /// are an error naming them (exit 1) unless --allow-partial.
 #[test]
 fn marker_map_and_required_markers() {
-    let Some(trc) = exodyn_testdata::require("opensim-gait2354/subject01_walk1.trc") else { return };
+    let Some(trc) = exodyn_testdata::require("opensim-gait2354/subject01_walk1.trc") else {
+        return;
+    };
     let d = std::env::temp_dir().join(format!("exodyn-markermap-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     let out = d.join("pig.trc");
@@ -134,14 +143,36 @@ fn marker_map_and_required_markers() {
     let o = exodyn(&["convert", trc_s, out_s, "--force", "--require", "RASI,LASI,SACR"]);
     assert_eq!(o.status.code(), Some(1));
     let e = text(&o.stderr);
-    assert!(e.contains("required markers missing: RASI, LASI, SACR") && e.contains("--marker-map"), "{e}");
-    let o = exodyn(&["convert", trc_s, out_s, "--force", "--marker-map", "builtin:opensim", "--require", "RASI,LASI,SACR,RHEE,LTOE"]);
+    assert!(
+        e.contains("required markers missing: RASI, LASI, SACR") && e.contains("--marker-map"),
+        "{e}"
+    );
+    let o = exodyn(&[
+        "convert",
+        trc_s,
+        out_s,
+        "--force",
+        "--marker-map",
+        "builtin:opensim",
+        "--require",
+        "RASI,LASI,SACR,RHEE,LTOE",
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let head = std::fs::read_to_string(&out).unwrap();
     assert!(head.lines().nth(3).unwrap().contains("RASI\t"), "{}", head.lines().nth(3).unwrap());
     let map = d.join("map.txt");
     std::fs::write(&map, "R.ASIS RASI\n").unwrap();
-    let o = exodyn(&["convert", trc_s, out_s, "--force", "--marker-map", map.to_str().unwrap(), "--require", "RASI,LASI", "--allow-partial"]);
+    let o = exodyn(&[
+        "convert",
+        trc_s,
+        out_s,
+        "--force",
+        "--marker-map",
+        map.to_str().unwrap(),
+        "--require",
+        "RASI,LASI",
+        "--allow-partial",
+    ]);
     assert_eq!(o.status.code(), Some(0));
     assert!(text(&o.stdout).contains("missing (--allow-partial): LASI"), "{}", text(&o.stdout));
 }

@@ -70,12 +70,22 @@ fn scaled_osim_opens_in_opensim_with_exodyns_marker_positions() {
     let out = d.join("s1.osim");
     let markers = format!("{KINETICS_DATA}/gait2354_scale_markers.xml");
     ok(&exodyn(&[
-        "scale", "--setup", s(&setup), "--model", s(&model), "--markers", &markers, "-o", s(&out),
+        "scale",
+        "--setup",
+        s(&setup),
+        "--model",
+        s(&model),
+        "--markers",
+        &markers,
+        "-o",
+        s(&out),
     ]));
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("<OpenSimDocument Version=\"40000\">"), "not OpenSim XML");
     let fixture = json(&format!("{DATA}/osim_scaled_opensim46.json"));
-    let sha = exodyn_report::provenance::sha256_hex(text.split_once("-->").map_or(text.as_bytes(), |(_, b)| b.as_bytes()));
+    let sha = exodyn_report::provenance::sha256_hex(
+        text.split_once("-->").map_or(text.as_bytes(), |(_, b)| b.as_bytes()),
+    );
     if fixture["model_body_sha256"].as_str() != Some(sha.as_str()) {
         eprintln!(
             "note: the written model differs from the one OpenSim read for the fixture (regenerate with make_osim_roundtrip_fixture.py if the writer changed on purpose)"
@@ -90,20 +100,34 @@ fn scaled_osim_opens_in_opensim_with_exodyns_marker_positions() {
     assert_eq!(want.len(), back.spec.frames.len());
     let mut worst = 0.0f64;
     for (name, p) in want {
-        let got = posed.position(name).unwrap_or_else(|| panic!("marker {name} not in exodyn's model"));
+        let got =
+            posed.position(name).unwrap_or_else(|| panic!("marker {name} not in exodyn's model"));
         let p = v3(p);
         for i in 0..3 {
             worst = worst.max((got[i] - p[i]).abs());
         }
     }
-    eprintln!("markers: {} in the default pose, worst |exodyn − OpenSim 4.6| = {worst:.2e} m", want.len());
+    eprintln!(
+        "markers: {} in the default pose, worst |exodyn − OpenSim 4.6| = {worst:.2e} m",
+        want.len()
+    );
     assert!(worst <= 1e-9, "marker positions differ by {worst:e} m");
     // the TOML output of the same run: the same positions
     let toml = d.join("s1_toml.toml");
     ok(&exodyn(&[
-        "scale", "--setup", s(&setup), "--model", s(&model), "--markers", &markers, "-o", s(&toml),
+        "scale",
+        "--setup",
+        s(&setup),
+        "--model",
+        s(&model),
+        "--markers",
+        &markers,
+        "-o",
+        s(&toml),
     ]));
-    let spec = exodyn_model::format::toml::parse(&std::fs::read_to_string(&toml).unwrap(), &toml).unwrap().spec;
+    let spec = exodyn_model::format::toml::parse(&std::fs::read_to_string(&toml).unwrap(), &toml)
+        .unwrap()
+        .spec;
     let posed_toml = exodyn_kinetics::scale_factors::PosedModel::new(&spec, &pose).unwrap();
     for name in want.keys() {
         let (a, b) = (posed.position(name).unwrap(), posed_toml.position(name).unwrap());
@@ -117,8 +141,16 @@ fn scaled_osim_opens_in_opensim_with_exodyns_marker_positions() {
         let b = &bodies[&seg.name];
         let i = &seg.inertia;
         let ours = [
-            seg.mass, seg.com.x, seg.com.y, seg.com.z, i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 1)],
-            i[(0, 2)], i[(1, 2)],
+            seg.mass,
+            seg.com.x,
+            seg.com.y,
+            seg.com.z,
+            i[(0, 0)],
+            i[(1, 1)],
+            i[(2, 2)],
+            i[(0, 1)],
+            i[(0, 2)],
+            i[(1, 2)],
         ];
         let mut theirs = vec![b["mass"].as_f64().unwrap()];
         theirs.extend(v3(&b["com"]));
@@ -129,9 +161,13 @@ fn scaled_osim_opens_in_opensim_with_exodyns_marker_positions() {
     }
     let total: f64 = back.spec.segments.iter().map(|s| s.mass).sum();
     assert!((total - fixture["total_mass"].as_f64().unwrap()).abs() < 1e-12);
-    eprintln!("bodies: {} , worst relative mass-property difference {worst_rel:.1e}; total {total} kg", bodies.len());
+    eprintln!(
+        "bodies: {} , worst relative mass-property difference {worst_rel:.1e}; total {total} kg",
+        bodies.len()
+    );
     assert!(worst_rel <= 1e-12, "mass properties differ by {worst_rel:e}");
-    let coords: Vec<&str> = fixture["coordinates"].as_array().unwrap().iter().map(|c| c.as_str().unwrap()).collect();
+    let coords: Vec<&str> =
+        fixture["coordinates"].as_array().unwrap().iter().map(|c| c.as_str().unwrap()).collect();
     let ours: Vec<&str> = back.coordinates.iter().map(|c| c.name.as_str()).collect();
     assert_eq!(coords, ours, "OpenSim's coordinate order");
 }
@@ -211,13 +247,20 @@ fn zup_c3d(d: &Path) -> Option<PathBuf> {
     let labels: Vec<String> = (1..=2)
         .flat_map(|k| ["Fx", "Fy", "Fz", "Mx", "My", "Mz"].map(|c| format!("{c}{k}")))
         .collect();
-    let units = (0..2).flat_map(|_| ["N", "N", "N", "Nmm", "Nmm", "Nmm"].map(String::from)).collect();
+    let units =
+        (0..2).flat_map(|_| ["N", "N", "N", "Nmm", "Nmm", "Nmm"].map(String::from)).collect();
     let trial = Trial {
         rate_hz: t.rate_hz,
         first_frame: 1,
         point_units: LengthUnit::Millimetre,
         markers: Markers { residuals: Vec::new(), ..markers },
-        analogs: Some(Analogs { labels, units, rate_hz: t.rate_hz * spf as f64, values, n_samples: n }),
+        analogs: Some(Analogs {
+            labels,
+            units,
+            rate_hz: t.rate_hz * spf as f64,
+            values,
+            n_samples: n,
+        }),
         force_plates: plates,
         events: vec![],
         subject: vec![],
@@ -239,7 +282,10 @@ fn zup_trial_round_trips_through_opensim_id() {
     assert_eq!(refused.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&refused.stderr).contains("--forward"));
     let say = ok(&exodyn(&["convert", s(&c3d), s(&trc), "--frame", "opensim", "--forward=-y"]));
-    assert!(say.contains("x = lab -y") && say.contains("y = lab +z") && say.contains("z = lab -x"), "{say}");
+    assert!(
+        say.contains("x = lab -y") && say.contains("y = lab +z") && say.contains("z = lab -x"),
+        "{say}"
+    );
     let (back, meta) = read_trc(&trc).unwrap();
     let orig = exodyn_testdata::require("opensim-gait2354/subject01_walk1.trc").unwrap();
     let (orig, _) = read_trc(&orig).unwrap();
@@ -258,17 +304,33 @@ fn zup_trial_round_trips_through_opensim_id() {
     ok(&exodyn(&["convert", s(&c3d), s(&csv), "--markers", "R.ASIS,L.ASIS"]));
     let head = std::fs::read_to_string(&csv).unwrap();
     let head = head.lines().next().unwrap();
-    assert!(head.contains("R.ASIS_x") && head.contains("L.ASIS_z") && !head.contains("Fx1"), "{head}");
+    assert!(
+        head.contains("R.ASIS_x") && head.contains("L.ASIS_z") && !head.contains("Fx1"),
+        "{head}"
+    );
     // plates: OpenSim frame, ExternalLoads XML
     let grf = d.join("walk_grf.mot");
     let xml = d.join("walk_grf.xml");
     let say = ok(&exodyn(&[
-        "grf", s(&c3d), "-o", s(&grf), "--frame", "opensim", "--external-loads", s(&xml),
-        "--apply", "calcn_r=plate1", "--apply", "calcn_l=plate2", "--forward=-y",
+        "grf",
+        s(&c3d),
+        "-o",
+        s(&grf),
+        "--frame",
+        "opensim",
+        "--external-loads",
+        s(&xml),
+        "--apply",
+        "calcn_r=plate1",
+        "--apply",
+        "calcn_l=plate2",
+        "--forward=-y",
     ]));
     assert!(say.contains("x = lab -y"), "{say}");
     let ours = read_sto(&grf).unwrap();
-    let g = read_sto(&exodyn_testdata::require("opensim-gait2354/subject01_walk1_grf.mot").unwrap()).unwrap();
+    let g =
+        read_sto(&exodyn_testdata::require("opensim-gait2354/subject01_walk1_grf.mot").unwrap())
+            .unwrap();
     let mut worst_f = 0.0f64;
     let mut worst_p = 0.0f64;
     for (k, prefix) in ["", "1_"].iter().enumerate() {
@@ -287,16 +349,21 @@ fn zup_trial_round_trips_through_opensim_id() {
             }
         }
     }
-    eprintln!("grf --frame opensim vs OpenSim's .mot (loaded rows): force {worst_f:.1e} N, COP {worst_p:.1e} m");
+    eprintln!(
+        "grf --frame opensim vs OpenSim's .mot (loaded rows): force {worst_f:.1e} N, COP {worst_p:.1e} m"
+    );
     assert!(worst_f < 1e-2 && worst_p < 1e-5, "force {worst_f} N, COP {worst_p} m");
     let text = std::fs::read_to_string(&xml).unwrap();
     assert!(text.contains("<datafile>walk_grf.mot</datafile>"), "{text}");
     // OpenSim's IK of walk.trc and OpenSim's ID on walk_grf.xml (fixture) against exodyn id
     // run from the very setup file OpenSim's ID tool printed for that run
-    let model = exodyn_testdata::require("opensim-gait2354/OutputReference/subject01_simbody.osim").unwrap();
+    let model = exodyn_testdata::require("opensim-gait2354/OutputReference/subject01_simbody.osim")
+        .unwrap();
     std::fs::copy(&model, d.join("subject01_simbody.osim")).unwrap();
-    std::fs::copy(format!("{DATA}/roundtrip_walk_ik_opensim46.mot"), d.join("walk_ik.mot")).unwrap();
-    std::fs::copy(format!("{DATA}/roundtrip_setup_id_opensim46.xml"), d.join("setup_id.xml")).unwrap();
+    std::fs::copy(format!("{DATA}/roundtrip_walk_ik_opensim46.mot"), d.join("walk_ik.mot"))
+        .unwrap();
+    std::fs::copy(format!("{DATA}/roundtrip_setup_id_opensim46.xml"), d.join("setup_id.xml"))
+        .unwrap();
     let out = d.join("exodyn_id.sto");
     ok(&exodyn(&["id", "--setup", s(&d.join("setup_id.xml")), "--opensim-compat", "-o", s(&out)]));
     let ours = read_sto(&out).unwrap();

@@ -62,8 +62,10 @@ impl IdSetup {
         let dir_of = |tag: &str| cx.file(tool, tag).unwrap_or_default();
         let input_dir = dir_of("input_directory");
         let results_dir = dir_of("results_directory");
-        let lowpass = cx.number(tool, "lowpass_cutoff_frequency_for_coordinates")?.filter(|f| *f > 0.0);
-        let output = cx.file(tool, "output_gen_force_file").unwrap_or_else(|| "inverse_dynamics.sto".into());
+        let lowpass =
+            cx.number(tool, "lowpass_cutoff_frequency_for_coordinates")?.filter(|f| *f > 0.0);
+        let output =
+            cx.file(tool, "output_gen_force_file").unwrap_or_else(|| "inverse_dynamics.sto".into());
         Ok(IdSetup {
             name: tool.attribute("name").unwrap_or("").to_string(),
             model_file: cx.file(tool, "model_file"),
@@ -109,8 +111,12 @@ mod tests {
         assert_eq!(s.forces_to_exclude, vec!["Muscles"]);
         let none = t.replace("6.00000000", "-1");
         assert_eq!(IdSetup::parse(&none, "s").unwrap().lowpass_hz, None);
-        let e = IdSetup::parse("<OpenSimDocument><ScaleTool/></OpenSimDocument>", "s.xml").unwrap_err();
-        assert!(e.to_string().contains("s.xml:1") && e.to_string().contains("InverseDynamicsTool"), "{e}");
+        let e =
+            IdSetup::parse("<OpenSimDocument><ScaleTool/></OpenSimDocument>", "s.xml").unwrap_err();
+        assert!(
+            e.to_string().contains("s.xml:1") && e.to_string().contains("InverseDynamicsTool"),
+            "{e}"
+        );
         let bad = t.replace("0.40000000       1.60000000", "2 1");
         assert!(IdSetup::parse(&bad, "s").unwrap_err().to_string().contains("start time"));
     }

@@ -129,7 +129,11 @@ impl OpenSimFrame {
 /// The OpenSim frame of `trial`: `up` is the lab vertical; `forward`, if given, the lab forward
 /// axis, else the horizontal lab axis nearest to the centroid's progression (see the module
 /// docs). Errors (with what to do) when the markers do not move at least 0.2 m horizontally.
-pub fn opensim_frame(trial: &Trial, up: Axis, forward: Option<Axis>) -> Result<OpenSimFrame, String> {
+pub fn opensim_frame(
+    trial: &Trial,
+    up: Axis,
+    forward: Option<Axis>,
+) -> Result<OpenSimFrame, String> {
     if let Some(f) = forward {
         return OpenSimFrame::new(up, f, 0.0, "given".into());
     }
@@ -209,7 +213,12 @@ mod tests {
             rate_hz: 100.0,
             first_frame: 1,
             point_units: LengthUnit::Millimetre,
-            markers: Markers { labels: vec!["A".into(), "B".into()], xyz, residuals: vec![], n_frames: n },
+            markers: Markers {
+                labels: vec!["A".into(), "B".into()],
+                xyz,
+                residuals: vec![],
+                n_frames: n,
+            },
             analogs: None,
             force_plates: vec![],
             events: vec![],
@@ -220,7 +229,9 @@ mod tests {
     #[test]
     fn detects_progression_and_builds_a_right_handed_frame() {
         let z = Axis::parse("z").unwrap();
-        for (dir, fwd) in [([0.0, -1.0, 0.0], "-y"), ([1.0, 0.1, 0.0], "+x"), ([-0.2, 0.9, 0.0], "+y")] {
+        for (dir, fwd) in
+            [([0.0, -1.0, 0.0], "-y"), ([1.0, 0.1, 0.0], "+x"), ([-0.2, 0.9, 0.0], "+y")]
+        {
             let t = walking(dir);
             let f = opensim_frame(&t, z, None).unwrap();
             assert_eq!(f.forward.name(), fwd);

@@ -70,8 +70,12 @@ impl MarkerMap {
                     underscore_rule: false,
                     source: spec.into(),
                 }),
-                "underscore" => Ok(MarkerMap { pairs: Vec::new(), underscore_rule: true, source: spec.into() }),
-                _ => Err(format!("unknown built-in marker map {name:?} (hint: builtin:opensim or builtin:underscore)")),
+                "underscore" => {
+                    Ok(MarkerMap { pairs: Vec::new(), underscore_rule: true, source: spec.into() })
+                }
+                _ => Err(format!(
+                    "unknown built-in marker map {name:?} (hint: builtin:opensim or builtin:underscore)"
+                )),
             };
         }
         let path = Path::new(spec);
@@ -88,10 +92,15 @@ impl MarkerMap {
             if line.is_empty() {
                 continue;
             }
-            let parts: Vec<&str> =
-                line.split(|c: char| c.is_whitespace() || c == '=' || c == ',').filter(|s| !s.is_empty()).collect();
+            let parts: Vec<&str> = line
+                .split(|c: char| c.is_whitespace() || c == '=' || c == ',')
+                .filter(|s| !s.is_empty())
+                .collect();
             let [from, to] = parts.as_slice() else {
-                return Err(format!("{source}:{}: {line:?}: give FROM TO (two marker names)", k + 1));
+                return Err(format!(
+                    "{source}:{}: {line:?}: give FROM TO (two marker names)",
+                    k + 1
+                ));
             };
             if pairs.iter().any(|(f, _)| f == from) {
                 return Err(format!("{source}:{}: marker {from} is mapped twice", k + 1));
@@ -110,7 +119,10 @@ impl MarkerMap {
             let (side, rest) = label.split_at_checked(2)?;
             if matches!(side, "R_" | "L_" | "r_" | "l_") && !rest.is_empty() {
                 let rest_up = rest.to_ascii_uppercase();
-                let short = PIG_SHORT.iter().find(|(a, _)| *a == rest_up).map_or(rest_up.as_str(), |(_, b)| b);
+                let short = PIG_SHORT
+                    .iter()
+                    .find(|(a, _)| *a == rest_up)
+                    .map_or(rest_up.as_str(), |(_, b)| b);
                 return Some(format!("{}{short}", side[..1].to_ascii_uppercase()));
             }
         }
@@ -143,11 +155,7 @@ impl MarkerMap {
 
 /// The names in `required` that `trial` lacks.
 pub fn missing_markers(trial: &Trial, required: &[&str]) -> Vec<String> {
-    required
-        .iter()
-        .filter(|r| trial.markers.index_of(r).is_none())
-        .map(|r| r.to_string())
-        .collect()
+    required.iter().filter(|r| trial.markers.index_of(r).is_none()).map(|r| r.to_string()).collect()
 }
 
 #[cfg(test)]
@@ -156,7 +164,11 @@ mod tests {
 
     #[test]
     fn files_builtins_and_refusals() {
-        let m = MarkerMap::parse("# OpenSim names\nR.ASIS RASI\nL.ASIS=LASI\nV.Sacral, SACR # sacrum\n", "m.txt").unwrap();
+        let m = MarkerMap::parse(
+            "# OpenSim names\nR.ASIS RASI\nL.ASIS=LASI\nV.Sacral, SACR # sacrum\n",
+            "m.txt",
+        )
+        .unwrap();
         assert_eq!(m.rename("L.ASIS").as_deref(), Some("LASI"));
         assert_eq!(m.rename("RASI"), None);
         let e = MarkerMap::parse("A B\nC\n", "m.txt").unwrap_err();
@@ -170,6 +182,8 @@ mod tests {
         let o = MarkerMap::load("builtin:opensim").unwrap();
         assert_eq!(o.rename("R.Heel").as_deref(), Some("RHEE"));
         assert!(MarkerMap::load("builtin:vicon").is_err());
-        assert!(MarkerMap::load("/nonexistent/map.txt").unwrap_err().contains("/nonexistent/map.txt"));
+        assert!(
+            MarkerMap::load("/nonexistent/map.txt").unwrap_err().contains("/nonexistent/map.txt")
+        );
     }
 }

@@ -25,7 +25,12 @@ fn same_model(a: &ModelSpec, b: &ModelSpec) {
         assert_eq!(x.joint.coordinates, y.joint.coordinates, "{}", x.joint.name);
         match (&x.joint.kind, &y.joint.kind) {
             (JointKind::Custom(p), JointKind::Custom(q)) => {
-                for (s, t) in p.rotations.iter().chain(&p.translations).zip(q.rotations.iter().chain(&q.translations)) {
+                for (s, t) in p
+                    .rotations
+                    .iter()
+                    .chain(&p.translations)
+                    .zip(q.rotations.iter().chain(&q.translations))
+                {
                     assert_eq!(s.coordinate, t.coordinate, "{}", x.joint.name);
                     assert_eq!(s.function, t.function, "{}", x.joint.name);
                     // constant-zero axes may be any independent direction
@@ -83,7 +88,12 @@ fn rajagopal_opensim3_round_trips_as_opensim4() {
 /// Body-fixed X–Y–Z angles: R(angles(R)) = R, also at gimbal lock.
 #[test]
 fn euler_angles_invert_the_orientation() {
-    for (a, b, c) in [(0.3, -1.1, 2.9), (-3.0, 0.2, -0.7), (0.4, std::f64::consts::FRAC_PI_2, 0.0), (1.0, -std::f64::consts::FRAC_PI_2, 0.0)] {
+    for (a, b, c) in [
+        (0.3, -1.1, 2.9),
+        (-3.0, 0.2, -0.7),
+        (0.4, std::f64::consts::FRAC_PI_2, 0.0),
+        (1.0, -std::f64::consts::FRAC_PI_2, 0.0),
+    ] {
         let r = Rot3::rot_x(a) * Rot3::rot_y(b) * Rot3::rot_z(c);
         let v = osim::xyz_body_fixed_angles(&r);
         let back = Rot3::rot_x(v.x) * Rot3::rot_y(v.y) * Rot3::rot_z(v.z);
@@ -99,7 +109,10 @@ fn native_joints() {
     s.segment(
         "a",
         None,
-        exodyn_model::JointSpec::new("hinge", JointKind::Revolute { axis: Vec3::new(1.0, 2.0, 0.5) }),
+        exodyn_model::JointSpec::new(
+            "hinge",
+            JointKind::Revolute { axis: Vec3::new(1.0, 2.0, 0.5) },
+        ),
         2.0,
         Vec3::new(0.1, 0.0, 0.0),
         exodyn_model::Mat3::identity() * 0.01,

@@ -28,6 +28,12 @@ pub fn body_height(s: &str) -> Result<f64, String> {
     Ok(h)
 }
 
+/// A path that may be empty: the hidden default of an option another option (`--setup`) can
+/// give instead (clap's own path parser refuses an empty value).
+pub fn path_or_empty(s: &str) -> Result<std::path::PathBuf, String> {
+    Ok(std::path::PathBuf::from(s))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -44,10 +50,4 @@ mod tests {
         }
         assert!(body_mass("7400").unwrap_err().contains("kg"));
     }
-}
-
-/// A path that may be empty: the hidden default of an option another option (`--setup`) can
-/// give instead (clap's own path parser refuses an empty value).
-pub fn path_or_empty(s: &str) -> Result<std::path::PathBuf, String> {
-    Ok(std::path::PathBuf::from(s))
 }

@@ -248,7 +248,8 @@ pub fn run(args: Args) -> Result<()> {
                     .unwrap_or_default()
             ));
             if let Some(spec) = &args.marker_map {
-                let map = exodyn_mocap::marker_map::MarkerMap::load(spec).map_err(anyhow::Error::msg)?;
+                let map =
+                    exodyn_mocap::marker_map::MarkerMap::load(spec).map_err(anyhow::Error::msg)?;
                 let done = map.apply(&mut trial).map_err(anyhow::Error::msg)?;
                 summary.push(format!("marker map {spec}: {} markers renamed", done.len()));
                 prov = prov.setting("marker_map", spec);
@@ -265,7 +266,10 @@ pub fn run(args: Args) -> Result<()> {
                     );
                 }
                 if !missing.is_empty() {
-                    summary.push(format!("warning: required markers missing (--allow-partial): {}", missing.join(", ")));
+                    summary.push(format!(
+                        "warning: required markers missing (--allow-partial): {}",
+                        missing.join(", ")
+                    ));
                 }
             }
             if let Some(names) = &args.markers {
@@ -380,8 +384,9 @@ pub fn run(args: Args) -> Result<()> {
                 }
             }
             extra.extend(prov.sto_lines());
-            let keep_source =
-                args.markers.is_none() && args.units.is_none() && args.frame == super::lab_frame_args::FrameArg::Lab;
+            let keep_source = args.markers.is_none()
+                && args.units.is_none()
+                && args.frame == super::lab_frame_args::FrameArg::Lab;
             write_trial_from(
                 &args.output,
                 &trial,

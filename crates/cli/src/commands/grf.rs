@@ -133,7 +133,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     prov.add_input(&args.trial).with_context(|| format!("cannot hash {}", args.trial.display()))?;
     let text = write_sto(&table, &prov.sto_lines())?;
     let xml = match &args.external_loads {
-        Some(x) => Some(super::grf_loads_xml::external_loads(x, &args.output, &bindings, loads.len(), &prov)?),
+        Some(x) => Some(super::grf_loads_xml::external_loads(
+            x,
+            &args.output,
+            &bindings,
+            loads.len(),
+            &prov,
+        )?),
         None => None,
     };
     let mut out = exodyn_report::OutputSet::new(args.force);

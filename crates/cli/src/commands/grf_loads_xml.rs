@@ -19,7 +19,9 @@ pub fn bindings(apply: &[String], xml: bool) -> anyhow::Result<Vec<(String, usiz
     }
     let mut out = Vec::new();
     for a in apply {
-        let bad = || UsageError(format!("--apply {a:?}: give BODY=PLATE, e.g. calcn_r=plate1 or calcn_r=1"));
+        let bad = || {
+            UsageError(format!("--apply {a:?}: give BODY=PLATE, e.g. calcn_r=plate1 or calcn_r=1"))
+        };
         let (body, plate) = a.split_once('=').ok_or_else(bad)?;
         let n: usize = plate.trim().trim_start_matches("plate").parse().map_err(|_| bad())?;
         if body.trim().is_empty() || n == 0 {

@@ -20,10 +20,18 @@ pub fn resolve(mut args: Args) -> anyhow::Result<Args> {
             )
         };
         if args.model.is_empty() {
-            args.model = s.model_file.clone().ok_or_else(|| missing("model_file", "--model"))?.display().to_string();
+            args.model = s
+                .model_file
+                .clone()
+                .ok_or_else(|| missing("model_file", "--model"))?
+                .display()
+                .to_string();
         }
         if args.coordinates.as_os_str().is_empty() {
-            args.coordinates = s.coordinates_file.clone().ok_or_else(|| missing("coordinates_file", "--coordinates"))?;
+            args.coordinates = s
+                .coordinates_file
+                .clone()
+                .ok_or_else(|| missing("coordinates_file", "--coordinates"))?;
         }
         if args.external_loads.is_none() {
             args.external_loads = s.external_loads_file.clone();
@@ -45,7 +53,10 @@ pub fn resolve(mut args: Args) -> anyhow::Result<Args> {
     }
     let need = |empty: bool, opt: &str| -> anyhow::Result<()> {
         if empty {
-            return Err(UsageError(format!("{opt} is required (or give --setup Setup_InverseDynamics.xml)")).into());
+            return Err(UsageError(format!(
+                "{opt} is required (or give --setup Setup_InverseDynamics.xml)"
+            ))
+            .into());
         }
         Ok(())
     };

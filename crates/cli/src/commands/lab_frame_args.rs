@@ -25,11 +25,16 @@ pub fn frame_for(
 ) -> anyhow::Result<Option<OpenSimFrame>> {
     if frame == FrameArg::Lab {
         if vertical.is_some() || forward.is_some() {
-            return Err(UsageError("--vertical and --forward choose the axes of --frame opensim; add --frame opensim".into()).into());
+            return Err(UsageError(
+                "--vertical and --forward choose the axes of --frame opensim; add --frame opensim"
+                    .into(),
+            )
+            .into());
         }
         return Ok(None);
     }
-    let up = Axis::parse(vertical.unwrap_or("z")).map_err(|e| UsageError(format!("--vertical: {e}")))?;
+    let up =
+        Axis::parse(vertical.unwrap_or("z")).map_err(|e| UsageError(format!("--vertical: {e}")))?;
     let fwd = match forward {
         Some(f) => Some(Axis::parse(f).map_err(|e| UsageError(format!("--forward: {e}")))?),
         None => None,

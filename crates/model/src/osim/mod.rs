@@ -47,8 +47,8 @@ use std::collections::HashMap;
 use std::path::Path;
 
 pub use marker_set::{OsimMarker, parse_marker_set, read_marker_set, update_marker_set};
-pub(crate) use xml::Ctx;
 pub use writer::{WriteError, WriteOptions, Written, write, xyz_body_fixed_angles};
+pub(crate) use xml::Ctx;
 
 /// What an OpenSim coordinate moves (OpenSim's `Coordinate::MotionType`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

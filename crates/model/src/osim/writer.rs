@@ -161,7 +161,9 @@ type JointLayout = (&'static str, Option<[Axis; 6]>, Vec<(String, MotionType)>);
 fn layout(s: &SegmentSpec) -> Result<JointLayout, WriteError> {
     use MotionType::{Rotational as R, Translational as T};
     let j = &s.joint;
-    let names = |defaults: &[&str], motions: &[MotionType]| -> Result<Vec<(String, MotionType)>, WriteError> {
+    let names = |defaults: &[&str],
+                 motions: &[MotionType]|
+     -> Result<Vec<(String, MotionType)>, WriteError> {
         if !j.coordinates.is_empty() && j.coordinates.len() != defaults.len() {
             return Err(WriteError {
                 what: format!("joint `{}`", j.name),
@@ -175,7 +177,9 @@ fn layout(s: &SegmentSpec) -> Result<JointLayout, WriteError> {
         Ok(defaults
             .iter()
             .enumerate()
-            .map(|(k, d)| (j.coordinates.get(k).cloned().unwrap_or_else(|| d.to_string()), motions[k]))
+            .map(|(k, d)| {
+                (j.coordinates.get(k).cloned().unwrap_or_else(|| d.to_string()), motions[k])
+            })
             .collect())
     };
     let (x, y, z) = (Vec3::x(), Vec3::y(), Vec3::z());
@@ -217,7 +221,11 @@ fn layout(s: &SegmentSpec) -> Result<JointLayout, WriteError> {
                 });
             }
             let [t1, t2, t3] = zero3(x, y, z);
-            ("CustomJoint", Some([driven(a1, 0), driven(a2, 1), fixed_axis(third.normalize()), t1, t2, t3]), n)
+            (
+                "CustomJoint",
+                Some([driven(a1, 0), driven(a2, 1), fixed_axis(third.normalize()), t1, t2, t3]),
+                n,
+            )
         }
         JointKind::Planar => {
             let dx = format!("{}_tx", j.name);
@@ -226,7 +234,18 @@ fn layout(s: &SegmentSpec) -> Result<JointLayout, WriteError> {
             let n = names(&[&dx, &dy, &dr], &[T, T, R])?;
             // CustomJoint coordinates are ordered as they first appear (rotation first)
             let n = vec![n[2].clone(), n[0].clone(), n[1].clone()];
-            ("CustomJoint", Some([driven(z, 0), fixed_axis(x), fixed_axis(y), driven(x, 1), driven(y, 2), fixed_axis(z)]), n)
+            (
+                "CustomJoint",
+                Some([
+                    driven(z, 0),
+                    fixed_axis(x),
+                    fixed_axis(y),
+                    driven(x, 1),
+                    driven(y, 2),
+                    fixed_axis(z),
+                ]),
+                n,
+            )
         }
         JointKind::Spherical | JointKind::Free => {
             return Err(WriteError {
@@ -240,7 +259,11 @@ fn layout(s: &SegmentSpec) -> Result<JointLayout, WriteError> {
         JointKind::Custom(c) => {
             let mut axes = Vec::with_capacity(6);
             for t in c.rotations.iter().chain(&c.translations) {
-                axes.push(Axis { axis: t.axis, coordinate: t.coordinate, function: t.function.clone() });
+                axes.push(Axis {
+                    axis: t.axis,
+                    coordinate: t.coordinate,
+                    function: t.function.clone(),
+                });
             }
             let n_coords = axes.iter().filter_map(|a| a.coordinate).max().map_or(0, |m| m + 1);
             let count = j.coordinates.len().max(n_coords);
@@ -259,7 +282,9 @@ fn layout(s: &SegmentSpec) -> Result<JointLayout, WriteError> {
                     reason: format!("{count} coordinates but only {} drive an axis", order.len()),
                 });
             }
-            let name_of = |k: usize| j.coordinates.get(k).cloned().unwrap_or_else(|| format!("{}_{}", j.name, k + 1));
+            let name_of = |k: usize| {
+                j.coordinates.get(k).cloned().unwrap_or_else(|| format!("{}_{}", j.name, k + 1))
+            };
             let mut motions: Vec<Option<MotionType>> = vec![None; count];
             for (i, a) in axes.iter().enumerate() {
                 if let Some(k) = a.coordinate {
@@ -274,7 +299,10 @@ fn layout(s: &SegmentSpec) -> Result<JointLayout, WriteError> {
             for a in &mut axes {
                 a.coordinate = a.coordinate.and_then(|k| order.iter().position(|o| *o == k));
             }
-            let n = order.iter().map(|&k| (name_of(k), motions[k].unwrap_or(MotionType::Coupled))).collect();
+            let n = order
+                .iter()
+                .map(|&k| (name_of(k), motions[k].unwrap_or(MotionType::Coupled)))
+                .collect();
             let mut it = axes.into_iter();
             let six = [(); 6].map(|_| it.next().unwrap_or_else(|| fixed_axis(Vec3::x())));
             ("CustomJoint", Some(six), n)
@@ -283,7 +311,12 @@ fn layout(s: &SegmentSpec) -> Result<JointLayout, WriteError> {
 }
 
 /// A joint offset frame.
-fn offset_frame(name: &str, parent_path: &str, pose: &Pose, what: &str) -> Result<String, WriteError> {
+fn offset_frame(
+    name: &str,
+    parent_path: &str,
+    pose: &Pose,
+    what: &str,
+) -> Result<String, WriteError> {
     Ok(format!(
         "\t\t\t\t\t\t<PhysicalOffsetFrame name=\"{}\">\n\t\t\t\t\t\t\t<socket_parent>{}</socket_parent>\n\t\t\t\t\t\t\t<translation>{}</translation>\n\t\t\t\t\t\t\t<orientation>{}</orientation>\n\t\t\t\t\t\t</PhysicalOffsetFrame>\n",
         esc(name),
@@ -343,7 +376,8 @@ pub fn write(spec: &ModelSpec, opts: &WriteOptions) -> Result<Written, WriteErro
             cframe.push_str("_child");
         }
         let _ = writeln!(s, "\t\t\t\t<{kind} name=\"{}\">", esc(&j.name));
-        let _ = writeln!(s, "\t\t\t\t\t<socket_parent_frame>{}</socket_parent_frame>", esc(&pframe));
+        let _ =
+            writeln!(s, "\t\t\t\t\t<socket_parent_frame>{}</socket_parent_frame>", esc(&pframe));
         let _ = writeln!(s, "\t\t\t\t\t<socket_child_frame>{}</socket_child_frame>", esc(&cframe));
         if !coords.is_empty() {
             let _ = writeln!(s, "\t\t\t\t\t<coordinates>");
@@ -352,7 +386,8 @@ pub fn write(spec: &ModelSpec, opts: &WriteOptions) -> Result<Written, WriteErro
                 if c.is_none() {
                     unlisted.push(name.clone());
                 }
-                let wide = if *motion == MotionType::Translational { 10.0 } else { std::f64::consts::PI };
+                let wide =
+                    if *motion == MotionType::Translational { 10.0 } else { std::f64::consts::PI };
                 let (dv, ds, range, clamped, locked) = match c {
                     Some(c) => {
                         let r = [
@@ -389,12 +424,24 @@ pub fn write(spec: &ModelSpec, opts: &WriteOptions) -> Result<Written, WriteErro
             let _ = writeln!(s, "\t\t\t\t\t</coordinates>");
         }
         let _ = writeln!(s, "\t\t\t\t\t<frames>");
-        s.push_str(&offset_frame(&pframe, &body_path(seg.parent.as_deref()), &j.parent_to_joint, &what)?);
+        s.push_str(&offset_frame(
+            &pframe,
+            &body_path(seg.parent.as_deref()),
+            &j.parent_to_joint,
+            &what,
+        )?);
         s.push_str(&offset_frame(&cframe, &body_path(Some(&seg.name)), &j.child_to_joint, &what)?);
         let _ = writeln!(s, "\t\t\t\t\t</frames>");
         if let Some(axes) = axes {
             let _ = writeln!(s, "\t\t\t\t\t<SpatialTransform>");
-            let tags = ["rotation1", "rotation2", "rotation3", "translation1", "translation2", "translation3"];
+            let tags = [
+                "rotation1",
+                "rotation2",
+                "rotation3",
+                "translation1",
+                "translation2",
+                "translation3",
+            ];
             for (a, tag) in axes.iter().zip(tags) {
                 let _ = writeln!(s, "\t\t\t\t\t\t<TransformAxis name=\"{tag}\">");
                 let cname = a.coordinate.and_then(|k| coords.get(k)).map(|(n, _)| esc(n));
@@ -415,11 +462,8 @@ pub fn write(spec: &ModelSpec, opts: &WriteOptions) -> Result<Written, WriteErro
         let _ = writeln!(s, "\t\t\t\t</{kind}>");
     }
     let _ = writeln!(s, "\t\t\t</objects>\n\t\t</JointSet>");
-    let couplers: Vec<&CouplingSpec> = opts
-        .couplings
-        .iter()
-        .filter(|c| matches!(c.law, CouplingLaw::Function { .. }))
-        .collect();
+    let couplers: Vec<&CouplingSpec> =
+        opts.couplings.iter().filter(|c| matches!(c.law, CouplingLaw::Function { .. })).collect();
     if opts.couplings.len() > couplers.len() {
         notes.push(format!(
             "{} linear coupling(s) not written (OpenSim's CoordinateCouplerConstraint takes one independent coordinate)",
@@ -431,14 +475,24 @@ pub fn write(spec: &ModelSpec, opts: &WriteOptions) -> Result<Written, WriteErro
         for c in couplers {
             if let CouplingLaw::Function { independent, function: f, scale } = &c.law {
                 let what = format!("coupling `{}`", c.name);
-                let _ = writeln!(s, "\t\t\t\t<CoordinateCouplerConstraint name=\"{}\">", esc(&c.name));
+                let _ =
+                    writeln!(s, "\t\t\t\t<CoordinateCouplerConstraint name=\"{}\">", esc(&c.name));
                 let _ = writeln!(s, "\t\t\t\t\t<isEnforced>true</isEnforced>");
                 let _ = writeln!(s, "\t\t\t\t\t<coupled_coordinates_function>");
                 s.push_str(&function(f, &what, "\t\t\t\t\t\t")?);
                 let _ = writeln!(s, "\t\t\t\t\t</coupled_coordinates_function>");
-                let _ = writeln!(s, "\t\t\t\t\t<independent_coordinate_names>{}</independent_coordinate_names>", esc(independent));
-                let _ = writeln!(s, "\t\t\t\t\t<dependent_coordinate_name>{}</dependent_coordinate_name>", esc(&c.dependent));
-                let _ = writeln!(s, "\t\t\t\t\t<scale_factor>{}</scale_factor>", num(*scale, &what)?);
+                let _ = writeln!(
+                    s,
+                    "\t\t\t\t\t<independent_coordinate_names>{}</independent_coordinate_names>",
+                    esc(independent)
+                );
+                let _ = writeln!(
+                    s,
+                    "\t\t\t\t\t<dependent_coordinate_name>{}</dependent_coordinate_name>",
+                    esc(&c.dependent)
+                );
+                let _ =
+                    writeln!(s, "\t\t\t\t\t<scale_factor>{}</scale_factor>", num(*scale, &what)?);
                 let _ = writeln!(s, "\t\t\t\t</CoordinateCouplerConstraint>");
             }
         }
@@ -453,7 +507,9 @@ pub fn write(spec: &ModelSpec, opts: &WriteOptions) -> Result<Written, WriteErro
         }
         let what = format!("marker `{}`", f.name);
         if f.pose.rot.m != Rot3::identity().m {
-            notes.push(format!("{what}: its orientation is not written (OpenSim markers are points)"));
+            notes.push(format!(
+                "{what}: its orientation is not written (OpenSim markers are points)"
+            ));
         }
         let _ = writeln!(
             s,
@@ -461,7 +517,7 @@ pub fn write(spec: &ModelSpec, opts: &WriteOptions) -> Result<Written, WriteErro
             esc(&f.name),
             esc(&f.segment),
             vec3(f.pose.trans, &what)?,
-            opts.fixed_markers.iter().any(|m| *m == f.name)
+            opts.fixed_markers.contains(&f.name)
         );
     }
     let _ = writeln!(s, "\t\t\t</objects>\n\t\t</MarkerSet>");
