@@ -6,6 +6,7 @@
 mod commands;
 mod convention;
 mod exit;
+mod progress;
 
 use clap::{ArgMatches, Command};
 
@@ -184,9 +185,18 @@ fn main() {
         eprintln!("{w}");
     }
     let matches = cli().get_matches();
-    if matches.subcommand().is_some_and(|(_, m)| m.get_flag("quiet")) {
+    let quiet = matches.subcommand().is_some_and(|(_, m)| m.get_flag("quiet"));
+    if quiet {
         silence_stdout();
     }
+    let what = match matches.subcommand() {
+        Some((name, m)) => match m.subcommand_name() {
+            Some(sub) => format!("{name} {sub}"),
+            None => name.to_string(),
+        },
+        None => String::new(),
+    };
+    let spinner = progress::Spinner::start(what, !quiet);
     let result = match matches.subcommand() {
         Some((name, m)) => match SUBCOMMANDS.iter().find(|s| s.name == name) {
             Some(s) => (s.run)(m),
@@ -194,6 +204,7 @@ fn main() {
         },
         None => Err(exit::UsageError("a subcommand is required (see exodyn --help)".into()).into()),
     };
+    spinner.finish();
     std::process::exit(exit::code(result));
 }
 

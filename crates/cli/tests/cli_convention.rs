@@ -176,3 +176,35 @@ fn marker_map_and_required_markers() {
     assert_eq!(o.status.code(), Some(0));
     assert!(text(&o.stdout).contains("missing (--allow-partial): LASI"), "{}", text(&o.stdout));
 }
+
+/// On a terminal, long work shows a spinner with the command's name and the elapsed time on
+/// stderr; not when stderr is captured (every other test), nor with --quiet.
+#[test]
+fn progress_on_a_terminal_only() {
+    let Ok(script) = which("script") else { return };
+    let bin = env!("CARGO_BIN_EXE_exodyn");
+    let run = |extra: &str| {
+        let o = Command::new(&script)
+            .args(["-qec", &format!("{bin} bench --batches 5 --calls 200 {extra}"), "/dev/null"])
+            .env("EXODYN_PROGRESS_DELAY_MS", "0")
+            .output()
+            .unwrap();
+        text(&o.stdout)
+    };
+    let shown = run("");
+    assert!(shown.contains("exodyn bench …"), "{shown}");
+    assert!(!run("--quiet").contains("exodyn bench …"));
+    // captured stderr: nothing
+    let o = Command::new(bin)
+        .args(["bench", "--batches", "5", "--calls", "200"])
+        .env("EXODYN_PROGRESS_DELAY_MS", "0")
+        .output()
+        .unwrap();
+    assert!(!text(&o.stderr).contains('…'), "{}", text(&o.stderr));
+}
+
+fn which(name: &str) -> Result<std::path::PathBuf, ()> {
+    std::env::var_os("PATH")
+        .and_then(|p| std::env::split_paths(&p).map(|d| d.join(name)).find(|f| f.is_file()))
+        .ok_or(())
+}
