@@ -112,6 +112,28 @@ fn scaled_osim_opens_in_opensim_with_exodyns_marker_positions() {
         want.len()
     );
     assert!(worst <= 1e-9, "marker positions differ by {worst:e} m");
+    // a pose that moves every coordinate (custom-joint functions, offset-frame rotations)
+    let moved: Vec<(String, f64)> = fixture["pose"]
+        .as_object()
+        .unwrap()
+        .iter()
+        .map(|(k, v)| (k.clone(), v.as_f64().unwrap()))
+        .collect();
+    assert_eq!(moved.len(), back.coordinates.len());
+    let posed_moved = exodyn_kinetics::scale_factors::PosedModel::new(&back.spec, &moved).unwrap();
+    let mut worst_moved = 0.0f64;
+    for (name, p) in fixture["posed_markers"].as_object().unwrap() {
+        let got = posed_moved.position(name).unwrap();
+        let p = v3(p);
+        for i in 0..3 {
+            worst_moved = worst_moved.max((got[i] - p[i]).abs());
+        }
+    }
+    eprintln!(
+        "markers in a pose moving all {} coordinates: worst {worst_moved:.2e} m",
+        moved.len()
+    );
+    assert!(worst_moved <= 1e-9, "posed marker positions differ by {worst_moved:e} m");
     // the TOML output of the same run: the same positions
     let toml = d.join("s1_toml.toml");
     ok(&exodyn(&[

@@ -10,7 +10,8 @@ Rust tests never need Python).
 Opens the model written by `exodyn scale` in OpenSim, builds its system, and records in the
 default pose: every marker's location in ground [m], every body's mass [kg], mass centre [m,
 body frame] and inertia about the mass centre (Ixx Iyy Izz Ixy Ixz Iyz) [kg m^2], the total
-mass and whole-body mass centre [m, ground], with the sha256 of the file OpenSim read (after its leading comment).
+mass and whole-body mass centre [m, ground]; then every marker's location in a second pose that
+moves every coordinate (`pose`, rad or m), with the sha256 of the file OpenSim read (after its leading comment).
 """
 import hashlib
 import json
@@ -38,6 +39,25 @@ for b in model.getBodySet():
         "inertia": [mo.get(0), mo.get(1), mo.get(2), pr.get(0), pr.get(1), pr.get(2)],
     }
 com = model.calcMassCenterPosition(state)
+# a second, non-default pose: coordinate k at lo + (hi - lo) * (0.3 + 0.4 * frac(0.37 k)) of its
+# range (translations: default + 0.1 m * (frac - 0.5)), constraints not enforced
+posed = {}
+cs = model.getCoordinateSet()
+for k in range(cs.getSize()):
+    c = cs.get(k)
+    f = (0.37 * k) % 1.0
+    if c.getMotionType() == 2:  # translational
+        v = c.getDefaultValue() + 0.1 * (f - 0.5)
+    else:
+        lo, hi = max(c.getRangeMin(), -3.0), min(c.getRangeMax(), 3.0)
+        v = lo + (hi - lo) * (0.3 + 0.4 * f)
+    c.setValue(state, v, False)
+    posed[c.getName()] = v
+model.realizePosition(state)
+posed_markers = {}
+for m in model.getMarkerSet():
+    p = m.getLocationInGround(state)
+    posed_markers[m.getName()] = [p.get(0), p.get(1), p.get(2)]
 coords = [c.getName() for c in model.getCoordinateSet()]
 open(sys.argv[2], "w").write(json.dumps({
     "opensim_version": osim.__version__,
@@ -47,5 +67,7 @@ open(sys.argv[2], "w").write(json.dumps({
     "mass_center": [com.get(0), com.get(1), com.get(2)],
     "coordinates": coords,
     "markers": markers,
+    "pose": posed,
+    "posed_markers": posed_markers,
     "bodies": bodies,
 }, indent=1) + "\n")
