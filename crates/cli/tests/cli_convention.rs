@@ -68,11 +68,29 @@ fn implausible_body_mass_is_a_usage_error() {
     let o = exodyn(&["scale", "--setup", "x.xml", "-o", "/tmp/x.osim", "--mass", "7400"]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
     assert!(text(&o.stderr).contains("7400 kg is not a body mass"));
+    // analyze checks in the pipeline (the Python module gives the same message)
     let o = exodyn(&["analyze", "t.c3d", "--mass", "7400", "--height", "1.8", "-o", "/tmp/a"]);
     assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("--mass 7400: give the body mass in kg (0–500)"),
+        "{}",
+        text(&o.stderr)
+    );
     let o = exodyn(&["analyze", "t.c3d", "--mass", "74", "--height", "180", "-o", "/tmp/a"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).contains("centimetres"));
+    let o = exodyn(&[
+        "exo",
+        "--coordinates",
+        "c.mot",
+        "--mass",
+        "7400",
+        "--height",
+        "1.8",
+        "-o",
+        "/tmp/e",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("7400 kg is not a body mass"), "{}", text(&o.stderr));
 }
 
 /// `gait --help` said ".c3d once the C3D reader is in this build" (it reads C3D).

@@ -39,8 +39,11 @@ pub use result::{Analysis, CycleCurve, OutputFile, Outputs};
 /// Runs the analysis `args` describes; reads its inputs, writes nothing (see
 /// [`Analysis::write`]).
 pub fn analyze(args: &AnalyzeOptions) -> anyhow::Result<Analysis> {
-    if !(args.mass.is_finite() && args.mass > 0.0) {
-        return Err(UsageError(format!("--mass {}: give the body mass in kg", args.mass)).into());
+    // an upper bound catches a missing decimal point (`--mass 7400` for 74.00, issue 21)
+    if !(args.mass.is_finite() && args.mass > 0.0 && args.mass <= 500.0) {
+        return Err(
+            UsageError(format!("--mass {}: give the body mass in kg (0–500)", args.mass)).into()
+        );
     }
     if !(args.height.is_finite() && args.height > 0.3 && args.height < 3.0) {
         return Err(UsageError(format!(

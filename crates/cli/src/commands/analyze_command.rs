@@ -18,10 +18,10 @@ pub struct Args {
     /// Trial with markers (and force plates): .c3d, or .trc with --grf.
     pub trial: PathBuf,
     /// Body mass [kg].
-    #[arg(long, value_parser = super::cli_values::body_mass)]
+    #[arg(long)]
     pub mass: f64,
     /// Body height [m].
-    #[arg(long, value_parser = super::cli_values::body_height)]
+    #[arg(long)]
     pub height: f64,
     /// Model: `sagittal` (the Winter-like sagittal leg model: angles, moments, powers and
     /// reactions from the markers alone), `lower_body_3d` (IK and inverse dynamics over the 3-D
