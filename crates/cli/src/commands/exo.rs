@@ -28,7 +28,7 @@ pub struct Args {
     #[arg(long, value_parser = super::cli_values::body_mass)]
     pub mass: f64,
     /// Body height [m].
-    #[arg(long)]
+    #[arg(long, value_parser = super::cli_values::body_height)]
     pub height: f64,
     /// Ground reactions (OpenSim .mot: ground_force_v*/p*, 1_ground_force_v*/p*, torques):
     /// events from the plates and the indeterminate phases resolved toward them.

@@ -79,7 +79,7 @@ pub struct SimulateArgs {
     #[arg(long = "mass", alias = "body-mass", value_parser = super::cli_values::body_mass)]
     pub body_mass: Option<f64>,
     /// Stature for --mannequin [m].
-    #[arg(long)]
+    #[arg(long, value_parser = super::cli_values::body_height)]
     pub height: Option<f64>,
     /// Walking scenarios (floating frame, ground contact).
     #[command(flatten)]
@@ -139,7 +139,7 @@ pub struct LoadsArgs {
     #[arg(long = "mass", alias = "body-mass", value_parser = super::cli_values::body_mass)]
     pub body_mass: Option<f64>,
     /// Stature for --mannequin [m] (gives the shank length; the thigh is |FH|).
-    #[arg(long)]
+    #[arg(long, value_parser = super::cli_values::body_height)]
     pub height: Option<f64>,
     /// Output CSV (a JSON provenance sidecar `<file>.json` is written beside it).
     #[arg(short, long)]
