@@ -35,6 +35,7 @@ mod function;
 mod joint;
 mod marker_set;
 mod prune;
+mod writer;
 mod xml;
 
 use crate::{
@@ -46,6 +47,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 pub use marker_set::{OsimMarker, parse_marker_set, read_marker_set, update_marker_set};
+pub use writer::{WriteError, WriteOptions, Written, write, xyz_body_fixed_angles};
 pub(crate) use xml::Ctx;
 
 /// What an OpenSim coordinate moves (OpenSim's `Coordinate::MotionType`).
