@@ -138,6 +138,11 @@ const SUBCOMMANDS: &[Sub] = &[
         effort,
         "Static muscular effort TME = Σ τ² of a (coupled) model, and seed 001's 2^k response-surface study"
     ),
+    sub!(
+        "batch",
+        batch,
+        "Whole studies: a manifest of subjects and trials analysed in parallel, resumable, sharded; study table, group statistics, report"
+    ),
 ];
 
 /// The whole command line: `exodyn <SUBCOMMAND> ...`.

@@ -5,6 +5,7 @@ pub mod analysis_input;
 pub mod analyze;
 pub mod anfis;
 pub mod angles;
+pub mod batch;
 pub mod bench;
 pub mod body_load_args;
 pub mod compare;
