@@ -1,6 +1,7 @@
 //! The study report (`study/report.html`, through `exodyn_report::html`): the spatio-temporal
 //! group means per condition (mean ± SD over trials), one panel per side's variable with each
-//! condition's mean ± SD curve over all its cycles, the failed trials as notes, provenance.
+//! condition's mean ± SD curve over all its cycles, the failed trials and those without a
+//! complete cycle as notes, provenance.
 
 use exodyn_report::Provenance;
 use exodyn_report::html::{MeanSd, Page, Panel, TableRow, page};
@@ -18,6 +19,7 @@ pub fn study_report(
     curves: &[GroupCurve],
     params: &[GroupParameter],
     failed: &[TrialError],
+    without_cycles: &[String],
     n_trials: usize,
     prov: &Provenance,
 ) -> String {
@@ -82,10 +84,17 @@ pub fn study_report(
         };
         panels.push(Panel { title: format!("{variable} ({side}), {unit}"), svg: line_plot(&plot) });
     }
-    let notes = failed
+    let mut notes: Vec<String> = failed
         .iter()
         .map(|e| format!("trial {} ({}) failed: {}", e.id, e.file, e.error))
         .collect();
+    if !without_cycles.is_empty() {
+        notes.push(format!(
+            "{} trials analysed without a complete gait cycle (no curves from them): {}",
+            without_cycles.len(),
+            without_cycles.join(", ")
+        ));
+    }
     page(&Page {
         title: format!("Study {}", study.name),
         subtitle: format!(

@@ -53,6 +53,8 @@ pub struct StudySummary {
     pub failed: Vec<TrialError>,
     /// Rows of the study table (without its header).
     pub rows: usize,
+    /// Trials analysed with no complete cycle (none of their rows in the table).
+    pub without_cycles: Vec<String>,
     /// The folder written (`OUT/study`).
     pub folder: PathBuf,
 }
@@ -165,6 +167,8 @@ pub fn write_study(study: &Study, dirs: &[PathBuf], out: &Path) -> anyhow::Resul
         }
     }
     let refs: Vec<&TrialRecord> = ok_records.iter().collect();
+    let without_cycles: Vec<String> =
+        ok_records.iter().filter(|r| r.cycles == 0).map(|r| r.id.clone()).collect();
     let params = group_parameters(&refs);
     let mut gs = String::from("subject,condition,side,quantity,unit,mean,sd,n_trials\n");
     for p in &params {
@@ -182,13 +186,22 @@ pub fn write_study(study: &Study, dirs: &[PathBuf], out: &Path) -> anyhow::Resul
         .unit("powers", "W/kg")
         .convention("curves: per cycle, 101 points over 0-100 % of the gait cycle; group SD: sample SD over the group's cycles; spatio-temporal group SD: over the trials' means");
     let folder = out.join("study");
-    let html = crate::report::study_report(study, &group_curves, &params, &failed, jobs.len(), &prov);
+    let html = crate::report::study_report(
+        study,
+        &group_curves,
+        &params,
+        &failed,
+        &without_cycles,
+        jobs.len(),
+        &prov,
+    );
     let summary_json = serde_json::json!({
         "study": study.name,
         "trials": jobs.len(),
         "ok": ok_records.len(),
         "failed": failed.len(),
         "rows": rows,
+        "trials_without_cycles": without_cycles,
         "files": ["study.csv", "spatiotemporal.csv", "errors.csv", "group_curves.csv", "group_spatiotemporal.csv", "report.html"],
         "provenance": prov,
     });
@@ -202,5 +215,5 @@ pub fn write_study(study: &Study, dirs: &[PathBuf], out: &Path) -> anyhow::Resul
     set.add(folder.join("report.html"), html)?;
     set.add(folder.join("study.json"), serde_json::to_string_pretty(&summary_json)?)?;
     set.commit()?;
-    Ok(StudySummary { trials: jobs.len(), ok: ok_records.len(), failed, rows, folder })
+    Ok(StudySummary { trials: jobs.len(), ok: ok_records.len(), failed, rows, without_cycles, folder })
 }

@@ -150,6 +150,13 @@ fn print_tables(s: &exodyn_study::table::StudySummary) {
         s.folder.join("errors.csv").display(),
         s.failed.len()
     );
+    if !s.without_cycles.is_empty() {
+        println!(
+            "note: {} trials have no complete gait cycle (no rows in the table): {}",
+            s.without_cycles.len(),
+            s.without_cycles.join(", ")
+        );
+    }
     println!(
         "groups: {}, {}; report: {}",
         s.folder.join("group_curves.csv").display(),
