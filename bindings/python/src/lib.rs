@@ -2,7 +2,7 @@
 //! re-exports it, python/exodyn/__init__.py). One file per area: [`model`] (models and
 //! rigid-body dynamics over frames), [`files`] (C3D and STO), [`analysis`] (gait analysis and
 //! OpenSim inverse dynamics through `exodyn-pipeline`), [`surrogates`] (ANFIS, response
-//! surfaces, optimisation) and [`linkage`].
+//! surfaces, optimisation), [`linkage`] and [`study`] (whole studies, for `exodyn.dask`).
 //!
 //! Errors become `ExodynError`s: `ExodynUsageError` for what the command line refuses as a
 //! usage error (exit 2), `ExodynDataError` for rejected data (exit 1); the message is the one
@@ -16,6 +16,7 @@ mod analysis;
 mod files;
 mod linkage;
 mod model;
+mod study;
 mod surrogates;
 
 create_exception!(
@@ -73,5 +74,6 @@ fn _exodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     analysis::register(m)?;
     surrogates::register(m)?;
     linkage::register(m)?;
+    study::register(m)?;
     Ok(())
 }

@@ -196,7 +196,10 @@ fn shards_merged_give_the_local_table() {
         .unwrap();
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("have no usable outputs") && err.contains("no committed outputs"), "{err}");
+    assert!(
+        err.contains("have no usable outputs") && err.contains("no committed outputs"),
+        "{err}"
+    );
     let merged = d.join("merged");
     let mut args = vec!["batch", "merge", s(manifest)];
     args.extend(dirs.iter().map(|p| s(p)));
@@ -220,7 +223,11 @@ fn corrupt_trial_is_in_the_error_table_and_the_others_finish() {
     let out = d.join("out");
     let o = run_ok(&["batch", s(&copy.join("study.toml")), "-o", s(&out), "--jobs", "2"]);
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains(&format!("{n} trials: {n} analysed, 0 skipped (outputs current), 1 failed")), "{stdout}");
+    assert!(
+        stdout
+            .contains(&format!("{n} trials: {n} analysed, 0 skipped (outputs current), 1 failed")),
+        "{stdout}"
+    );
     assert!(stdout.contains("failed: SYN2/walk_001:"), "{stdout}");
     let errors = std::fs::read_to_string(out.join("study/errors.csv")).unwrap();
     let lines: Vec<&str> = errors.lines().collect();
@@ -240,17 +247,32 @@ fn corrupt_trial_is_in_the_error_table_and_the_others_finish() {
     // the failed trial is tried again on a rerun; the rest are skipped
     let o = run_ok(&["batch", s(&copy.join("study.toml")), "-o", s(&out), "--jobs", "2"]);
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains(&format!("1 analysed, {} skipped (outputs current), 1 failed", n - 1)), "{stdout}");
+    assert!(
+        stdout.contains(&format!("1 analysed, {} skipped (outputs current), 1 failed", n - 1)),
+        "{stdout}"
+    );
 }
 
 #[test]
 fn bad_manifests_are_refused_with_the_reason() {
     let d = tmp("bad");
     let cases: [(&str, &str); 4] = [
-        ("name = \"x\"\n[[subjects]]\nid = \"A\"\nmass = 70\nheight = 1.7\nwieght = 3\n", "unknown field"),
-        ("name = \"x\"\n[[subjects]]\nid = \"A\"\nmass = -1.0\nheight = 1.7\n[[trials]]\nsubject = \"A\"\nglob = \"*.trc\"\ncondition = \"c\"\n", "mass"),
-        ("name = \"x\"\n[[subjects]]\nid = \"A\"\nmass = 70.0\nheight = 1.7\n[[trials]]\nsubject = \"B\"\nglob = \"*.trc\"\ncondition = \"c\"\n", "not in [[subjects]]"),
-        ("name = \"x\"\n[[subjects]]\nid = \"A\"\nmass = 70.0\nheight = 1.7\n[[trials]]\nsubject = \"A\"\nglob = \"none/*.trc\"\ncondition = \"c\"\n", "matches no file"),
+        (
+            "name = \"x\"\n[[subjects]]\nid = \"A\"\nmass = 70\nheight = 1.7\nwieght = 3\n",
+            "unknown field",
+        ),
+        (
+            "name = \"x\"\n[[subjects]]\nid = \"A\"\nmass = -1.0\nheight = 1.7\n[[trials]]\nsubject = \"A\"\nglob = \"*.trc\"\ncondition = \"c\"\n",
+            "mass",
+        ),
+        (
+            "name = \"x\"\n[[subjects]]\nid = \"A\"\nmass = 70.0\nheight = 1.7\n[[trials]]\nsubject = \"B\"\nglob = \"*.trc\"\ncondition = \"c\"\n",
+            "not in [[subjects]]",
+        ),
+        (
+            "name = \"x\"\n[[subjects]]\nid = \"A\"\nmass = 70.0\nheight = 1.7\n[[trials]]\nsubject = \"A\"\nglob = \"none/*.trc\"\ncondition = \"c\"\n",
+            "matches no file",
+        ),
     ];
     for (k, (text, why)) in cases.iter().enumerate() {
         let m = d.join(format!("m{k}.toml"));

@@ -12,7 +12,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use exodyn_mocap::{Trial, TrcMeta, read_trc, write_trc};
+use exodyn_mocap::{TrcMeta, Trial, read_trc, write_trc};
 use rand::{RngExt, SeedableRng};
 
 /// Synthetic subjects' ids.

@@ -185,9 +185,12 @@ mod tests {
     #[test]
     fn curve_groups_count_cycles_and_trials() {
         let mut rows = String::new();
-        for (trial, subj, cyc, v) in
-            [("A/t1", "A", 1, 1.0), ("A/t1", "A", 2, 3.0), ("A/t2", "A", 1, 5.0), ("B/t1", "B", 1, 7.0)]
-        {
+        for (trial, subj, cyc, v) in [
+            ("A/t1", "A", 1, 1.0),
+            ("A/t1", "A", 2, 3.0),
+            ("A/t2", "A", 1, 5.0),
+            ("B/t1", "B", 1, 7.0),
+        ] {
             for p in 0..=100 {
                 rows.push_str(&format!("{trial},{subj},c,Right,{cyc},knee,deg,{p},{v:.6}\n"));
             }

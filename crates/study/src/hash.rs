@@ -26,7 +26,8 @@ pub fn trial_key(job: &TrialJob, manifest_dir: &Path) -> anyhow::Result<String> 
         job.condition
     );
     let mut input = |role: &str, p: &Path| -> anyhow::Result<()> {
-        let bytes = std::fs::read(p).with_context(|| format!("reading {} ({role})", p.display()))?;
+        let bytes =
+            std::fs::read(p).with_context(|| format!("reading {} ({role})", p.display()))?;
         text.push_str(&format!("{role} {} {}\n", relative(manifest_dir, p), sha256_hex(&bytes)));
         Ok(())
     };

@@ -27,5 +27,5 @@ pub mod table;
 pub mod trial_run;
 
 pub use manifest::{Study, TrialJob};
-pub use run::{RunOptions, RunReport, merge, run_study};
+pub use run::{RunOptions, RunReport, merge, run_one, run_study};
 pub use shard::Shard;

@@ -267,10 +267,8 @@ impl Study {
             }
             let s = g.settings.over(&subj.over(&self.settings));
             for file in files {
-                let stem = file
-                    .file_stem()
-                    .map(|s| s.to_string_lossy().into_owned())
-                    .unwrap_or_default();
+                let stem =
+                    file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
                 let id = format!("{}/{}", subject.id, stem);
                 anyhow::ensure!(
                     valid_id(&stem),

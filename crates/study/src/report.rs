@@ -63,7 +63,10 @@ pub fn study_report(
             .map(|c| {
                 let k = conditions.iter().position(|x| *x == c.condition).unwrap_or(0);
                 Series {
-                    label: format!("{} (n = {} cycles, {} trials)", c.condition, c.n_cycles, c.n_trials),
+                    label: format!(
+                        "{} (n = {} cycles, {} trials)",
+                        c.condition, c.n_cycles, c.n_trials
+                    ),
                     color: COLORS[k % COLORS.len()].into(),
                     x: x.clone(),
                     y: c.mean.clone(),
@@ -84,10 +87,8 @@ pub fn study_report(
         };
         panels.push(Panel { title: format!("{variable} ({side}), {unit}"), svg: line_plot(&plot) });
     }
-    let mut notes: Vec<String> = failed
-        .iter()
-        .map(|e| format!("trial {} ({}) failed: {}", e.id, e.file, e.error))
-        .collect();
+    let mut notes: Vec<String> =
+        failed.iter().map(|e| format!("trial {} ({}) failed: {}", e.id, e.file, e.error)).collect();
     if !without_cycles.is_empty() {
         notes.push(format!(
             "{} trials analysed without a complete gait cycle (no curves from them): {}",

@@ -56,6 +56,20 @@ pub fn run_job(study: &Study, job: &TrialJob, out: &Path) -> anyhow::Result<Outc
     run_trial(job, &key, out)
 }
 
+/// Runs the one trial `id` of `study` into `out` (skipped when current): what a scale-out
+/// worker (Dask, `exodyn.dask.run_study`) does per task. Errors when the study has no trial
+/// `id` or its outputs cannot be written.
+pub fn run_one(study: &Study, id: &str, out: &Path) -> anyhow::Result<Outcome> {
+    let jobs = study.jobs()?;
+    let job = jobs
+        .iter()
+        .find(|j| j.id == id)
+        .ok_or_else(|| anyhow::anyhow!("{}: no trial {id} in the study", study.path.display()))?;
+    std::fs::create_dir_all(out.join("trials"))
+        .map_err(|e| anyhow::anyhow!("creating {}: {e}", out.join("trials").display()))?;
+    run_job(study, job, out)
+}
+
 /// Runs `study` into `out` (see the module's description); `progress` is called after each
 /// trial, from the worker threads. Errors when the pool cannot start, an output cannot be
 /// written, or (unsharded) the tables cannot be made.

@@ -17,7 +17,11 @@ pub struct Shard {
 impl Shard {
     /// Parses `I/N` (1 ≤ I ≤ N); the error says what to give.
     pub fn parse(s: &str) -> Result<Shard, String> {
-        let bad = || format!("--shard {s}: give I/N with 1 ≤ I ≤ N, e.g. 1/4 (Slurm: --shard $SLURM_ARRAY_TASK_ID/N with --array=1-N)");
+        let bad = || {
+            format!(
+                "--shard {s}: give I/N with 1 ≤ I ≤ N, e.g. 1/4 (Slurm: --shard $SLURM_ARRAY_TASK_ID/N with --array=1-N)"
+            )
+        };
         let (i, n) = s.split_once('/').ok_or_else(bad)?;
         let (index, count): (usize, usize) =
             (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);

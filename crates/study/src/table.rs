@@ -73,7 +73,11 @@ fn find(job: &TrialJob, key: &str, dirs: &[PathBuf]) -> Result<(TrialRecord, Pat
         }
     }
     Err(match stale {
-        Some(dir) => format!("{}: outputs in {} are of other inputs or settings (stale)", job.id, dir.display()),
+        Some(dir) => format!(
+            "{}: outputs in {} are of other inputs or settings (stale)",
+            job.id,
+            dir.display()
+        ),
         None => format!("{}: no committed outputs", job.id),
     })
 }
@@ -119,7 +123,14 @@ pub fn write_study(study: &Study, dirs: &[PathBuf], out: &Path) -> anyhow::Resul
                     let _ = writeln!(
                         spatio,
                         "{},{},{},{},{},{},{:.6},{}",
-                        r.id, r.subject, r.condition, p.side, p.quantity, csv_field(&p.unit), p.mean, p.n
+                        r.id,
+                        r.subject,
+                        r.condition,
+                        p.side,
+                        p.quantity,
+                        csv_field(&p.unit),
+                        p.mean,
+                        p.n
                     );
                 }
                 ok_records.push(r);
@@ -156,13 +167,22 @@ pub fn write_study(study: &Study, dirs: &[PathBuf], out: &Path) -> anyhow::Resul
         );
     }
     let group_curves = curves.curves();
-    let mut gc = String::from("subject,condition,side,variable,unit,percent,mean,sd,n_cycles,n_trials\n");
+    let mut gc =
+        String::from("subject,condition,side,variable,unit,percent,mean,sd,n_cycles,n_trials\n");
     for g in &group_curves {
         for i in 0..101 {
             let _ = writeln!(
                 gc,
                 "{},{},{},{},{},{i},{:.6},{:.6},{},{}",
-                g.subject, g.condition, g.side, g.variable, g.unit, g.mean[i], g.sd[i], g.n_cycles, g.n_trials
+                g.subject,
+                g.condition,
+                g.side,
+                g.variable,
+                g.unit,
+                g.mean[i],
+                g.sd[i],
+                g.n_cycles,
+                g.n_trials
             );
         }
     }
@@ -175,7 +195,14 @@ pub fn write_study(study: &Study, dirs: &[PathBuf], out: &Path) -> anyhow::Resul
         let _ = writeln!(
             gs,
             "{},{},{},{},{},{:.6},{:.6},{}",
-            p.subject, p.condition, p.side, p.quantity, csv_field(&p.unit), p.mean, p.sd, p.n_trials
+            p.subject,
+            p.condition,
+            p.side,
+            p.quantity,
+            csv_field(&p.unit),
+            p.mean,
+            p.sd,
+            p.n_trials
         );
     }
     let prov = Provenance::for_this_run()
@@ -215,5 +242,12 @@ pub fn write_study(study: &Study, dirs: &[PathBuf], out: &Path) -> anyhow::Resul
     set.add(folder.join("report.html"), html)?;
     set.add(folder.join("study.json"), serde_json::to_string_pretty(&summary_json)?)?;
     set.commit()?;
-    Ok(StudySummary { trials: jobs.len(), ok: ok_records.len(), failed, rows, without_cycles, folder })
+    Ok(StudySummary {
+        trials: jobs.len(),
+        ok: ok_records.len(),
+        failed,
+        rows,
+        without_cycles,
+        folder,
+    })
 }

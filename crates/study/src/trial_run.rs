@@ -100,7 +100,9 @@ pub fn table_rows(job: &TrialJob, a: &Analysis) -> anyhow::Result<(String, usize
             "deg" => ("kinematics.sto", 1.0),
             "N m/kg" => ("moments.sto", 1.0 / job.options.mass),
             "W/kg" => ("powers.sto", 1.0 / job.options.mass),
-            other => anyhow::bail!("curve {} has unit {other}, not one of the study table's", c.variable),
+            other => {
+                anyhow::bail!("curve {} has unit {other}, not one of the study table's", c.variable)
+            }
         };
         let table = a
             .table(file)

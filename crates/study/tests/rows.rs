@@ -20,7 +20,10 @@ fn check(job: &TrialJob) -> bool {
         let mut n = 0usize;
         for line in rows.lines() {
             let f: Vec<&str> = line.split(',').collect();
-            assert_eq!((f[0], f[1], f[2]), (job.id.as_str(), job.subject.as_str(), job.condition.as_str()));
+            assert_eq!(
+                (f[0], f[1], f[2]),
+                (job.id.as_str(), job.subject.as_str(), job.condition.as_str())
+            );
             if f[3] == side && f[5] == c.variable {
                 assert_eq!(f[6], c.unit);
                 let p: usize = f[7].parse().unwrap();
@@ -71,7 +74,10 @@ fn rows_average_to_the_analysis_curves_synthetic_3d() {
     let manifest = exodyn_study::example::make_example_study(&dir, 1, None).unwrap();
     let jobs = exodyn_study::Study::load(&manifest).unwrap().jobs().unwrap();
     assert_eq!(jobs.len(), 1);
-    assert_eq!((jobs[0].id.as_str(), jobs[0].file.as_str()), ("SYN1/walk_000", "SYN1/low_noise/walk_000.trc"));
+    assert_eq!(
+        (jobs[0].id.as_str(), jobs[0].file.as_str()),
+        ("SYN1/walk_000", "SYN1/low_noise/walk_000.trc")
+    );
     assert_eq!(jobs[0].options.model, "lower_body_3d");
     assert_eq!(jobs[0].options.lowpass_hz, 15.0);
     check(&jobs[0]);

@@ -79,7 +79,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => {}
     }
     let (Some(path), Some(out)) = (args.study, args.output) else {
-        return Err(UsageError("give STUDY.toml and -o DIR (see exodyn batch --help)".into()).into());
+        return Err(
+            UsageError("give STUDY.toml and -o DIR (see exodyn batch --help)".into()).into()
+        );
     };
     let shard = args.shard.as_deref().map(Shard::parse).transpose().map_err(UsageError)?;
     let jobs = match args.jobs {
@@ -177,7 +179,8 @@ fn example(e: ExampleArgs) -> anyhow::Result<()> {
     if e.trials == 0 {
         return Err(UsageError("--trials 0: give at least 1".into()).into());
     }
-    let manifest = exodyn_study::example::make_example_study(&e.output, e.trials, e.shared.as_deref())?;
+    let manifest =
+        exodyn_study::example::make_example_study(&e.output, e.trials, e.shared.as_deref())?;
     println!("wrote {} trials and {}", e.trials, manifest.display());
     Ok(())
 }
