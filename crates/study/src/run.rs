@@ -114,7 +114,7 @@ pub fn run_study(
         }
     }
     if options.shard.is_none() {
-        report.study = Some(write_study(study, &[out.to_path_buf()], out)?);
+        report.study = Some(pool.install(|| write_study(study, &[out.to_path_buf()], out))?);
     }
     Ok(report)
 }

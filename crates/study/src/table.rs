@@ -12,6 +12,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use exodyn_report::{OutputSet, Provenance, read_committed};
+use rayon::prelude::*;
 
 use crate::group::{CurveStats, group_parameters};
 use crate::hash::trial_key;
@@ -59,6 +60,18 @@ pub struct StudySummary {
     pub folder: PathBuf,
 }
 
+/// What the study's folders hold for one trial.
+enum Found {
+    /// An input cannot be read: the trial fails.
+    Unreadable(String),
+    /// No committed set with the current key (why).
+    Missing(String),
+    /// Analysed: its record, `rows.csv` text and that file's path.
+    Ok(TrialRecord, String, String),
+    /// Failed: its record with the error.
+    Failed(TrialRecord),
+}
+
 /// The committed record of `job` with its current `key`, searched in `dirs` in order.
 /// `Err` names why there is none: missing, or stale (another key).
 fn find(job: &TrialJob, key: &str, dirs: &[PathBuf]) -> Result<(TrialRecord, PathBuf), String> {
@@ -82,7 +95,8 @@ fn find(job: &TrialJob, key: &str, dirs: &[PathBuf]) -> Result<(TrialRecord, Pat
     })
 }
 
-/// Builds the study's tables from the committed trial sets in `dirs` and writes them as
+/// Builds the study's tables from the committed trial sets in `dirs` (read in parallel on the
+/// current rayon pool) and writes them as
 /// `out/study/` (replacing an earlier one). Errors, listing up to 10 trials, when a trial of
 /// the study has no committed set with its current inputs in any of `dirs` (a shard not run,
 /// a run interrupted): rerun `exodyn batch` (it resumes) or the missing shard.
@@ -96,27 +110,38 @@ pub fn write_study(study: &Study, dirs: &[PathBuf], out: &Path) -> anyhow::Resul
     let (mut missing, mut failed, mut ok_records) = (Vec::new(), Vec::new(), Vec::new());
     let mut curves = CurveStats::default();
     let mut rows = 0usize;
-    for job in &jobs {
-        let key = match trial_key(job, &study.dir) {
-            Ok(k) => k,
-            Err(e) => {
-                failed.push(TrialError {
-                    id: job.id.clone(),
-                    subject: job.subject.clone(),
-                    condition: job.condition.clone(),
-                    file: job.file.clone(),
-                    error: format!("{e:#}"),
-                });
-                continue;
-            }
-        };
-        match find(job, &key, dirs) {
-            Err(why) => missing.push(why),
-            Ok((r, dir)) if r.status == "ok" => {
-                let bytes = read_committed(&dir, ROWS)?;
-                let text = String::from_utf8(bytes)
-                    .map_err(|_| anyhow::anyhow!("{}: not UTF-8", dir.join(ROWS).display()))?;
-                curves.add_rows(&text, &dir.join(ROWS).display().to_string())?;
+    // each trial's key, committed set and rows, read in parallel; assembled in study order
+    let found: Vec<anyhow::Result<Found>> = jobs
+        .par_iter()
+        .map(|job| -> anyhow::Result<Found> {
+            let key = match trial_key(job, &study.dir) {
+                Ok(k) => k,
+                Err(e) => return Ok(Found::Unreadable(format!("{e:#}"))),
+            };
+            Ok(match find(job, &key, dirs) {
+                Err(why) => Found::Missing(why),
+                Ok((r, dir)) if r.status == "ok" => {
+                    let bytes = read_committed(&dir, ROWS)?;
+                    let text = String::from_utf8(bytes)
+                        .map_err(|_| anyhow::anyhow!("{}: not UTF-8", dir.join(ROWS).display()))?;
+                    Found::Ok(r, text, dir.join(ROWS).display().to_string())
+                }
+                Ok((r, _)) => Found::Failed(r),
+            })
+        })
+        .collect();
+    for (job, f) in jobs.iter().zip(found) {
+        match f? {
+            Found::Unreadable(error) => failed.push(TrialError {
+                id: job.id.clone(),
+                subject: job.subject.clone(),
+                condition: job.condition.clone(),
+                file: job.file.clone(),
+                error,
+            }),
+            Found::Missing(why) => missing.push(why),
+            Found::Ok(r, text, source) => {
+                curves.add_rows(&text, &source)?;
                 rows += text.lines().count();
                 table.push_str(&text);
                 for p in &r.parameters {
@@ -135,7 +160,7 @@ pub fn write_study(study: &Study, dirs: &[PathBuf], out: &Path) -> anyhow::Resul
                 }
                 ok_records.push(r);
             }
-            Ok((r, _)) => failed.push(TrialError {
+            Found::Failed(r) => failed.push(TrialError {
                 id: r.id,
                 subject: r.subject,
                 condition: r.condition,
