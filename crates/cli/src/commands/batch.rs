@@ -5,7 +5,7 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use exodyn_study::trial_run::Outcome;
 use exodyn_study::{RunOptions, Shard, Study};
@@ -101,17 +101,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         b
     });
-    let failed = Mutex::new(0usize);
+    let failed = AtomicUsize::new(0);
     let progress = |job: &exodyn_study::TrialJob, o: &Outcome| {
-        if let Outcome::Failed(_) = o {
-            if let Ok(mut n) = failed.lock() {
-                *n += 1;
-                if let Some(b) = &bar {
-                    b.set_message(format!("({} failed, last {})", *n, job.id));
-                }
-            }
-        }
         if let Some(b) = &bar {
+            if let Outcome::Failed(_) = o {
+                let n = failed.fetch_add(1, Ordering::Relaxed) + 1;
+                b.set_message(format!("({n} failed, last {})", job.id));
+            }
             b.inc(1);
         }
     };
