@@ -13,6 +13,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant, SystemTime};
 
 fn exodyn() -> Command {
@@ -64,6 +65,16 @@ fn baseline() -> &'static (PathBuf, PathBuf) {
         assert!(text.contains(&format!("{n} trials: {n} analysed, 0 skipped")), "{text}");
         (study.join("study.toml"), out)
     })
+}
+
+/// Called at the end of each of the three tests that use the baseline: the last one removes
+/// it (a failed test leaves its folders for a look).
+fn done_with_baseline(own: &Path) {
+    static DONE: AtomicUsize = AtomicUsize::new(0);
+    let _ = std::fs::remove_dir_all(own);
+    if DONE.fetch_add(1, Ordering::SeqCst) + 1 == 3 {
+        let _ = std::fs::remove_dir_all(baseline().1.parent().unwrap());
+    }
 }
 
 const TABLES: [&str; 5] = [
@@ -167,6 +178,7 @@ fn killed_study_resumes_without_redoing_trials_and_gives_the_same_table() {
     let o = run_ok(&["batch", s(manifest), "-o", s(&out), "--jobs", "2"]);
     assert!(String::from_utf8_lossy(&o.stdout).contains(&format!("0 analysed, {n} skipped")));
     assert_same_tables(full, &out);
+    done_with_baseline(out.parent().unwrap());
 }
 
 #[test]
@@ -206,6 +218,7 @@ fn shards_merged_give_the_local_table() {
     args.extend(["-o", s(&merged)]);
     run_ok(&args);
     assert_same_tables(full, &merged);
+    done_with_baseline(&d);
 }
 
 #[test]
@@ -251,6 +264,7 @@ fn corrupt_trial_is_in_the_error_table_and_the_others_finish() {
         stdout.contains(&format!("1 analysed, {} skipped (outputs current), 1 failed", n - 1)),
         "{stdout}"
     );
+    done_with_baseline(&d);
 }
 
 #[test]
@@ -286,6 +300,7 @@ fn bad_manifests_are_refused_with_the_reason() {
     assert_eq!(o.status.code(), Some(2));
     let o = exodyn().args(["batch", "x.toml"]).output().unwrap();
     assert_eq!(o.status.code(), Some(2), "-o is required");
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 fn copy_dir(from: &Path, to: &Path) {
