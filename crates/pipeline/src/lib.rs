@@ -11,6 +11,8 @@
 //! - [`ik`]: OpenSim's inverse kinematics on an `.osim` model (`exodyn ik --model M.osim`).
 //! - [`rsm_fit`]: response surfaces fitted to design points (`exodyn rsm fit`).
 //! - [`anfis_fit`]: ANFIS surrogates trained on data (`exodyn anfis train`).
+//! - [`optimize`]: multi-objective search on fitted response surfaces (`exodyn optimize`).
+//! - [`doe`]: designs of experiments (`exodyn doe`).
 //! - [`linkage_input`]: the mechanism of a planar-linkage analysis (file or preset).
 //! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
 //!
@@ -21,10 +23,12 @@
 pub mod analyze;
 pub mod anfis_fit;
 pub mod demo_walk;
+pub mod doe;
 pub mod gait_step;
 pub mod id;
 pub mod ik;
 pub mod linkage_input;
+pub mod optimize;
 pub mod osim_input;
 pub mod rsm_fit;
 pub mod toml_input;

@@ -1,9 +1,9 @@
 //! `exodyn doe <ccd|bbd|factorial|lhs>`: writes a design of experiments as a CSV table ready
 //! for an FE tool to fill in (one row per run, a column per factor, empty output columns).
+//! The design is built by `exodyn_pipeline::doe`; this file parses, calls and writes.
 
-use crate::exit::UsageError;
+use exodyn_pipeline::doe::{DesignKind, DoeOptions, design};
 use exodyn_report::Provenance;
-use exodyn_surrogate::doe::{self, Alpha, CcdKind, Design, Factor};
 use std::path::PathBuf;
 
 /// Arguments of `exodyn doe`.
@@ -86,82 +86,27 @@ enum DesignArgs {
     },
 }
 
-/// Parses `NAME=LOW:HIGH`.
-pub fn parse_bound(text: &str) -> Result<Factor, UsageError> {
-    let bad = || UsageError(format!("--bounds {text:?}: write NAME=LOW:HIGH, e.g. P1=27:33"));
-    let (name, range) = text.split_once('=').ok_or_else(bad)?;
-    let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
-    let low: f64 = lo.trim().parse().map_err(|_| bad())?;
-    let high: f64 = hi.trim().parse().map_err(|_| bad())?;
-    let name = name.trim();
-    if name.is_empty() {
-        return Err(bad());
-    }
-    Ok(Factor { name: name.to_string(), low, high })
-}
-
 /// Runs `exodyn doe`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let common = match &args.design {
-        DesignArgs::Ccd { common, .. }
-        | DesignArgs::Bbd { common, .. }
-        | DesignArgs::Factorial { common, .. }
-        | DesignArgs::Lhs { common, .. } => common,
-    };
-    let factors: Vec<Factor> =
-        common.bounds.iter().map(|b| parse_bound(b)).collect::<Result<_, _>>()?;
-    exodyn_surrogate::doe::validate_factors(&factors).map_err(|e| UsageError(e.to_string()))?;
-    // the designs see only command-line values: what they refuse is a usage error (exit 2)
-    let usage = |e: exodyn_surrogate::doe::DoeError| UsageError(e.to_string());
-    let (common, design, settings): (Common, Design, Vec<(&str, String)>) = match args.design {
+    let (common, kind) = match args.design {
         DesignArgs::Ccd { common, kind, alpha, generators, center } => {
-            let k = common.bounds.len();
-            let kind_v = match kind.as_str() {
-                "circumscribed" => CcdKind::Circumscribed,
-                "inscribed" => CcdKind::Inscribed,
-                "face-centred" | "face-centered" | "face" => CcdKind::FaceCentred,
-                _ => {
-                    return Err(UsageError(format!(
-                        "--kind {kind}: use circumscribed, inscribed or face-centred"
-                    ))
-                    .into());
-                }
-            };
-            let alpha_v = match alpha.as_str() {
-                "rotatable" => Alpha::Rotatable,
-                "spherical" => Alpha::Spherical,
-                "orthogonal" => Alpha::Orthogonal,
-                v => Alpha::Value(v.parse().map_err(|_| {
-                    UsageError(format!(
-                        "--alpha {v}: use rotatable, spherical, orthogonal or a number"
-                    ))
-                })?),
-            };
-            let d = doe::central_composite(k, kind_v, alpha_v, generators.as_deref(), center)
-                .map_err(usage)?;
-            (
-                common,
-                d,
-                vec![("kind", kind), ("alpha", alpha), ("center_points", center.to_string())],
-            )
+            (common, DesignKind::Ccd { kind, alpha, generators, center })
         }
-        DesignArgs::Bbd { common, center } => {
-            let d = doe::box_behnken(common.bounds.len(), center).map_err(usage)?;
-            (common, d, vec![("center_points", center.to_string())])
-        }
+        DesignArgs::Bbd { common, center } => (common, DesignKind::Bbd { center }),
         DesignArgs::Factorial { common, generators } => {
-            let d = doe::fractional_factorial(common.bounds.len(), &generators).map_err(usage)?;
-            (common, d, vec![("generators", generators.join(" "))])
+            (common, DesignKind::Factorial { generators })
         }
         DesignArgs::Lhs { common, runs, seed, iterations } => {
-            let d = doe::maximin_lhs(runs, common.bounds.len(), seed, iterations).map_err(usage)?;
-            (common, d, vec![("seed", seed.to_string()), ("iterations", iterations.to_string())])
+            (common, DesignKind::Lhs { runs, seed, iterations })
         }
     };
-    let factors: Vec<Factor> =
-        common.bounds.iter().map(|b| parse_bound(b)).collect::<Result<_, _>>()?;
-    exodyn_surrogate::doe::validate_factors(&factors).map_err(|e| UsageError(e.to_string()))?;
-    let csv = design.to_csv(&factors, &common.outputs, common.coded);
+    let table = design(&DoeOptions {
+        kind,
+        bounds: common.bounds.clone(),
+        outputs: common.outputs.clone(),
+        coded: common.coded,
+    })?;
+    let (design, factors) = (&table.design, &table.factors);
     let mut prov = Provenance::for_this_run()
         .unit(
             "factors",
@@ -173,16 +118,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         )
         .setting("design", &design.description)
         .setting("runs", design.len());
-    for (k, v) in settings {
+    for (k, v) in &table.settings {
         prov = prov.setting(k, v);
     }
-    for f in &factors {
+    for f in factors {
         prov = prov.setting(&format!("bounds.{}", f.name), format!("{}:{}", f.low, f.high));
     }
-    let side = exodyn_report::write_with_sidecar(&common.output, csv, &prov, common.force)?;
+    let side =
+        exodyn_report::write_with_sidecar(&common.output, table.csv.clone(), &prov, common.force)?;
     let mut text =
         format!("{}: {} runs, {} factors\n", design.description, design.len(), factors.len());
-    if design.points.iter().flatten().any(|z| z.abs() > 1.0 + 1e-12) {
+    if table.outside_bounds {
         text.push_str("note: axial points lie outside the bounds (circumscribed CCD); check the FE model accepts them\n");
     }
     text.push_str(&format!("wrote {} (and {})\n", common.output.display(), side.display()));
