@@ -29,11 +29,13 @@ from ._exodyn import (
     ExodynError,
     ExodynUsageError,
     Model,
+    Optimization,
     Surfaces,
     Trial,
     __version__,
     anfis_fit,
     linkage_solve,
+    optimize,
     read_c3d,
     rsm_fit,
 )
@@ -55,6 +57,8 @@ __all__ = [
     "anfis_fit",
     "Surfaces",
     "rsm_fit",
+    "Optimization",
+    "optimize",
     "linkage_solve",
     "__version__",
 ]

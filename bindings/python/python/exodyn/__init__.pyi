@@ -12,11 +12,13 @@ from ._exodyn import (
     ExodynError as ExodynError,
     ExodynUsageError as ExodynUsageError,
     Model as Model,
+    Optimization as Optimization,
     Surfaces as Surfaces,
     Trial as Trial,
     __version__ as __version__,
     anfis_fit as anfis_fit,
     linkage_solve as linkage_solve,
+    optimize as optimize,
     read_c3d as read_c3d,
     rsm_fit as rsm_fit,
 )
