@@ -14,7 +14,9 @@
 //! - [`optimize`]: multi-objective search on fitted response surfaces (`exodyn optimize`).
 //! - [`doe`]: designs of experiments (`exodyn doe`).
 //! - [`linkage_input`]: the mechanism of a planar-linkage analysis (file or preset).
-//! - [`osim_input`], [`toml_input`]: reading the model files these analyses take.
+//! - [`osim_input`], [`toml_input`], [`model_input`]: reading the model files these analyses
+//!   take (a file by extension, or a built-in `sample:NAME`).
+//! - [`body_load`]: a carried or applied load on one body at a moving point (`--upper-body-*`).
 //!
 //! Nothing here prints: what a run has to say is in its result (messages, warnings). Errors in
 //! how an analysis was asked for (options that exclude each other, out-of-range values) are
@@ -22,12 +24,14 @@
 
 pub mod analyze;
 pub mod anfis_fit;
+pub mod body_load;
 pub mod demo_walk;
 pub mod doe;
 pub mod gait_step;
 pub mod id;
 pub mod ik;
 pub mod linkage_input;
+pub mod model_input;
 pub mod optimize;
 pub mod osim_input;
 pub mod rsm_fit;

@@ -11,25 +11,20 @@
 //!   from `--grf grf.mot` applied with `--apply SEGMENT=PREFIX`: velocities and accelerations by
 //!   central differences on the joint manifolds, ground reactions at their centre of pressure,
 //!   the engine's RNEA; the floating base's six generalized forces are the residuals.
+//!
+//! Both are `exodyn_pipeline::id`; this file parses, calls, writes and prints.
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
-use exodyn_kinetics::configuration_rates::configuration_rates;
 use exodyn_kinetics::coordinate_id::{
     CoordinateIdSettings, DerivativeMode, coordinate_inverse_dynamics,
 };
-use exodyn_kinetics::model_dynamics::{ExternalLoad, ModelInverseDynamics};
-use exodyn_mocap::sto::parse_sto;
 use exodyn_mocap::{Table, write_sto};
-use exodyn_model::{JointModel, Model};
 use exodyn_report::{Provenance, write_atomic};
-use exodyn_signal::ZeroLag;
-use nalgebra::Vector3;
 
 use crate::exit::UsageError;
-use exodyn_pipeline::id::{OsimIdOptions, osim_id, read_input};
-use exodyn_pipeline::toml_input::{is_toml, read_toml_model};
+pub use exodyn_pipeline::id::translational_dofs;
+use exodyn_pipeline::id::{OsimIdOptions, PresetIdOptions, osim_id, preset_id, reactions_sto};
 
 /// Arguments of `exodyn id`.
 #[derive(clap::Args)]
@@ -201,285 +196,42 @@ fn write_reactions(
     id_lines: &[String],
     force: bool,
 ) -> anyhow::Result<()> {
-    let mut lines: Vec<String> = id_lines.to_vec();
-    lines.push(format!(
-        "# reactions: the force [N] and moment [N m] the parent segment (or the ground) applies to the child through each joint, moment about the joint centre (the joint's child frame origin), axes: {} ({}); _fmag, _mmag their magnitudes",
-        t.frame.name(),
-        match t.frame {
-            exodyn_kinetics::joint_reactions::ReactionFrame::Child => "the joint's child frame",
-            exodyn_kinetics::joint_reactions::ReactionFrame::Parent => "the parent segment's body frame",
-            exodyn_kinetics::joint_reactions::ReactionFrame::World => "the lab frame",
-        }
-    ));
-    let text = write_sto(&t.to_table()?, &lines)?;
-    write_atomic(path, text.as_bytes(), force)?;
+    write_atomic(path, reactions_sto(t, id_lines)?.as_bytes(), force)?;
     Ok(())
 }
 
-/// A table (.mot/.sto, or .csv) read once, with `(path, SHA-256 of its bytes)`.
-fn read_table_once(path: &Path) -> anyhow::Result<(Table, (String, String))> {
-    let (text, digest) = read_input(path)?;
-    let is_csv = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"));
-    let table =
-        if is_csv { exodyn_mocap::csv::parse_csv(&text, path)? } else { parse_sto(&text, path)? };
-    Ok((table, digest))
-}
-
-/// A model of `exodyn id`'s gait pipeline: the compiled model, how the provenance names it, and
-/// the model file's `(path, SHA-256)` (`None` for the preset).
-pub type PipelineModel = (Model, String, Option<(String, String)>);
-
-/// The model named on the command line: the preset `lower_body_3d`, or an exodyn model file
-/// (`.toml`, read once).
-pub fn load_model(name: &str) -> anyhow::Result<PipelineModel> {
-    if is_toml(name) {
-        let file = read_toml_model(Path::new(name))?;
-        let (describe, digest) = (file.describe(), file.digest());
-        return Ok((file.model, describe, Some(digest)));
-    }
-    if name.starts_with("sample:")
-        || Path::new(name).extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
-    {
-        let m = super::model::load_model(name)?;
-        let digest = if Path::new(name).exists() {
-            let bytes = std::fs::read(name).with_context(|| format!("reading {name}"))?;
-            Some((name.to_string(), exodyn_report::provenance::sha256_hex(&bytes)))
-        } else {
-            None
-        };
-        return Ok((m.model, name.to_string(), digest));
-    }
-    match name {
-        "lower_body_3d" => Ok((
-            exodyn_kinetics::presets::lower_body_3d().compile()?,
-            "lower_body_3d preset (unscaled)".into(),
-            None,
-        )),
-        other => Err(UsageError(format!(
-            "--model {other}: the available preset is lower_body_3d; or give sample:NAME, an exodyn model file (.toml, .urdf) or an OpenSim model (.osim)"
-        ))
-        .into()),
-    }
-}
-
-/// One load source: a force, its point and a free moment per sample of the GRF file.
-struct LoadSeries {
-    segment: exodyn_model::SegmentId,
-    force: Vec<[f64; 3]>,
-    point: Vec<[f64; 3]>,
-    moment: Vec<[f64; 3]>,
-}
-
-/// Loads of the GRF file mapped to segments by `--apply`, resampled to the coordinate times.
-fn read_loads(
-    model: &Model,
-    path: &Path,
-    apply: &[String],
-    times: &[f64],
-    digests: &mut Vec<(String, String)>,
-) -> anyhow::Result<Vec<LoadSeries>> {
-    let (t, digest) = read_table_once(path)?;
-    digests.push(digest);
-    let mut out = Vec::new();
-    for a in apply {
-        let Some((seg, prefix)) = a.split_once('=') else {
-            return Err(UsageError(format!(
-                "--apply {a}: give SEGMENT=PREFIX, e.g. foot_r=ground_force_"
-            ))
-            .into());
-        };
-        let segment = model
-            .segment_id(seg)
-            // the model's content is data: exit 1
-            .ok_or_else(|| anyhow::anyhow!("--apply {a}: the model has no segment {seg}"))?;
-        let col = |s: &str| -> anyhow::Result<Vec<f64>> {
-            t.column_by_name(&format!("{prefix}{s}"))
-                .with_context(|| format!("{}: no column {prefix}{s}", path.display()))
-        };
-        let (vx, vy, vz, px, py, pz) =
-            (col("vx")?, col("vy")?, col("vz")?, col("px")?, col("py")?, col("pz")?);
-        let torque =
-            |c: &str| t.column_by_name(&format!("{}torque_{c}", prefix.trim_end_matches("force_")));
-        let (tx, ty, tz) = (torque("x"), torque("y"), torque("z"));
-        let sample = |k: usize| -> ([f64; 3], [f64; 3], [f64; 3]) {
-            let g = |v: &Option<Vec<f64>>| v.as_ref().map_or(0.0, |x| x[k]);
-            ([vx[k], vy[k], vz[k]], [px[k], py[k], pz[k]], [g(&tx), g(&ty), g(&tz)])
-        };
-        // Nearest sample of the load file at each coordinate time.
-        let mut s =
-            LoadSeries { segment, force: Vec::new(), point: Vec::new(), moment: Vec::new() };
-        for &tc in times {
-            let k = t.time.partition_point(|x| *x < tc).min(t.n_rows().saturating_sub(1));
-            let k = if k > 0 && (t.time[k - 1] - tc).abs() < (t.time[k] - tc).abs() {
-                k - 1
-            } else {
-                k
-            };
-            let (f, p, m) = sample(k);
-            let finite = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
-            s.force.push(if finite(&f) { f } else { [0.0; 3] });
-            s.point.push(if finite(&p) { p } else { [0.0; 3] });
-            s.moment.push(if finite(&m) { m } else { [0.0; 3] });
-        }
-        out.push(s);
-    }
-    Ok(out)
-}
-
-/// `exodyn id` on a model preset with a GRF .mot and `--apply` (the gait pipeline).
+/// `exodyn id` on a model preset with a GRF .mot and `--apply` (the gait pipeline,
+/// [`exodyn_pipeline::id::preset_id`]).
 fn run_preset(args: Args) -> anyhow::Result<()> {
-    let (model, model_setting, model_digest) = load_model(&args.model)?;
-    if args.grf.is_some() && args.apply.is_empty() {
-        return Err(UsageError("--grf needs at least one --apply SEGMENT=PREFIX".into()).into());
-    }
-    let (coords, digest) = read_table_once(&args.coordinates)?;
-    let mut digests = vec![digest];
-    let (nq, nv) = (model.nq(), model.nv());
-    let idx: Vec<usize> = model
-        .q_names()
-        .iter()
-        .map(|n| {
-            coords.column_index(n).with_context(|| {
-                format!("{}: no column {n} (the model's coordinates)", args.coordinates.display())
-            })
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let n = coords.n_rows();
-    if n < 3 {
-        bail!("{}: {n} rows; inverse dynamics needs at least 3", args.coordinates.display());
-    }
-    let h = (coords.time[n - 1] - coords.time[0]) / (n - 1) as f64;
-    if !(h.is_finite() && h > 0.0) {
-        bail!("{}: time does not increase", args.coordinates.display());
-    }
-    let mut q: Vec<Vec<f64>> = (0..n)
-        .map(|r| idx.iter().map(|&c| coords.get(r, c).unwrap_or(f64::NAN)).collect())
-        .collect();
-    if let Some(fc) = args.lowpass_hz {
-        let mut filt = ZeroLag::lowpass(4, fc, 1.0 / h)
-            .map_err(|e| UsageError(format!("--lowpass-hz {fc}: {e}")))?;
-        for k in 0..nq {
-            let mut x: Vec<f64> = q.iter().map(|r| r[k]).collect();
-            filt.filter_in_place(&mut x)
-                .with_context(|| format!("filtering {}", model.q_names()[k]))?;
-            for (r, v) in q.iter_mut().zip(x) {
-                r[k] = v;
-            }
-        }
-        for r in q.iter_mut() {
-            model.normalize_q(r);
-        }
-    }
-    let loads = match &args.grf {
-        Some(g) => read_loads(&model, g, &args.apply, &coords.time, &mut digests)?,
-        None => Vec::new(),
+    let options = PresetIdOptions {
+        model: args.model.clone(),
+        coordinates: args.coordinates.clone(),
+        grf: args.grf.clone(),
+        apply: args.apply.clone(),
+        lowpass_hz: args.lowpass_hz,
+        start: args.start,
+        end: args.end,
+        reactions: args.reactions.as_ref().map(|_| args.reactions_frame),
+        upper_body: args.upper_body.options(),
     };
-    let cols: Vec<String> = model
-        .joints()
-        .iter()
-        .flat_map(|j| {
-            let translational = translational_dofs(&j.model, j.nv);
-            (0..j.nv).map(move |k| (j.v_offset + k, translational.get(k).copied().unwrap_or(false)))
-        })
-        .map(|(d, tr)| format!("{}_{}", model.dof_names()[d], if tr { "force" } else { "moment" }))
-        .collect();
-    let body = args.upper_body.build(&model, &coords.time, args.lowpass_hz, &mut digests)?;
-    let mut body_ws = exodyn_dynamics::Workspace::new(&model);
-    let mut reactions = args.reactions.as_ref().map(|_| {
-        exodyn_kinetics::joint_reactions::ReactionTable::new(&model, args.reactions_frame)
-    });
-    let mut solver = exodyn_kinetics::joint_reactions::ModelReactions::new(&model);
-    let mut table = exodyn_mocap::Table::new("Inverse Dynamics", cols, false);
-    let mut id = ModelInverseDynamics::new(&model);
-    let (mut v, mut a) = (vec![0.0; nv], vec![0.0; nv]);
-    let mut ext = Vec::with_capacity(loads.len());
-    for k in 1..n - 1 {
-        let t = coords.time[k];
-        if args.start.is_some_and(|s| t < s) || args.end.is_some_and(|e| t > e) {
-            continue;
-        }
-        configuration_rates(&model, &q[k - 1], &q[k], &q[k + 1], h, &mut v, &mut a)?;
-        ext.clear();
-        for l in &loads {
-            let vec = |x: [f64; 3]| Vector3::new(x[0], x[1], x[2]);
-            ext.push(ExternalLoad {
-                segment: l.segment,
-                force: vec(l.force[k]),
-                point: vec(l.point[k]),
-                moment: vec(l.moment[k]),
-            });
-        }
-        if let Some(b) = &body {
-            ext.push(
-                b.at(&model, &mut body_ws, k, &q[k], &v, &a)
-                    .with_context(|| format!("upper-body load at t = {t} s"))?,
-            );
-        }
-        let tau =
-            id.solve(&model, &q[k], &v, &a, &ext).with_context(|| format!("row at t = {t} s"))?;
-        table.push_row(t, tau)?;
-        if let Some(r) = reactions.as_mut() {
-            let f = solver
-                .solve(&model, &q[k], &v, &a, &ext, args.reactions_frame)
-                .with_context(|| format!("reactions at t = {t} s"))?;
-            r.push(t, f);
-        }
-    }
-    let mut prov = Provenance::for_this_run()
-        .unit("moments", "N m")
-        .unit("forces", "N")
-        .setting("model", model_setting)
-        .setting("coordinate_lowpass", args.lowpass_hz.map_or("none".into(), |f| format!("4th-order zero-lag Butterworth {f} Hz")))
-        .setting("apply", args.apply.join(" "))
-        .setting("upper_body_load", args.upper_body.describe())
-        .convention("generalized forces along each DOF (what the joint applies to the child segment); the floating base's are residuals");
-    if let Some((name, digest)) = model_digest {
-        prov.add_input_digest(&name, digest);
-    }
-    for (name, digest) in digests {
-        prov.add_input_digest(&name, digest);
-    }
-    write_atomic(
-        &args.output,
-        exodyn_mocap::write_sto(&table, &prov.sto_lines())?.as_bytes(),
-        args.force,
-    )?;
+    let r = preset_id(&options)?;
+    write_atomic(&args.output, r.sto.as_bytes(), args.force)?;
     println!(
         "ID: {} rows, {} generalized forces; wrote {}",
-        table.n_rows(),
-        table.n_columns(),
+        r.table.n_rows(),
+        r.table.n_columns(),
         args.output.display()
     );
-    if let (Some(path), Some(r)) = (&args.reactions, &reactions) {
-        write_reactions(path, r, &prov.sto_lines(), args.force)?;
+    if let (Some(path), Some(t)) = (&args.reactions, &r.reactions) {
+        write_reactions(path, t, &r.header_lines, args.force)?;
         println!(
             "  joint reactions of {} joints ({} axes); wrote {}",
-            model.joints().len(),
+            r.n_joints,
             args.reactions_frame.name(),
             path.display()
         );
     }
     Ok(())
-}
-
-/// Per DOF of a joint: true when it is a translation (its generalized force is a force,
-/// `_force`), false for a rotation (`_moment`). A custom joint's coordinate is translational
-/// when it drives translation axes only.
-pub fn translational_dofs(joint: &JointModel, nv: usize) -> Vec<bool> {
-    match joint {
-        JointModel::Free => vec![true, true, true, false, false, false],
-        JointModel::Prismatic { .. } => vec![true],
-        JointModel::Planar => vec![true, true, false],
-        JointModel::Custom(c) => (0..nv)
-            .map(|k| {
-                let drives = |axes: &[exodyn_model::TransformAxis]| {
-                    axes.iter().any(|a| a.coordinate == Some(k))
-                };
-                drives(&c.translations) && !drives(&c.rotations)
-            })
-            .collect(),
-        _ => vec![false; nv],
-    }
 }
 
 /// The demo's pendulum: one OpenSim body on a PinJoint (mass 2 kg, centre of mass 0.6 m below
