@@ -18,18 +18,10 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
-use exodyn_kinetics::ik::{IkOptions, MarkerIk};
-use exodyn_kinetics::presets::{lower_body_3d, lower_body_3d_markers};
-use exodyn_model::{JointModel, Model};
-use exodyn_report::{OutputSet, Provenance, write_atomic};
-use nalgebra::Vector3;
+use exodyn_report::{OutputSet, write_atomic};
 
-use crate::commands::gait::read_any_trial;
 use crate::exit::UsageError;
-use exodyn_pipeline::analyze::initial_pelvis;
-use exodyn_pipeline::ik::{OsimIkOptions, osim_ik};
-use exodyn_pipeline::toml_input::{is_toml, read_toml_model};
+use exodyn_pipeline::ik::{OsimIkOptions, PresetIkOptions, osim_ik, preset_ik};
 
 /// Arguments of `exodyn ik`.
 #[derive(clap::Args)]
@@ -90,207 +82,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         )
         .into());
     }
-    let trial_path = args.trial.clone();
-    if is_toml(&args.model) {
-        // The model file beside the trial (each read once).
-        let path = PathBuf::from(&args.model);
-        let (file, trial) = std::thread::scope(|scope| {
-            let job = scope.spawn(|| read_toml_model(&path));
-            let trial = read_trial_once(&trial_path);
-            let file = job.join().unwrap_or_else(|_| {
-                Err(anyhow::anyhow!("reading {}: the reader failed", path.display()))
-            });
-            (file, trial)
-        });
-        let (file, (trial, trial_digest)) = (file?, trial?);
-        let names = file.marker_names();
-        if names.is_empty() {
-            anyhow::bail!(
-                "{}: the model has no marker frames, so IK has nothing to track (hint: add [[frame]] tables with kind = \"marker\" named as the trial's markers, docs/model-format.md; or use the lower_body_3d_scaled.toml that `exodyn analyze --model lower_body_3d` writes)",
-                file.path.display()
-            );
-        }
-        let setting = format!("{} (exodyn model file, used as given)", file.describe());
-        let digests = [file.digest(), (trial_path.display().to_string(), trial_digest)];
-        return solve_markers(&args, &trial, &file.model, &names, setting, &digests);
-    }
-    if args.model != "lower_body_3d" {
-        return Err(UsageError(format!(
-            "--model {}: the available preset is lower_body_3d; or give an exodyn model file (.toml) or an OpenSim model (.osim)",
-            args.model
-        ))
-        .into());
-    }
-    let (trial, digest) = read_trial_once(&args.trial)?;
-    let model = lower_body_3d().compile().context("compiling the lower_body_3d preset")?;
-    let names = lower_body_3d_markers();
-    let digests = [(args.trial.display().to_string(), digest)];
-    solve_markers(&args, &trial, &model, &names, "lower_body_3d preset (unscaled)".into(), &digests)
-}
-
-/// A marker trial and the SHA-256 of the bytes it was parsed from (a C3D or TRC is read once;
-/// another format through [`read_any_trial`], then digested).
-fn read_trial_once(path: &Path) -> anyhow::Result<(exodyn_mocap::Trial, String)> {
-    let is = |e: &str| path.extension().is_some_and(|x| x.eq_ignore_ascii_case(e));
-    if !(is("c3d") || is("trc")) {
-        let trial = read_any_trial(path)?;
-        let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-        return Ok((trial, exodyn_report::provenance::sha256_hex(&bytes)));
-    }
-    let bytes = std::fs::read(path).with_context(|| format!("reading trial {}", path.display()))?;
-    let digest = exodyn_report::provenance::sha256_hex(&bytes);
-    let trial = if is("c3d") {
-        let f = exodyn_mocap::c3d::read_c3d_bytes(&bytes)
-            .map_err(|e| e.in_file(path))
-            .with_context(|| format!("reading trial {}", path.display()))?;
-        for w in &f.warnings {
-            eprintln!("warning: {}: {w}", path.display());
-        }
-        f.trial
-    } else {
-        let text = exodyn_mocap::io::text_from_slice(&bytes);
-        exodyn_mocap::trc::parse_trc(&text, path)
-            .with_context(|| format!("reading trial {}", path.display()))?
-            .0
-    };
-    Ok((trial, digest))
-}
-
-/// IK of the trial's markers named `names` (model marker frames) over `model`, unit weights,
-/// warm-started frame to frame; writes the coordinates and the marker RMS per frame.
-/// `model_setting` names the model in the provenance; `digests` are the `(path, SHA-256)` of the
-/// files read (the model file when there is one, the trial).
-fn solve_markers(
-    args: &Args,
-    trial: &exodyn_mocap::Trial,
-    model: &Model,
-    names: &[String],
-    model_setting: String,
-    digests: &[(String, String)],
-) -> anyhow::Result<()> {
-    // Trial column of each model marker (exact label, or after a `Subject:` prefix).
-    let columns: Vec<Option<usize>> = names
-        .iter()
-        .map(|n| {
-            trial
-                .markers
-                .labels
-                .iter()
-                .position(|l| l.rsplit(':').next().unwrap_or(l).trim().eq_ignore_ascii_case(n))
-        })
-        .collect();
-    let missing: Vec<&str> =
-        names.iter().zip(&columns).filter(|(_, c)| c.is_none()).map(|(n, _)| n.as_str()).collect();
-    let found = columns.iter().filter(|c| c.is_some()).count();
-    if found < 6 {
-        anyhow::bail!(
-            "{}: only {found} of the model's {} markers are in the trial (missing: {}); IK needs at least 6",
-            args.trial.display(),
-            names.len(),
-            missing.join(" ")
-        );
-    }
-    let mut ik = MarkerIk::new(model, names, &vec![1.0; names.len()])?;
-    let scale = trial.to_metres();
-    let n = trial.markers.n_frames;
-    let nm = trial.markers.n_markers();
-    let mut cols: Vec<String> = model.q_names().to_vec();
-    cols.push("marker_rms_m".into());
-    let mut table = exodyn_mocap::Table::new("Coordinates", cols, false);
-    let mut q = model.neutral_q();
-    let mut targets = vec![Vector3::zeros(); names.len()];
-    let t0 = exodyn_mocap::io::frame_time(trial, 0);
-    let (mut solved, mut rms_sum, mut worst) = (0usize, 0.0, 0.0f64);
-    let mut row = vec![0.0; model.nq() + 1];
-    let mut started = false;
-    // Markers on the root segment, for the first frame's start.
-    let on_root: Vec<bool> = names
-        .iter()
-        .map(|n| {
-            model
-                .frame_id(n)
-                .and_then(|f| model.frames().get(f.0))
-                .is_some_and(|f| f.segment.0 == 0)
-        })
-        .collect();
-    let free_root = model.joints().first().is_some_and(|j| matches!(j.model, JointModel::Free));
-    for f in 0..n {
-        for (t, c) in targets.iter_mut().zip(&columns) {
-            *t = match c {
-                Some(m) => {
-                    let i = (f * nm + m) * 3;
-                    let p = trial
-                        .markers
-                        .xyz
-                        .get(i..i + 3)
-                        .map_or([f64::NAN; 3], |s| [s[0] * scale, s[1] * scale, s[2] * scale]);
-                    // z up → y up: (x, y, z) → (x, z, −y).
-                    if args.z_up {
-                        Vector3::new(p[0], p[2], -p[1])
-                    } else {
-                        Vector3::new(p[0], p[1], p[2])
-                    }
-                }
-                None => Vector3::new(f64::NAN, f64::NAN, f64::NAN),
-            };
-        }
-        if !started && free_root {
-            // Start the floating root at the pelvis pose of its four markers (as `exodyn analyze`
-            // does), else at the centroid of the root's markers seen in the first frame.
-            started = initial_pelvis(model, names, &targets, &mut q);
-            let seen: Vec<&Vector3<f64>> = targets
-                .iter()
-                .zip(&on_root)
-                .filter(|(p, root)| **root && p.iter().all(|v| v.is_finite()))
-                .map(|(p, _)| p)
-                .collect();
-            if !started && !seen.is_empty() {
-                let c = seen.iter().fold(Vector3::zeros(), |a, p| a + **p) / seen.len() as f64;
-                let po = model.joints()[0].q_offset; // ok: free_root says joint 0 exists
-                if let Some(t) = q.get_mut(po..po + 3) {
-                    t.copy_from_slice(&[c.x, c.y - 0.05, c.z]);
-                }
-                started = true;
-            }
-        }
-        let rms = match ik.solve(model, &mut q, &targets, &IkOptions::default()) {
-            Ok(r) => {
-                solved += 1;
-                rms_sum += r.rms;
-                worst = worst.max(r.rms);
-                r.rms
-            }
-            Err(_) => f64::NAN, // too few markers in this frame: the row is kept, rms NaN
-        };
-        row[..model.nq()].copy_from_slice(&q);
-        row[model.nq()] = rms;
-        table.push_row(t0 + f as f64 / trial.rate_hz, &row)?;
-    }
-    let mut prov = Provenance::for_this_run()
-        .unit("angles", "quaternion components / rad")
-        .unit("translations", "m")
-        .unit("marker_rms_m", "m")
-        .setting("model", model_setting)
-        .setting("markers", format!("{found} of the model's {} marker frames found in the trial", names.len()))
-        .setting("solver", "Levenberg-Marquardt, unit weights, warm start; first frame from the pelvis markers' pose")
-        .setting("marker_filter", "none (the trial's markers as recorded)")
-        .setting("lab_frame", if args.z_up { "z up rotated to y up" } else { "y up" })
-        .convention("coordinates as the engine defines them (spherical and free joints as unit quaternions w, x, y, z)");
-    for (name, digest) in digests {
-        prov.add_input_digest(name, digest.clone());
-    }
-    let text = exodyn_mocap::write_sto(&table, &prov.sto_lines())?;
-    write_atomic(&args.output, text.as_bytes(), args.force)?;
+    let r = preset_ik(
+        &PresetIkOptions { trial: args.trial.clone(), model: args.model.clone(), z_up: args.z_up },
+        &mut |w| eprintln!("{w}"),
+    )?;
+    write_atomic(&args.output, r.mot.as_bytes(), args.force)?;
     println!(
-        "IK: {solved} of {n} frames solved, marker RMS mean {:.4} m, worst {:.4} m ({} of {} model markers found{})",
-        if solved > 0 { rms_sum / solved as f64 } else { f64::NAN },
-        worst,
-        found,
-        names.len(),
-        if missing.is_empty() {
+        "IK: {} of {} frames solved, marker RMS mean {:.4} m, worst {:.4} m ({} of {} model markers found{})",
+        r.solved,
+        r.table.n_rows(),
+        r.rms_mean,
+        r.worst,
+        r.found,
+        r.n_model_markers,
+        if r.missing.is_empty() {
             String::new()
         } else {
-            format!("; missing: {}", missing.join(" "))
+            format!("; missing: {}", r.missing.join(" "))
         }
     );
     println!("wrote {}", args.output.display());
