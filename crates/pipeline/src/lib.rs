@@ -9,6 +9,7 @@
 //! - [`gait_step`]: the gait step alone (`exodyn gait`): events, cycles and parameters.
 //! - [`id`]: OpenSim's inverse dynamics on an `.osim` model (`exodyn id --model M.osim`).
 //! - [`ik`]: OpenSim's inverse kinematics on an `.osim` model (`exodyn ik --model M.osim`).
+//! - [`scale`]: OpenSim's Scale tool on a generic `.osim` model (`exodyn scale`).
 //! - [`rsm_fit`]: response surfaces fitted to design points (`exodyn rsm fit`).
 //! - [`anfis_fit`]: ANFIS surrogates trained on data (`exodyn anfis train`).
 //! - [`optimize`]: multi-objective search on fitted response surfaces (`exodyn optimize`).
@@ -35,6 +36,7 @@ pub mod model_input;
 pub mod optimize;
 pub mod osim_input;
 pub mod rsm_fit;
+pub mod scale;
 pub mod toml_input;
 
 /// An error in how an analysis was asked for (the command line's exit code 2), e.g. two
