@@ -1,4 +1,4 @@
-//! Unit tests of `compare_chain` (private items).
+//! Unit tests of `compare::chain` (private items).
 
 use super::*;
 
