@@ -10,6 +10,7 @@
 //! - [`id`]: OpenSim's inverse dynamics on an `.osim` model (`exodyn id --model M.osim`).
 //! - [`ik`]: OpenSim's inverse kinematics on an `.osim` model (`exodyn ik --model M.osim`).
 //! - [`compare`]: comparing two motion files column by column (`exodyn compare`).
+//! - [`convert`]: converting motion files between formats (`exodyn convert`).
 //! - [`scale`]: OpenSim's Scale tool on a generic `.osim` model (`exodyn scale`).
 //! - [`rsm_fit`]: response surfaces fitted to design points (`exodyn rsm fit`).
 //! - [`anfis_fit`]: ANFIS surrogates trained on data (`exodyn anfis train`).
@@ -28,6 +29,7 @@ pub mod analyze;
 pub mod anfis_fit;
 pub mod body_load;
 pub mod compare;
+pub mod convert;
 pub mod demo_walk;
 pub mod doe;
 pub mod gait_step;
