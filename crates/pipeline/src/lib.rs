@@ -11,6 +11,7 @@
 //! - [`ik`]: OpenSim's inverse kinematics on an `.osim` model (`exodyn ik --model M.osim`).
 //! - [`compare`]: comparing two motion files column by column (`exodyn compare`).
 //! - [`convert`]: converting motion files between formats (`exodyn convert`).
+//! - [`grf`]: force plates of a C3D trial as OpenSim external loads (`exodyn grf`).
 //! - [`scale`]: OpenSim's Scale tool on a generic `.osim` model (`exodyn scale`).
 //! - [`rsm_fit`]: response surfaces fitted to design points (`exodyn rsm fit`).
 //! - [`anfis_fit`]: ANFIS surrogates trained on data (`exodyn anfis train`).
@@ -33,6 +34,7 @@ pub mod convert;
 pub mod demo_walk;
 pub mod doe;
 pub mod gait_step;
+pub mod grf;
 pub mod id;
 pub mod ik;
 pub mod linkage_input;
