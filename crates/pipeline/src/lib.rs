@@ -12,6 +12,7 @@
 //! - [`compare`]: comparing two motion files column by column (`exodyn compare`).
 //! - [`convert`]: converting motion files between formats (`exodyn convert`).
 //! - [`grf`]: force plates of a C3D trial as OpenSim external loads (`exodyn grf`).
+//! - [`inspect`]: what a marker file holds (`exodyn inspect`).
 //! - [`scale`]: OpenSim's Scale tool on a generic `.osim` model (`exodyn scale`).
 //! - [`rsm_fit`]: response surfaces fitted to design points (`exodyn rsm fit`).
 //! - [`anfis_fit`]: ANFIS surrogates trained on data (`exodyn anfis train`).
@@ -37,6 +38,7 @@ pub mod gait_step;
 pub mod grf;
 pub mod id;
 pub mod ik;
+pub mod inspect;
 pub mod linkage_input;
 pub mod model_input;
 pub mod optimize;

@@ -1,8 +1,8 @@
 //! `exodyn inspect FILE [--json] [--parameters]`: what a motion-capture file holds.
+//! The file is read by `exodyn_pipeline::inspect`; this file prints it.
 
-use anyhow::Context;
-use exodyn_mocap::Trial;
-use exodyn_mocap::c3d::{ParamData, Parameters, read_c3d};
+use exodyn_mocap::c3d::{ParamData, Parameters};
+use exodyn_pipeline::inspect::{Inspection, inspect};
 use serde_json::{Value, json};
 use std::path::PathBuf;
 
@@ -27,23 +27,6 @@ fn short(v: f64) -> f64 {
 
 fn short3(v: [f64; 3]) -> [f64; 3] {
     v.map(short)
-}
-
-/// Frames missing per marker (NaN coordinates), in file order.
-fn gaps(t: &Trial) -> Vec<(String, usize)> {
-    let m = &t.markers;
-    let n = m.n_markers();
-    let mut missing = vec![0usize; n];
-    for f in 0..m.n_frames {
-        for (k, miss) in missing.iter_mut().enumerate() {
-            // a frame misses the marker when any of its coordinates is missing
-            let xyz = m.xyz.get((f * n + k) * 3..(f * n + k) * 3 + 3);
-            if xyz.is_none_or(|c| c.iter().any(|x| x.is_nan())) {
-                *miss += 1;
-            }
-        }
-    }
-    m.labels.iter().cloned().zip(missing).collect()
 }
 
 fn param_value(d: &ParamData, strings: Vec<String>) -> Value {
@@ -78,27 +61,8 @@ fn parameters_json(p: &Parameters) -> Value {
 
 /// Runs `exodyn inspect`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let ext =
-        args.file.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
-    if ext != "c3d" && ext != "trc" {
-        return Err(crate::exit::UsageError(format!(
-            "inspect reads .c3d and .trc files; {} has extension {ext:?}",
-            args.file.display()
-        ))
-        .into());
-    }
-    let mut trc_warnings = Vec::new();
-    let (trial, c3d) = if ext == "c3d" {
-        let f = read_c3d(&args.file)?;
-        (f.trial.clone(), Some(f))
-    } else {
-        let (t, meta) = exodyn_mocap::trc::read_trc(&args.file)
-            .with_context(|| format!("cannot inspect {}", args.file.display()))?;
-        trc_warnings = meta.warnings;
-        (t, None)
-    };
+    let Inspection { trial, c3d, gaps, warnings } = inspect(&args.file)?;
     let t = &trial;
-    let gaps = gaps(t);
     let plates: Vec<Value> = t
         .force_plates
         .iter()
@@ -114,7 +78,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .collect();
     let analog_labels = t.analogs.as_ref().map(|a| a.labels.clone()).unwrap_or_default();
     let analog_rate = t.analogs.as_ref().map(|a| a.rate_hz);
-    let warnings = c3d.as_ref().map(|f| f.warnings.clone()).unwrap_or(trc_warnings);
     if args.json {
         let mut v = json!({
             "file": args.file.display().to_string(),
