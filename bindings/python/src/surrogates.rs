@@ -5,10 +5,10 @@
 //! `exodyn_pipeline::optimize`).
 
 use exodyn_pipeline::anfis_fit::{AnfisFitOptions, Structure, anfis_fit as fit};
+use exodyn_pipeline::optimize::{OptimizeOptions, Outcome, candidates_csv, pareto_front};
 use exodyn_surrogate::anfis::file::ModelFile as AnfisFile;
 use exodyn_surrogate::anfis::{Dataset, LseMethod, MfKind};
 use exodyn_surrogate::rsm::ModelFile as RsmFile;
-use exodyn_pipeline::optimize::{OptimizeOptions, Outcome, candidates_csv, pareto_front};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
@@ -248,7 +248,7 @@ impl PySurfaces {
             }
             out
         });
-        Ok(PyArray1::from_vec(py, out).reshape([n, m])?)
+        PyArray1::from_vec(py, out).reshape([n, m])
     }
 }
 
@@ -294,7 +294,6 @@ fn rsm_fit(
     Ok(PySurfaces { file })
 }
 
-
 /// `n` rows of `k` values as a float64 array ``(n, k)``.
 fn matrix<'py>(
     py: Python<'py>,
@@ -306,7 +305,7 @@ fn matrix<'py>(
     for r in rows {
         flat.extend(r);
     }
-    Ok(PyArray1::from_vec(py, flat).reshape([n, k])?)
+    PyArray1::from_vec(py, flat).reshape([n, k])
 }
 
 /// The result of ``optimize``: the searched population, its Pareto front and the candidates,
@@ -551,9 +550,8 @@ fn optimize(
         interval,
     };
     let file = surfaces.file.clone();
-    let (study, out) = py
-        .detach(|| exodyn_pipeline::optimize::optimize(&file, &opts))
-        .map_err(to_py)?;
+    let (study, out) =
+        py.detach(|| exodyn_pipeline::optimize::optimize(&file, &opts)).map_err(to_py)?;
     Ok(PyOptimization {
         surfaces: file,
         out,
