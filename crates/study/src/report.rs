@@ -77,6 +77,8 @@ pub fn study_report(
             .collect();
         let plot = Plot {
             title: format!("{variable} ({side})"),
+            // the page heads the panel with its title
+            show_title: false,
             x_label: "gait cycle [%]".into(),
             y_label: format!("[{unit}]"),
             size: (380.0, 240.0),
@@ -107,6 +109,7 @@ pub fn study_report(
         columns: conditions,
         table,
         panels,
+        sections: Vec::new(),
         notes,
         provenance: vec![("study".into(), prov.clone())],
     })

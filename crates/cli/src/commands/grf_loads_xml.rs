@@ -3,8 +3,6 @@
 
 use crate::exit::UsageError;
 use exodyn_mocap::external_loads_xml::{ExternalForceSpec, write_external_loads};
-use exodyn_mocap::forceplate::PlateLoads;
-use exodyn_mocap::lab_frame::OpenSimFrame;
 use exodyn_report::Provenance;
 use std::path::Path;
 
@@ -33,24 +31,6 @@ pub fn bindings(apply: &[String], xml: bool) -> anyhow::Result<Vec<(String, usiz
         out.push((body.trim().to_string(), n));
     }
     Ok(out)
-}
-
-/// Rotates every plate's force, moment, centre of pressure, free moment, axes and centre.
-pub fn rotate_loads(loads: &mut [PlateLoads], fr: &OpenSimFrame) {
-    for l in loads {
-        for v in l.force_n.iter_mut().chain(&mut l.moment_nm).chain(&mut l.free_moment_nm) {
-            *v = fr.apply(*v);
-        }
-        for p in &mut l.cop_m {
-            if !p[0].is_nan() {
-                *p = fr.apply(*p);
-            }
-        }
-        for a in &mut l.axes {
-            *a = fr.apply(*a);
-        }
-        l.centre_m = fr.apply(l.centre_m);
-    }
 }
 
 /// The ExternalLoads XML for the bound plates, its datafile the MOT `mot` (by file name when

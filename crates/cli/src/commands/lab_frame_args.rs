@@ -2,8 +2,8 @@
 //! frame of the written coordinates ([`exodyn_mocap::lab_frame`]).
 
 use crate::exit::UsageError;
-use exodyn_mocap::Trial;
-use exodyn_mocap::lab_frame::{Axis, OpenSimFrame, opensim_frame};
+use exodyn_mocap::lab_frame::Axis;
+use exodyn_pipeline::lab_frame::FrameRequest;
 
 /// The frame of the written coordinates.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -15,14 +15,13 @@ pub enum FrameArg {
     Opensim,
 }
 
-/// The rotation to OpenSim's ground, or `None` for `--frame lab` (where `--vertical` and
-/// `--forward` are refused: they would do nothing).
-pub fn frame_for(
-    trial: &Trial,
+/// The request for OpenSim's ground, or `None` for `--frame lab` (where `--vertical` and
+/// `--forward` are refused: they would do nothing). Axis spellings are usage errors (exit 2).
+pub fn request(
     frame: FrameArg,
     vertical: Option<&str>,
     forward: Option<&str>,
-) -> anyhow::Result<Option<OpenSimFrame>> {
+) -> anyhow::Result<Option<FrameRequest>> {
     if frame == FrameArg::Lab {
         if vertical.is_some() || forward.is_some() {
             return Err(UsageError(
@@ -33,12 +32,11 @@ pub fn frame_for(
         }
         return Ok(None);
     }
-    let up =
+    let vertical =
         Axis::parse(vertical.unwrap_or("z")).map_err(|e| UsageError(format!("--vertical: {e}")))?;
-    let fwd = match forward {
+    let forward = match forward {
         Some(f) => Some(Axis::parse(f).map_err(|e| UsageError(format!("--forward: {e}")))?),
         None => None,
     };
-    let f = opensim_frame(trial, up, fwd).map_err(anyhow::Error::msg)?;
-    Ok(Some(f))
+    Ok(Some(FrameRequest { vertical, forward }))
 }
