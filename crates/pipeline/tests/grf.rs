@@ -13,7 +13,7 @@ fn walk1_plate_loads_are_on_their_plates() {
     else {
         return;
     };
-    let opts = GrfOptions { trial: trial.clone(), threshold: 20.0, no_zero: false };
+    let opts = GrfOptions { trial: trial.clone(), threshold: 20.0, no_zero: false, frame: None };
     let r = grf(&opts).unwrap();
     let c3d = exodyn_mocap::c3d::read_c3d(&trial).unwrap();
     assert_eq!(r.loads.len(), c3d.trial.force_plates.len());
