@@ -338,7 +338,7 @@ fn analysis_folder_windows_and_unknown_kinetics() {
     assert_eq!(h1, h2);
     let (f1, f2) = (col(&h1, &r1, "force"), col(&h2, &r2, "force"));
     assert!(f1.len() + 1 >= f2.len() && f2.len() + 1 >= f1.len() && f1.len() > 10);
-    // the mean cycle's knee moment is the mean cycles.csv gives (N m/kg x mass)
+    // the mean cycle's knee moment is the mean cycles.csv gives (N m/kg x mass, OpenSim's sign)
     let x = run(&["--mean-cycle"]);
     assert!(x.status.success(), "{}", text(&x));
     let (h, r) = csv(&out.join("p.csv"));
@@ -356,10 +356,20 @@ fn analysis_folder_windows_and_unknown_kinetics() {
         ch.iter().position(|c| c == "mean").unwrap(),
         ch.iter().position(|c| c == "side").unwrap(),
     );
+    // cycles.csv states its moments' sign convention (clinical by default); the device reads
+    // moments.sto, which keeps OpenSim's
+    let ci = ch.iter().position(|c| c == "moment_convention").unwrap();
     let want: Vec<f64> = cr
         .iter()
         .filter(|r| r[vi] == "knee_flexion_r_moment" && r[si] == "Right")
-        .map(|r| r[mi].parse::<f64>().unwrap() * MASS)
+        .map(|r| {
+            let sign = match r[ci].as_str() {
+                "clinical" => exodyn_pipeline::conventions::MomentConvention::Clinical
+                    .factor("knee_flexion_r_moment"),
+                _ => 1.0,
+            };
+            r[mi].parse::<f64>().unwrap() * MASS * sign
+        })
         .collect();
     assert_eq!(want.len(), 101);
     let worst = moment.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);

@@ -555,6 +555,22 @@ pub fn preset_id(args: &PresetIdOptions) -> anyhow::Result<PresetId> {
     Ok(PresetId { table, sto, header_lines, reactions, n_joints: model.joints().len() })
 }
 
+/// Per configuration coordinate of `model`: false for a translation [m], true otherwise (an
+/// angle, read in degrees from files that say `inDegrees=yes`); coordinates of joints whose
+/// configuration has more entries than their velocity (quaternions) are left true.
+pub fn rotational_coordinates(model: &Model) -> Vec<bool> {
+    let mut rotational = vec![true; model.nq()];
+    for j in model.joints() {
+        if j.nq == j.nv {
+            let tr = translational_dofs(&j.model, j.nv);
+            for k in 0..j.nq {
+                rotational[j.q_offset + k] = !tr.get(k).copied().unwrap_or(false);
+            }
+        }
+    }
+    rotational
+}
+
 /// Per DOF of a joint: true when it is a translation (its generalized force is a force,
 /// `_force`), false for a rotation (`_moment`). A custom joint's coordinate is translational
 /// when it drives translation axes only.

@@ -51,6 +51,7 @@ pub mod body_load;
 pub mod compare;
 pub mod conventions;
 pub mod convert;
+pub mod demo_pendulum;
 pub mod demo_swing;
 pub mod demo_walk;
 pub mod device;

@@ -91,14 +91,20 @@ fn fmt6(v: f64) -> String {
 /// The trial's rows of the study table: for each per-cycle curve of the analysis, each of its
 /// side's complete cycles (numbered 1, 2, … in time order among those with every value finite,
 /// the cycles `cycles.csv` averages) at 0–100 % in 101 points, in the units of `cycles.csv`
-/// (angles deg, moments N·m/kg, powers W/kg), from the full-precision time series.
+/// (angles deg, moments N·m/kg in `cycles.csv`'s sign convention, powers W/kg), from the
+/// full-precision time series.
 pub fn table_rows(job: &TrialJob, a: &Analysis) -> anyhow::Result<(String, usize)> {
     let mut rows = String::new();
     let mut sides_cycles = [0usize; 2];
     for c in &a.cycles {
         let (file, scale) = match c.unit {
             "deg" => ("kinematics.sto", 1.0),
-            "N m/kg" => ("moments.sto", 1.0 / job.options.mass),
+            // moments in the sign convention of `cycles.csv` (clinical by default; moments.sto
+            // keeps OpenSim's)
+            "N m/kg" => (
+                "moments.sto",
+                job.options.moment_convention.factor(&c.variable) / job.options.mass,
+            ),
             "W/kg" => ("powers.sto", 1.0 / job.options.mass),
             other => {
                 anyhow::bail!("curve {} has unit {other}, not one of the study table's", c.variable)

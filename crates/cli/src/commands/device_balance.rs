@@ -92,7 +92,6 @@ pub fn run(args: &StudyArgs, stages: &[f64], output: &Path, force: bool) -> anyh
         .into());
     };
     let model = load_model(model_arg)?;
-    let nq = model.nq();
     if !(args.lowpass_hz.is_finite() && args.lowpass_hz > 0.0) {
         return Err(UsageError(format!("--lowpass-hz {}: must be > 0 Hz", args.lowpass_hz)).into());
     }
@@ -110,16 +109,8 @@ pub fn run(args: &StudyArgs, stages: &[f64], output: &Path, force: bool) -> anyh
         (None, None, Some(p)) => MotionSource::Markers(p.clone()),
         _ => unreachable!("exactly one trial source, checked above"),
     };
-    // degrees → rad for the rotational coordinates (nq = nv joints)
-    let mut rotational = vec![true; nq];
-    for j in model.joints() {
-        if j.nq == j.nv {
-            let tr = super::id::translational_dofs(&j.model, j.nv);
-            for k in 0..j.nq {
-                rotational[j.q_offset + k] = !tr[k];
-            }
-        }
-    }
+    // degrees → rad for the rotational coordinates
+    let rotational = exodyn_pipeline::id::rotational_coordinates(&model);
     let m = read_motion(&model, &source, &rotational)?;
     let lowpass = angle_lowpass(&m, args.lowpass_hz, args.no_lowpass);
     let mut digests: Vec<(String, String)> = Vec::new();
