@@ -38,12 +38,18 @@ create_exception!(
     "Data or a model that exodyn rejects (the command line's exit code 1)."
 );
 
-/// The command line's text of an error: the error, then each cause on a `  caused by: ` line.
+/// The command line's text of an error: the error, then each cause not already said by the
+/// text before it on a `  caused by: ` line (as the CLI prints it: an error that quotes its
+/// source would otherwise repeat the source's text).
 pub(crate) fn message(e: &anyhow::Error) -> String {
     let mut s = e.to_string();
     for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if s.contains(&c) {
+            continue;
+        }
         s.push_str("\n  caused by: ");
-        s.push_str(&cause.to_string());
+        s.push_str(&c);
     }
     s
 }

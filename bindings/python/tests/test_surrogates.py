@@ -158,7 +158,7 @@ def test_optimize_equals_the_cli(case, cli, tmp_path):
     model, s = seed003_surfaces(cli, tmp_path)
     if case == "continuous":
         args = ["--minimize", "P9", "--constraint", "P7<=0.2", "--constraint", "P8<=55",
-                "--bounds", "P1=27:33", "--pop", "40", "--generations", "30", "--seed", "5"]
+                "--bounds", "P1=27:33", "--population", "40", "--generations", "30", "--seed", "5"]
         kw = dict(minimize=["P9"], constraints=["P7<=0.2", "P8<=55"], bounds={"P1": (27, 33)},
                   pop=40, generations=30, seed=5)
     elif case == "discrete":
@@ -169,7 +169,7 @@ def test_optimize_equals_the_cli(case, cli, tmp_path):
     else:
         args = ["--minimize", "P9", "--maximize", "P8", "--seek", "P7=0.15",
                 "--importance", "P9=higher", "--levels", "P12=18,20,22",
-                "--pop", "24", "--generations", "20", "--seed", "7", "--interval", "0.9"]
+                "--population", "24", "--generations", "20", "--seed", "7", "--interval", "0.9"]
         kw = dict(minimize=["P9"], maximize=["P8"], seek={"P7": 0.15},
                   importance={"P9": "higher"}, levels={"P12": [18, 20, 22]}, pop=24,
                   generations=20, seed=7, interval=0.9)
@@ -224,7 +224,7 @@ def test_optimize_errors_are_the_clis(cli, tmp_path):
         (dict(minimize=["P99"]), ["--minimize", "P99"]),
         (dict(), []),
         (dict(minimize=["P9"], constraints=["P7=0.2"]), ["--minimize", "P9", "--constraint", "P7=0.2"]),
-        (dict(minimize=["P9"], pop=2), ["--minimize", "P9", "--pop", "2"]),
+        (dict(minimize=["P9"], pop=2), ["--minimize", "P9", "--population", "2"]),
         (dict(minimize=["P9"], bounds={"P1": (3, 1)}), ["--minimize", "P9", "--bounds", "P1=3.0:1.0"]),
     ]:
         with pytest.raises(exodyn.ExodynUsageError) as e:

@@ -275,7 +275,7 @@ impl Study {
         let variables = variables(file, &a.bounds, &a.levels)?;
         if !(4..=exodyn_optim::nsga2::MAX_POP_SIZE).contains(&a.pop) {
             return Err(UsageError(format!(
-                "--pop {}: use a population of 4 to {}",
+                "--population {}: use a population of 4 to {}",
                 a.pop,
                 exodyn_optim::nsga2::MAX_POP_SIZE
             )));

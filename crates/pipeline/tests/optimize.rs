@@ -157,7 +157,7 @@ fn refused_studies_are_usage_errors_naming_the_option() {
             },
             "--constraint",
         ),
-        (OptimizeOptions { minimize: vec!["a".into()], pop: 2, ..opts() }, "--pop 2"),
+        (OptimizeOptions { minimize: vec!["a".into()], pop: 2, ..opts() }, "--population 2"),
         (OptimizeOptions { minimize: vec!["a".into()], interval: 1.0, ..opts() }, "--interval"),
         (
             OptimizeOptions { minimize: vec!["a".into()], bounds: vec!["x1=1:0".into()], ..opts() },
