@@ -96,6 +96,29 @@ pub fn parse_transform(
     Ok(TransformSpec { kind, lambda, method })
 }
 
+/// Most design points a Kriging fit takes unless its caller allows more (`rsm fit
+/// --allow-large`): the fit's cost grows with the cube of the points (360 points took 18 s per
+/// output, 748 over 300 s).
+pub const KRIGING_POINTS: usize = 300;
+
+/// Refuses a Kriging fit to more than [`KRIGING_POINTS`] design points of the CSV `text`
+/// (its data rows: non-empty lines after the header) unless `allow_large`; `source` names the
+/// file in the message.
+pub fn check_kriging_size(
+    text: &str,
+    source: &str,
+    model: &str,
+    allow_large: bool,
+) -> anyhow::Result<()> {
+    let points = text.lines().filter(|l| !l.trim().is_empty()).count().saturating_sub(1);
+    if model == "kriging" && points > KRIGING_POINTS && !allow_large {
+        anyhow::bail!(
+            "{source}: {points} design points for Kriging, whose fit costs grow with the cube of the points (about 18 s per output at 360 points, over 300 s at 748): fit --model quadratic, or a subset of at most {KRIGING_POINTS} points, or pass --allow-large"
+        );
+    }
+    Ok(())
+}
+
 /// Fits the models of `outputs` over `inputs` on the rows of `text` (no output transformation).
 pub fn fit_all(
     text: &str,

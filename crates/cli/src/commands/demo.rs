@@ -17,8 +17,8 @@ type Part = (&'static str, fn(&Path) -> anyhow::Result<String>);
 /// The demo parts, in order.
 const PARTS: &[Part] = &[
     ("dynamics", super::r#dyn::demo_part),
-    ("signal processing and motion files", super::demo_signal::run),
-    ("C3D and force plates", super::demo_c3d::run),
+    ("signal processing and motion files", exodyn_pipeline::demo_signal::run),
+    ("C3D and force plates", exodyn_pipeline::demo_c3d::run),
     ("gait", exodyn_pipeline::demo_walk::demo_part),
     ("gait report", super::report::demo_part),
     ("opensim id", super::id::demo_part),

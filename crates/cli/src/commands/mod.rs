@@ -14,8 +14,6 @@ pub mod compare_chain;
 pub mod completions;
 pub mod convert;
 pub mod demo;
-pub mod demo_c3d;
-pub mod demo_signal;
 pub mod device;
 pub mod device_balance;
 pub mod doe;

@@ -1,7 +1,7 @@
 //! `exodyn rsm fit`: fits response surfaces (polynomial by QR least squares, or Kriging) to a
 //! table of design points, prints the statistics and writes the model file (JSON).
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 pub use exodyn_pipeline::rsm_fit::{fit_all, fit_all_with, parse_transform};
 use exodyn_report::{Provenance, write_atomic};
 use exodyn_surrogate::rsm::{ModelFile, ResponseSurface, SurrogateModel, TransformKind};
@@ -65,9 +65,6 @@ pub struct FitArgs {
     #[arg(long)]
     pub allow_large: bool,
 }
-
-/// Most design points `rsm fit --model kriging` takes without --allow-large.
-pub const KRIGING_POINTS: usize = 300;
 
 fn g(v: f64) -> String {
     if v.is_nan() {
@@ -181,12 +178,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(&a.data)
         .with_context(|| format!("cannot read {}", a.data.display()))?;
     let source = a.data.display().to_string();
-    let points = text.lines().filter(|l| !l.trim().is_empty()).count().saturating_sub(1);
-    if a.model == "kriging" && points > KRIGING_POINTS && !a.allow_large {
-        bail!(
-            "{source}: {points} design points for Kriging, whose fit costs grow with the cube of the points (about 18 s per output at 360 points, over 300 s at 748): fit --model quadratic, or a subset of at most {KRIGING_POINTS} points, or pass --allow-large"
-        );
-    }
+    exodyn_pipeline::rsm_fit::check_kriging_size(&text, &source, &a.model, a.allow_large)?;
     let spec = parse_transform(&a.transform, a.lambda, &a.lambda_method)?;
     let mut file =
         fit_all_with(&text, &source, &a.inputs, &a.outputs, &a.model, a.terms.as_deref(), &spec)?;
