@@ -34,18 +34,9 @@ pub struct Args {
     /// Overwrite the output file if it exists.
     #[arg(long)]
     pub force: bool,
-    /// Frame of the written marker coordinates (and C3D plate corners): `lab` (the input's) or
-    /// `opensim` (y up, x forward along the detected progression, z right), so that a z-up
-    /// trial stands upright in OpenSim.
-    #[arg(long, value_enum, default_value_t = super::lab_frame_args::FrameArg::Lab)]
-    pub frame: super::lab_frame_args::FrameArg,
-    /// With --frame opensim: the input's vertical axis (x, y or z). Default: z (C3D).
-    #[arg(long, value_name = "AXIS")]
-    pub vertical: Option<String>,
-    /// With --frame opensim: the input's forward axis (+x, -y, …) instead of the progression
-    /// detected from the markers (needed for treadmill and standing trials).
-    #[arg(long, value_name = "AXIS", allow_hyphen_values = true)]
-    pub forward: Option<String>,
+    /// The frame of the written coordinates (--frame, --vertical, --forward).
+    #[command(flatten)]
+    pub frame: super::lab_frame_args::FrameArgs,
     /// Rename markers first: a map file of FROM TO lines, or builtin:opensim (OpenSim's
     /// example TRC names → Plug-in Gait) or builtin:underscore (R_ASIS → RASI).
     #[arg(long, value_name = "FILE|builtin:NAME")]
@@ -80,11 +71,7 @@ pub fn run(args: Args) -> Result<()> {
             UnitArg::M => LengthUnit::Metre,
             UnitArg::Mm => LengthUnit::Millimetre,
         }),
-        frame: super::lab_frame_args::request(
-            args.frame,
-            args.vertical.as_deref(),
-            args.forward.as_deref(),
-        )?,
+        frame: args.frame.request()?,
         marker_map: args.marker_map.clone(),
         require: args.require.clone(),
         allow_partial: args.allow_partial,

@@ -22,18 +22,10 @@ pub struct Args {
     /// Overwrite the output if it exists.
     #[arg(long)]
     pub force: bool,
-    /// Frame of the written forces, points and torques: `lab` (the C3D's) or `opensim` (y up,
-    /// x forward along the detected progression, z right), so that they match a TRC written
-    /// by `exodyn convert --frame opensim` of the same trial.
-    #[arg(long, value_enum, default_value_t = super::lab_frame_args::FrameArg::Lab)]
-    pub frame: super::lab_frame_args::FrameArg,
-    /// With --frame opensim: the lab's vertical axis (x, y or z). Default: z (C3D).
-    #[arg(long, value_name = "AXIS")]
-    pub vertical: Option<String>,
-    /// With --frame opensim: the lab's forward axis (+x, -y, …) instead of the progression
-    /// detected from the markers (needed for treadmill and standing trials).
-    #[arg(long, value_name = "AXIS", allow_hyphen_values = true)]
-    pub forward: Option<String>,
+    /// The frame of the written forces, points and torques (--frame, --vertical, --forward),
+    /// to match a TRC written by `exodyn convert --frame opensim` of the same trial.
+    #[command(flatten)]
+    pub frame: super::lab_frame_args::FrameArgs,
     /// Also write an OpenSim ExternalLoads XML binding the plates to bodies (needs --apply);
     /// OpenSim's Inverse Dynamics tool and `exodyn id --external-loads` read it.
     #[arg(long, value_name = "FILE.xml")]
@@ -47,11 +39,7 @@ pub struct Args {
 /// Runs `exodyn grf`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let bindings = super::grf_loads_xml::bindings(&args.apply, args.external_loads.is_some())?;
-    let frame = super::lab_frame_args::request(
-        args.frame,
-        args.vertical.as_deref(),
-        args.forward.as_deref(),
-    )?;
+    let frame = args.frame.request()?;
     let r: Grf = grf(&GrfOptions {
         trial: args.trial.clone(),
         threshold: args.threshold,

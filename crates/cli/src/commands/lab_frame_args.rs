@@ -15,6 +15,30 @@ pub enum FrameArg {
     Opensim,
 }
 
+/// `--frame`, `--vertical` and `--forward`, shared by `convert` and `grf`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct FrameArgs {
+    /// Frame of the written coordinates (and C3D plate corners, forces, points and torques):
+    /// `lab` (the input's) or `opensim` (y up, x forward along the detected progression,
+    /// z right), so that a z-up trial stands upright in OpenSim.
+    #[arg(long, value_enum, default_value_t = FrameArg::Lab)]
+    pub frame: FrameArg,
+    /// With --frame opensim: the input's vertical axis (x, y or z). Default: z (C3D).
+    #[arg(long, value_name = "AXIS")]
+    pub vertical: Option<String>,
+    /// With --frame opensim: the input's forward axis (+x, -y, …) instead of the progression
+    /// detected from the markers (needed for treadmill and standing trials).
+    #[arg(long, value_name = "AXIS", allow_hyphen_values = true)]
+    pub forward: Option<String>,
+}
+
+impl FrameArgs {
+    /// The request for OpenSim's ground, or `None` for `--frame lab` ([`request`]).
+    pub fn request(&self) -> anyhow::Result<Option<FrameRequest>> {
+        request(self.frame, self.vertical.as_deref(), self.forward.as_deref())
+    }
+}
+
 /// The request for OpenSim's ground, or `None` for `--frame lab` (where `--vertical` and
 /// `--forward` are refused: they would do nothing). Axis spellings are usage errors (exit 2).
 pub fn request(
